@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled before any find_package(PCL) because Debian's VTK config needs MPI::MPI_C
+# (DESIGN.md section 6).
+project(nerp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NERP_NATIVE "Generate code for this machine's CPU (-march=native); ~3.5x GEMM speed here" ON)
+option(NERP_OPENMP "Use OpenMP so Eigen's GEMM runs on all cores" ON)
+option(NERP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NERP_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+# GCC 12 reports false positives inside its own AVX-512 intrinsics when Eigen's kernels are
+# inlined (-Wmaybe-uninitialized) and inside std::string (-Wrestrict, GCC bug 105329); neither
+# points at our code, and they would bury our warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
+endif()
+if(NERP_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(NERP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# Eigen's own asserts are noise in Release; our ops check shapes themselves (in Release too).
+add_compile_definitions($<$<CONFIG:Release>:EIGEN_NO_DEBUG>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 QUIET)
+find_package(Threads REQUIRED)
+if(NERP_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+
+set(NERP_VERSION_STRING "${PROJECT_VERSION}")
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE NERP_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT NERP_GIT_REV)
+  set(NERP_GIT_REV "unknown")
+endif()
+
+# Each module is one library; its CMakeLists lists what it may depend on (DESIGN.md section 2).
+foreach(module core autograd nn graph sim train plan)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+add_subdirectory(tools)
+
+if(NERP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

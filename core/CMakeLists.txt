@@ -1,0 +1,11 @@
+# core/: the bottom layer. Depends on Eigen, yaml-cpp, nlohmann-json only.
+file(GLOB NERP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(nerp_core STATIC ${NERP_CORE_SOURCES})
+target_include_directories(nerp_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(nerp_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+                                       Threads::Threads)
+if(NERP_OPENMP)
+  target_link_libraries(nerp_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+target_compile_definitions(nerp_core PUBLIC NERP_VERSION="${NERP_VERSION_STRING}"
+                                            NERP_GIT_REV="${NERP_GIT_REV}")

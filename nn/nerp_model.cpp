@@ -1,0 +1,103 @@
+#include "nn/nerp_model.h"
+
+#include <string>
+
+namespace nerp::nn {
+namespace {
+
+MlpSpec head(int in, const std::vector<int>& hidden, int out) {
+  MlpSpec s;
+  s.sizes.push_back(in);
+  s.sizes.insert(s.sizes.end(), hidden.begin(), hidden.end());
+  s.sizes.push_back(out);
+  return s;
+}
+
+MlpSpec delta_head(const NerpNetConfig& c) {
+  MlpSpec s = head(c.hidden, c.delta_hidden, 3);
+  // Dropout after every hidden layer but the last, as the paper's FC(256,128)-ReLU-FC(128,3).
+  s.dropout_after.assign(c.delta_hidden.size(), false);
+  for (std::size_t i = 0; i + 1 < c.delta_hidden.size(); ++i) s.dropout_after[i] = true;
+  s.dropout = c.delta_dropout;
+  return s;
+}
+
+}  // namespace
+
+template <typename T>
+NerpModel<T>::NerpModel(const NerpNetConfig& config, Rng& init_rng)
+    : config_(config),
+      encoder_(config.in_features, config.hidden, init_rng),
+      selector_(head(config.hidden, config.selector_hidden, 1), init_rng),
+      delta_(delta_head(config), init_rng),
+      goal_(head(config.hidden + 3, config.goal_hidden, 1), init_rng) {
+  this->register_module("encoder", encoder_);
+  this->register_module("selector", selector_);
+  this->register_module("delta", delta_);
+  this->register_module("goal", goal_);
+}
+
+template <typename T>
+ag::Var<T> NerpModel<T>::encode(const GraphBatch& batch, const ag::Var<T>& x) const {
+  return encoder_.forward(batch, x);
+}
+
+template <typename T>
+ag::Var<T> NerpModel<T>::selector_logits(const ag::Var<T>& z) const {
+  return selector_.forward(z);
+}
+
+template <typename T>
+ag::Var<T> NerpModel<T>::propose(const ag::Var<T>& z_rows, bool stochastic, Rng& rng) const {
+  return delta_.forward(z_rows, stochastic, rng);
+}
+
+template <typename T>
+ag::Var<T> NerpModel<T>::goal_logits(const ag::Var<T>& z_rows, const ag::Var<T>& delta) const {
+  NERP_CHECK_SHAPE(delta.cols() == 3 && delta.rows() == z_rows.rows(),
+                   "goal_logits: delta " + shape_str(delta.value()) + " does not match z " +
+                       shape_str(z_rows.value()) + " (expected (B, 3))");
+  return goal_.forward(ag::concat_cols<T>({z_rows, delta}));
+}
+
+template <typename T>
+NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
+                               const NerpTargets<T>& targets, Rng& rng) const {
+  const std::int32_t g_count = batch.num_graphs();
+  NERP_CHECK(g_count > 0, "NerpModel::loss: empty batch");
+  NERP_CHECK_SHAPE(static_cast<std::int32_t>(targets.selected.size()) == g_count &&
+                       targets.delta.rows() == g_count && targets.delta.cols() == 3 &&
+                       targets.goal.rows() == g_count && targets.goal.cols() == 1,
+                   "NerpModel::loss: targets for " + std::to_string(targets.selected.size()) +
+                       " graphs, delta " + shape_str(targets.delta) + ", goal " +
+                       shape_str(targets.goal) + " but the batch has " +
+                       std::to_string(g_count) + " graphs");
+  const std::int32_t n = batch.num_nodes();
+  // Selector labels and weights: per-graph mean over nodes, then mean over graphs (eq. 3, 9).
+  MatT<T> y = MatT<T>::Zero(n, 1), w(n, 1);
+  std::vector<std::int32_t> rows(g_count);
+  for (std::int32_t g = 0; g < g_count; ++g) {
+    const std::int32_t size = batch.graph_size(g), sel = targets.selected[g];
+    NERP_CHECK(sel >= 0 && sel < size, "NerpModel::loss: graph " + std::to_string(g) +
+                                           " selects node " + std::to_string(sel) + " of " +
+                                           std::to_string(size));
+    rows[g] = batch.node_offset[g] + sel;
+    y(rows[g], 0) = 1;
+    w.middleRows(batch.node_offset[g], size).setConstant(T(1) / (T(size) * T(g_count)));
+  }
+  const ag::Var<T> z = encode(batch, x);
+  NerpLoss<T> out;
+  out.selector = ag::bce_with_logits(selector_logits(z), y, &w);
+  const ag::Var<T> z_sel = ag::gather_rows(z, rows);  // (G, hidden): the mask operator M
+  const ag::Var<T> delta_bar(targets.delta);
+  const bool stochastic = this->is_training();
+  out.delta = ag::mean(ag::row_l2_norm(ag::sub(propose(z_sel, stochastic, rng), delta_bar)));
+  out.goal = ag::bce_with_logits(goal_logits(z_sel, delta_bar), targets.goal);
+  out.total = ag::add(ag::add(out.selector, out.delta), out.goal);
+  return out;
+}
+
+template class NerpModel<float>;
+template class NerpModel<double>;
+
+}  // namespace nerp::nn

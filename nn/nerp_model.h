@@ -1,0 +1,64 @@
+#pragma once
+// The NeRP core model (paper IV-A, IV-B, IV-E): encoder f_Θ, object selector h_Φ, δ-proposal
+// π_Ω and goal satisfaction r_Ψ, trained jointly with eq. 9. Heads output logits; sigmoid()
+// of them are the paper's scores.
+#include <vector>
+
+#include "nn/kgnn_encoder.h"
+#include "nn/mlp.h"
+
+namespace nerp::nn {
+
+struct NerpNetConfig {
+  int in_features = 6;  // V_i = [p_t, p_T]
+  int hidden = 512;     // k-GNN width and embedding size
+  std::vector<int> selector_hidden{512, 256};
+  std::vector<int> delta_hidden{512, 384, 256, 128};
+  std::vector<int> goal_hidden{512, 256};
+  double delta_dropout = 0.5;  // after the first three δ-proposal layers; 0 = the ablation
+};
+
+// Supervision for one batch: one expert step per graph.
+template <typename T>
+struct NerpTargets {
+  std::vector<std::int32_t> selected;  // (G) local index of the moved object in each graph
+  MatT<T> delta;                       // (G, 3) the expert's translation δ̄
+  MatT<T> goal;                        // (G, 1) y_r: 1 for a goal move, 0 for a storage move
+};
+
+template <typename T>
+struct NerpLoss {
+  ag::Var<T> total;     // (1, 1) eq. 9: mean over graphs of the three terms
+  ag::Var<T> selector;  // (1, 1) mean over graphs of the per-graph mean node BCE (eq. 3)
+  ag::Var<T> delta;     // (1, 1) mean ||δ̂ - δ̄|| (eq. 6)
+  ag::Var<T> goal;      // (1, 1) mean BCE (eq. 8)
+};
+
+template <typename T>
+class NerpModel : public Module<T> {
+ public:
+  NerpModel(const NerpNetConfig& config, Rng& init_rng);
+
+  // x (num_nodes, in_features) -> z (num_nodes, hidden)
+  ag::Var<T> encode(const GraphBatch& batch, const ag::Var<T>& x) const;
+  // z (N, hidden) -> selection logits (N, 1)
+  ag::Var<T> selector_logits(const ag::Var<T>& z) const;
+  // z_rows (B, hidden) -> δ (B, 3). With `stochastic`, each row gets its own dropout mask
+  // (training, and the planner's B replicas).
+  ag::Var<T> propose(const ag::Var<T>& z_rows, bool stochastic, Rng& rng) const;
+  // z_rows (B, hidden), delta (B, 3) -> goal logits (B, 1)
+  ag::Var<T> goal_logits(const ag::Var<T>& z_rows, const ag::Var<T>& delta) const;
+
+  // The joint objective (eq. 9) on a batch; dropout draws from `rng` when in train mode.
+  NerpLoss<T> loss(const GraphBatch& batch, const ag::Var<T>& x, const NerpTargets<T>& targets,
+                   Rng& rng) const;
+
+  const NerpNetConfig& config() const { return config_; }
+
+ private:
+  NerpNetConfig config_;
+  KGnnEncoder<T> encoder_;
+  Mlp<T> selector_, delta_, goal_;
+};
+
+}  // namespace nerp::nn

@@ -1,0 +1,38 @@
+# One GoogleTest executable per module: tests/<module>/*.cpp -> test_<module>.
+# Tests find their fixtures through NERP_TEST_DATA (tests/fixtures).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(nerp_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(test_${module} PRIVATE
+    NERP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+    NERP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+nerp_module_tests(core nerp_core)
+if(TARGET nerp_autograd)
+  nerp_module_tests(autograd nerp_autograd)
+endif()
+if(TARGET nerp_nn)
+  nerp_module_tests(nn nerp_nn)
+endif()
+if(TARGET nerp_sim)
+  nerp_module_tests(sim nerp_sim)
+endif()
+if(TARGET nerp_graph)
+  nerp_module_tests(graph nerp_graph)
+endif()
+# End-to-end runs of the nerp executable.
+file(GLOB NERP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${NERP_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:nerp>)
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
+endforeach()

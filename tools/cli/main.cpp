@@ -1,0 +1,25 @@
+// nerp: one executable, one subcommand per file (tools/cli/*.cpp).
+#include <cstdio>
+#include <exception>
+
+#include "core/error.h"
+#include "subcommands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"nerp — Neural Rearrangement Planning for unknown objects (C++ framework)"};
+  app.set_version_flag("--version", std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")");
+  app.require_subcommand(1);
+  nerp::cli::register_bench(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const nerp::Error& e) {
+    std::fprintf(stderr, "nerp: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nerp: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

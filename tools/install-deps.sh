@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages nerp needs to build and test. Idempotent: quiet and quick
+# when everything is present. Pass --fixtures to also install what tools/make_fixtures.py needs
+# (PyTorch; OpenBLAS's threaded build, or torch falls back to the slow reference BLAS).
+set -euo pipefail
+
+BUILD_PKGS=(
+  build-essential cmake git pkg-config
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev
+  libbullet-dev
+)
+FIXTURE_PKGS=(python3 python3-numpy python3-torch libopenblas0-pthread)
+
+want=("${BUILD_PKGS[@]}")
+if [[ "${1:-}" == "--fixtures" ]]; then want+=("${FIXTURE_PKGS[@]}"); fi
+
+missing=()
+for p in "${want[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]} == 0)); then exit 0; fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"
