@@ -13,7 +13,9 @@
 namespace nerp {
 namespace {
 
-std::string errno_text(int err) { return std::strerror(err); }
+std::string errno_text(int err) {
+  return std::strerror(err);
+}
 
 // Closes a descriptor on every exit path; errors from an explicit close() are checked by hand
 // because a failing close can be the only report of a lost write (NFS, quota).
@@ -60,8 +62,8 @@ bool write_all(int fd, const char* p, std::size_t n) {
 void write_temp(const std::string& path, const std::string& tmp, const char* data,
                 std::size_t size) {
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-  if (fd.get() < 0) throw Error(path + ": cannot create temp file '" + tmp + "': " +
-                                errno_text(errno));
+  if (fd.get() < 0)
+    throw Error(path + ": cannot create temp file '" + tmp + "': " + errno_text(errno));
   if (!write_all(fd.get(), data, size)) throw Error(path + ": write failed: " + errno_text(errno));
   if (::fsync(fd.get()) != 0) throw Error(path + ": fsync failed: " + errno_text(errno));
   if (fd.release_and_close() != 0) throw Error(path + ": close failed: " + errno_text(errno));
@@ -72,8 +74,8 @@ void write_temp(const std::string& path, const std::string& tmp, const char* dat
 void fsync_folder(const std::string& path) {
   const std::string folder = folder_of(path);
   Fd fd(::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (fd.get() < 0) throw Error(path + ": cannot open folder '" + folder + "' to fsync it: " +
-                                errno_text(errno));
+  if (fd.get() < 0)
+    throw Error(path + ": cannot open folder '" + folder + "' to fsync it: " + errno_text(errno));
   // Some file systems cannot fsync a folder (EINVAL); the rename is as durable as they allow.
   if (::fsync(fd.get()) != 0 && errno != EINVAL && errno != EROFS)
     throw Error(path + ": fsync of folder '" + folder + "' failed: " + errno_text(errno));

@@ -13,43 +13,23 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/yaml_tree.h"
 
 namespace nerp {
 
-// yaml-cpp pitfalls this file avoids: non-const operator[] inserts missing keys, and assigning
-// one Node to another rewrites the referenced node. Lookups go through const references and walk
-// with reset(), which only rebinds the handle.
+// Tree operations (lookups, overrides, emission) live in yaml_tree.h, which also explains the
+// yaml-cpp traps they avoid.
 struct Config::State {
   std::string file;
-  YAML::Node root;                       // the map: file + overrides
-  YAML::Node defaults;                   // the defaults getters fell back to, by path
-  std::set<std::string> used;            // full paths read by a getter
-  std::set<std::string> from_override;   // full paths set by apply_override
+  YAML::Node root;                      // the map: file + overrides
+  YAML::Node defaults;                  // the defaults getters fell back to, by path
+  std::set<std::string> used;           // full paths read by a getter
+  std::set<std::string> from_override;  // full paths set by apply_override
 };
 
 namespace {
 
-using Parts = std::vector<std::string>;
-
-Parts split_key(const std::string& key) {
-  Parts parts;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t dot = key.find('.', start);
-    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  return parts;
-}
-
-bool valid_parts(const Parts& parts) {
-  return std::none_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); });
-}
-
-std::string join(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : key.empty() ? prefix : prefix + "." + key;
-}
+using namespace yaml_tree;
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -68,115 +48,6 @@ std::string double_text(double v) {
   return s;
 }
 
-// "'abc'", "a list", "a section", "an empty value": what a value is, for "got ..." messages.
-std::string describe(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a list";
-  if (n.IsMap()) return "a section";
-  return "an empty value";
-}
-
-struct Found {
-  YAML::Node node;
-  bool found = false;
-  std::string blocked;  // the path prefix that exists but is not a map, if that stopped the walk
-};
-
-Found find(const YAML::Node& root, const Parts& parts) {
-  Found f;
-  YAML::Node cur;
-  cur.reset(root);
-  std::string walked;
-  for (const std::string& p : parts) {
-    if (!cur.IsMap()) {
-      if (cur.IsDefined() && !cur.IsNull()) f.blocked = walked;
-      return f;
-    }
-    const YAML::Node& c = cur;
-    const YAML::Node next = c[p];
-    if (!next.IsDefined()) return f;
-    cur.reset(next);
-    walked = join(walked, p);
-  }
-  f.node.reset(cur);
-  f.found = true;
-  return f;
-}
-
-// Sets root[parts] = value, creating maps on the way; returns the path prefix that blocked it
-// (exists but is not a map), or nullopt on success.
-std::optional<std::string> set_path(YAML::Node& root, const Parts& parts,
-                                    const YAML::Node& value) {
-  YAML::Node cur;
-  cur.reset(root);
-  std::string walked;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = cur[parts[i]];
-    walked = join(walked, parts[i]);
-    if (!next.IsDefined() || next.IsNull()) next = YAML::Node(YAML::NodeType::Map);
-    if (!next.IsMap()) return walked;
-    cur.reset(next);
-  }
-  cur[parts.back()] = value;
-  return std::nullopt;
-}
-
-// Rejects what yaml-cpp accepts but we cannot address by key: duplicate keys (yaml-cpp keeps
-// both and lookups see only the first), non-scalar keys and keys containing '.'.
-void check_keys(const std::string& file, const YAML::Node& n, const std::string& path) {
-  if (!n.IsMap()) return;
-  std::set<std::string> seen;
-  for (const auto& kv : n) {
-    const std::string at = file + ":" + std::to_string(kv.first.Mark().line + 1);
-    if (!kv.first.IsScalar())
-      throw Error(at + ": key under '" + path + "' is not a plain name");
-    const std::string key = kv.first.Scalar();
-    const std::string full = join(path, key);
-    if (key.empty() || key.find('.') != std::string::npos)
-      throw Error(at + ": key '" + full + "': names may not be empty or contain '.'");
-    if (!seen.insert(key).second) throw Error(at + ": duplicate key '" + full + "'");
-    check_keys(file, kv.second, full);
-  }
-}
-
-// A deep copy in which no two paths share a node. YAML aliases (*x) share nodes, and yaml-cpp's
-// assignment writes through shared nodes, so without this an override of one key could change
-// another.
-YAML::Node unshare(const YAML::Node& n) {
-  YAML::Node out;
-  if (n.IsMap()) {
-    out = YAML::Node(YAML::NodeType::Map);
-    for (const auto& kv : n) out[kv.first.Scalar()] = unshare(kv.second);
-  } else if (n.IsSequence()) {
-    out = YAML::Node(YAML::NodeType::Sequence);
-    for (const auto& child : n) out.push_back(unshare(child));
-  } else if (n.IsScalar()) {
-    out = YAML::Node(n.Scalar());
-  } else {
-    return YAML::Node(YAML::NodeType::Null);
-  }
-  out.SetTag(n.Tag());
-  out.SetStyle(n.Style());
-  return out;
-}
-
-YAML::Node parse_yaml(const std::string& text, const std::string& name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw Error(name + ":" + std::to_string(e.mark.line + 1) + ":" +
-                std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw Error(name + ": invalid YAML: " + e.what());
-  }
-  if (!root.IsDefined() || root.IsNull()) return YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap())
-    throw Error(name + ": the top level must be a map of keys, got " + describe(root));
-  check_keys(name, root, "");
-  return unshare(root);
-}
-
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -190,19 +61,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     }
   }
   return row[b.size()];
-}
-
-// Merges `extra` into `base` where `base` has no value (base wins), recursively through maps.
-void merge_missing(YAML::Node base, const YAML::Node& extra) {
-  for (const auto& kv : extra) {
-    const std::string key = kv.first.Scalar();
-    const YAML::Node& cbase = base;
-    const YAML::Node have = cbase[key];
-    if (!have.IsDefined())
-      base[key] = YAML::Clone(kv.second);
-    else if (have.IsMap() && kv.second.IsMap())
-      merge_missing(have, kv.second);
-  }
 }
 
 // ---- scalar parsing: nullopt means "wrong type" -------------------------------------------
@@ -234,25 +92,27 @@ std::optional<bool> parse_bool(const std::string& s) {
   return std::nullopt;
 }
 
+// Numbers as a message shows them: "0.5", "1", "1e-06", "inf".
 template <typename T>
 std::string number_text(T v) {
   if constexpr (std::is_floating_point_v<T>) {
-    return double_text(v);
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
   } else {
     return std::to_string(v);
   }
 }
 
+// "a value in [1, 4096]", "a value >= 1", ...; a bound equal to the getter's default ("open")
+// is not a constraint the caller chose, so it is left out unless both are open.
 template <typename T>
-std::string range_text(T lo, T hi) {
-  const bool has_lo = lo != std::numeric_limits<T>::lowest() &&
-                      !(std::is_floating_point_v<T> && std::isinf(static_cast<double>(lo)));
-  const bool has_hi = hi != std::numeric_limits<T>::max() &&
-                      !(std::is_floating_point_v<T> && std::isinf(static_cast<double>(hi)));
-  if (has_lo && has_hi) return "a value in [" + number_text(lo) + ", " + number_text(hi) + "]";
-  if (has_lo) return "a value >= " + number_text(lo);
-  if (has_hi) return "a value <= " + number_text(hi);
-  return "a finite value";
+std::string range_text(T lo, T hi, bool open_lo, bool open_hi) {
+  if (open_lo && !open_hi) return "a value <= " + number_text(hi);
+  if (open_hi && !open_lo) return "a value >= " + number_text(lo);
+  if (open_lo && open_hi && std::is_floating_point_v<T>) return "a number (not NaN)";
+  return "a value in [" + number_text(lo) + ", " + number_text(hi) + "]";
 }
 
 // How one element type is read, checked and recorded as a default.
@@ -288,12 +148,25 @@ struct Codec<std::string> {
 template <typename T>
 using Check = std::function<std::string(const T&)>;
 
+// `open_lo`/`open_hi` are the getter's default bounds (its type's limits).
 template <typename T>
-Check<T> in_range(T lo, T hi) {
-  return [lo, hi](const T& v) {
+Check<T> in_range(T lo, T hi, T open_lo, T open_hi) {
+  return [=](const T& v) {
     // Written so that NaN fails.
-    return (v >= lo && v <= hi) ? std::string() : range_text(lo, hi);
+    return (v >= lo && v <= hi) ? std::string() : range_text(lo, hi, lo == open_lo, hi == open_hi);
   };
+}
+Check<std::int64_t> int_range(int lo, int hi) {
+  return in_range<std::int64_t>(lo, hi, std::numeric_limits<int>::min(),
+                                std::numeric_limits<int>::max());
+}
+Check<std::int64_t> int64_range(std::int64_t lo, std::int64_t hi) {
+  return in_range(lo, hi, std::numeric_limits<std::int64_t>::min(),
+                  std::numeric_limits<std::int64_t>::max());
+}
+Check<double> double_range(double lo, double hi) {
+  return in_range(lo, hi, -std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::infinity());
 }
 
 Check<std::string> one_of(const std::vector<std::string>& choices) {
@@ -322,8 +195,8 @@ class Reader {
     s_.used.insert(full_);
     found_ = find(s_.root, split_key(full_));
     if (!found_.blocked.empty())
-      fail("'" + found_.blocked + "' is " + describe(find(s_.root, split_key(found_.blocked)).node) +
-           ", not a section");
+      fail("'" + found_.blocked + "' is " +
+           describe(find(s_.root, split_key(found_.blocked)).node) + ", not a section");
   }
 
   bool present() const { return found_.found; }
@@ -340,12 +213,15 @@ class Reader {
 
   template <typename T>
   T scalar(const YAML::Node& n, const Check<T>& check, const std::string& suffix = "") const {
-    if (!n.IsScalar()) fail(std::string("expected ") + Codec<T>::kWhat + ", got " + describe(n), suffix);
+    if (!n.IsScalar())
+      fail(std::string("expected ") + Codec<T>::kWhat + ", got " + describe(n), suffix);
     const std::optional<T> v = Codec<T>::parse(n.Scalar());
     if (!v) fail(std::string("expected ") + Codec<T>::kWhat + ", got " + describe(n), suffix);
     if (check) {
       const std::string expected = check(*v);
-      if (!expected.empty()) fail("expected " + expected + ", got " + describe(n), suffix);
+      // Numbers are shown bare ("got 0"), words quoted ("got 'adam'").
+      const std::string got = std::is_same_v<T, std::string> ? "'" + n.Scalar() + "'" : n.Scalar();
+      if (!expected.empty()) fail("expected " + expected + ", got " + got, suffix);
     }
     return *v;
   }
@@ -368,12 +244,18 @@ class Reader {
   }
   template <typename T>
   void record_default_scalar(const T& v) const {
-    record_default(YAML::Node(Codec<T>::text(v)));
+    YAML::Node n(Codec<T>::text(v));
+    if (std::is_same_v<T, std::string>) n.SetTag("!");  // a string, whatever it looks like
+    record_default(n);
   }
   template <typename T>
   void record_default_list(const std::vector<T>& v) const {
     YAML::Node seq(YAML::NodeType::Sequence);
-    for (const T& x : v) seq.push_back(Codec<T>::text(x));
+    for (const T& x : v) {
+      YAML::Node item(Codec<T>::text(x));
+      if (std::is_same_v<T, std::string>) item.SetTag("!");
+      seq.push_back(item);
+    }
     seq.SetStyle(YAML::EmitterStyle::Flow);
     record_default(seq);
   }
@@ -421,16 +303,20 @@ Config::Config() : Config(std::make_shared<State>(), "") {
 Config::Config(std::shared_ptr<State> state, std::string prefix)
     : state_(std::move(state)), prefix_(std::move(prefix)) {}
 
-Config Config::load(const std::string& path) { return parse(read_file(path), path); }
+Config Config::load(const std::string& path) {
+  return parse(read_file(path), path);
+}
 
 Config Config::parse(const std::string& yaml, const std::string& name) {
   Config c;
   c.state_->file = name;
-  c.state_->root = parse_yaml(yaml, name);
+  c.state_->root = parse_map(yaml, name);
   return c;
 }
 
-const std::string& Config::file() const { return state_->file; }
+const std::string& Config::file() const {
+  return state_->file;
+}
 
 void Config::apply_override(const std::string& assignment) {
   const std::string what = state_->file + ": override '" + assignment + "'";
@@ -462,26 +348,24 @@ bool Config::has(const std::string& key) const {
 }
 
 int Config::get_int(const std::string& key, int def, int lo, int hi) const {
-  return static_cast<int>(get_scalar<std::int64_t>(*state_, prefix_, key, def,
-                                                   in_range<std::int64_t>(lo, hi)));
+  return static_cast<int>(get_scalar<std::int64_t>(*state_, prefix_, key, def, int_range(lo, hi)));
 }
 int Config::require_int(const std::string& key, int lo, int hi) const {
-  return static_cast<int>(get_scalar<std::int64_t>(*state_, prefix_, key, std::nullopt,
-                                                   in_range<std::int64_t>(lo, hi)));
+  return static_cast<int>(
+      get_scalar<std::int64_t>(*state_, prefix_, key, std::nullopt, int_range(lo, hi)));
 }
 std::int64_t Config::get_int64(const std::string& key, std::int64_t def, std::int64_t lo,
                                std::int64_t hi) const {
-  return get_scalar<std::int64_t>(*state_, prefix_, key, def, in_range(lo, hi));
+  return get_scalar<std::int64_t>(*state_, prefix_, key, def, int64_range(lo, hi));
 }
-std::int64_t Config::require_int64(const std::string& key, std::int64_t lo,
-                                   std::int64_t hi) const {
-  return get_scalar<std::int64_t>(*state_, prefix_, key, std::nullopt, in_range(lo, hi));
+std::int64_t Config::require_int64(const std::string& key, std::int64_t lo, std::int64_t hi) const {
+  return get_scalar<std::int64_t>(*state_, prefix_, key, std::nullopt, int64_range(lo, hi));
 }
 double Config::get_double(const std::string& key, double def, double lo, double hi) const {
-  return get_scalar<double>(*state_, prefix_, key, def, in_range(lo, hi));
+  return get_scalar<double>(*state_, prefix_, key, def, double_range(lo, hi));
 }
 double Config::require_double(const std::string& key, double lo, double hi) const {
-  return get_scalar<double>(*state_, prefix_, key, std::nullopt, in_range(lo, hi));
+  return get_scalar<double>(*state_, prefix_, key, std::nullopt, double_range(lo, hi));
 }
 bool Config::get_bool(const std::string& key, bool def) const {
   return get_scalar<bool>(*state_, prefix_, key, def, nullptr);
@@ -497,24 +381,22 @@ std::string Config::require_string(const std::string& key,
                                    const std::vector<std::string>& choices) const {
   return get_scalar<std::string>(*state_, prefix_, key, std::nullopt, one_of(choices));
 }
-std::vector<int> Config::get_int_list(const std::string& key, const std::vector<int>& def,
-                                      int lo, int hi) const {
+std::vector<int> Config::get_int_list(const std::string& key, const std::vector<int>& def, int lo,
+                                      int hi) const {
   const std::vector<std::int64_t> d(def.begin(), def.end());
-  return narrow<int>(get_list<std::int64_t>(*state_, prefix_, key, d,
-                                            in_range<std::int64_t>(lo, hi)));
+  return narrow<int>(get_list<std::int64_t>(*state_, prefix_, key, d, int_range(lo, hi)));
 }
 std::vector<int> Config::require_int_list(const std::string& key, int lo, int hi) const {
-  return narrow<int>(get_list<std::int64_t>(*state_, prefix_, key, std::nullopt,
-                                            in_range<std::int64_t>(lo, hi)));
+  return narrow<int>(
+      get_list<std::int64_t>(*state_, prefix_, key, std::nullopt, int_range(lo, hi)));
 }
-std::vector<double> Config::get_double_list(const std::string& key,
-                                            const std::vector<double>& def, double lo,
-                                            double hi) const {
-  return get_list<double>(*state_, prefix_, key, def, in_range(lo, hi));
+std::vector<double> Config::get_double_list(const std::string& key, const std::vector<double>& def,
+                                            double lo, double hi) const {
+  return get_list<double>(*state_, prefix_, key, def, double_range(lo, hi));
 }
 std::vector<double> Config::require_double_list(const std::string& key, double lo,
                                                 double hi) const {
-  return get_list<double>(*state_, prefix_, key, std::nullopt, in_range(lo, hi));
+  return get_list<double>(*state_, prefix_, key, std::nullopt, double_range(lo, hi));
 }
 std::vector<std::string> Config::get_string_list(const std::string& key,
                                                  const std::vector<std::string>& def) const {
@@ -544,40 +426,41 @@ void Config::check_unknown_keys() const {
   const Found top = find(s.root, prefix_.empty() ? Parts{} : split_key(prefix_));
   if (!top.found) return;
   // Depth-first in file order; maps are walked, anything else (and an empty map) is a leaf.
-  std::function<void(const YAML::Node&, const std::string&)> walk =
-      [&](const YAML::Node& n, const std::string& path) {
-        if (n.IsMap() && n.size() > 0) {
-          for (const auto& kv : n) walk(kv.second, join(path, kv.first.Scalar()));
-          return;
-        }
-        if (path.empty() || s.used.count(path)) return;
-        std::string msg = s.file + ": unknown key '" + path + "'";
-        for (const std::string& p : s.from_override)
-          if (path == p || path.rfind(p + ".", 0) == 0) {
-            msg += " (from command line override)";
-            break;
-          }
-        std::string best;
-        std::size_t best_d = 3;
-        for (const std::string& u : s.used) {
-          const std::size_t d = edit_distance(path, u);
-          if (d < best_d) {
-            best_d = d;
-            best = u;
-          }
-        }
-        if (!best.empty()) msg += "; did you mean '" + best + "'?";
-        throw Error(msg);
-      };
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
+                                                                        const std::string& path) {
+    if (n.IsMap() && n.size() > 0) {
+      for (const auto& kv : n) walk(kv.second, join(path, kv.first.Scalar()));
+      return;
+    }
+    if (path.empty() || s.used.count(path)) return;
+    std::string msg = s.file + ": unknown key '" + path + "'";
+    for (const std::string& p : s.from_override)
+      if (path == p || path.rfind(p + ".", 0) == 0) {
+        msg += " (from command line override)";
+        break;
+      }
+    std::string best;
+    std::size_t best_d = 3;
+    for (const std::string& u : s.used) {
+      const std::size_t d = edit_distance(path, u);
+      if (d < best_d) {
+        best_d = d;
+        best = u;
+      }
+    }
+    if (!best.empty()) msg += "; did you mean '" + best + "'?";
+    throw Error(msg);
+  };
   walk(top.node, prefix_);
 }
 
 std::string Config::dump() const {
   YAML::Node out = YAML::Clone(state_->root);
-  if (state_->defaults.IsDefined() && state_->defaults.IsMap()) merge_missing(out, state_->defaults);
+  if (state_->defaults.IsDefined() && state_->defaults.IsMap())
+    merge_missing(out, state_->defaults);
   const Found f = find(out, prefix_.empty() ? Parts{} : split_key(prefix_));
   YAML::Emitter e;
-  e << (f.found ? f.node : YAML::Node(YAML::NodeType::Map));
+  emit(e, f.found ? f.node : YAML::Node(YAML::NodeType::Map));
   std::string text = e.c_str();
   if (!text.empty() && text.back() != '\n') text += '\n';
   return text;

@@ -8,7 +8,9 @@
 
 namespace nerp {
 
-std::string version_string() { return std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")"; }
+std::string version_string() {
+  return std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")";
+}
 
 namespace logging {
 namespace {
@@ -19,9 +21,15 @@ std::mutex g_mu;
 
 }  // namespace
 
-void set_level(Level l) { g_level.store(l); }
-Level level() { return g_level.load(std::memory_order_relaxed); }
-void set_output(std::FILE* out) { g_out.store(out); }
+void set_level(Level l) {
+  g_level.store(l);
+}
+Level level() {
+  return g_level.load(std::memory_order_relaxed);
+}
+void set_output(std::FILE* out) {
+  g_out.store(out);
+}
 
 void write(Level l, const std::string& message) {
   static constexpr char kTag[] = {'E', 'W', 'I', 'D'};

@@ -24,7 +24,9 @@ enum class Level { kError = 0, kWarn = 1, kInfo = 2, kDebug = 3 };
 // Messages above the level are dropped. Default kInfo; -q/-v flags move it.
 void set_level(Level level);
 Level level();
-inline bool enabled(Level l) { return static_cast<int>(l) <= static_cast<int>(level()); }
+inline bool enabled(Level l) {
+  return static_cast<int>(l) <= static_cast<int>(level());
+}
 
 // Where messages go (default stderr); tests point it at a temporary file.
 //   requires: `out` stays open while it is set.
@@ -41,13 +43,21 @@ void message(Level l, const Args&... args) {
   write(l, s.str());
 }
 template <typename... Args>
-void error(const Args&... args) { message(Level::kError, args...); }
+void error(const Args&... args) {
+  message(Level::kError, args...);
+}
 template <typename... Args>
-void warn(const Args&... args) { message(Level::kWarn, args...); }
+void warn(const Args&... args) {
+  message(Level::kWarn, args...);
+}
 template <typename... Args>
-void info(const Args&... args) { message(Level::kInfo, args...); }
+void info(const Args&... args) {
+  message(Level::kInfo, args...);
+}
 template <typename... Args>
-void debug(const Args&... args) { message(Level::kDebug, args...); }
+void debug(const Args&... args) {
+  message(Level::kDebug, args...);
+}
 
 }  // namespace logging
 }  // namespace nerp

@@ -56,24 +56,29 @@ std::string format_rate(double r) {
 }
 
 std::string format_progress(const ProgressSnapshot& s, int bar_width) {
+  // Built with append() only: GCC 12 gives a false -Wrestrict on "literal" + std::string&&.
   std::string line = s.label;
   const bool known = s.total > 0;
-  const double frac = known ? std::clamp(static_cast<double>(s.done) / s.total, 0.0, 1.0) : 0;
   if (known && bar_width > 0) {
+    const double frac = std::clamp(static_cast<double>(s.done) / s.total, 0.0, 1.0);
     const int full = static_cast<int>(frac * bar_width);
-    line += " [" + std::string(full, '#') + std::string(bar_width - full, '.') + "]";
+    line.append(" [").append(full, '#').append(bar_width - full, '.').append("]");
   }
-  line += "  " + std::to_string(s.done);
+  line.append("  ").append(std::to_string(s.done));
   if (known) {
-    line += "/" + std::to_string(s.total);
-    line += "  " + std::to_string(static_cast<int>(std::floor(100.0 * s.done / s.total))) + "%";
+    const int percent = static_cast<int>(std::floor(100.0 * s.done / s.total));
+    line.append("/").append(std::to_string(s.total));
+    line.append("  ").append(std::to_string(percent)).append("%");
   }
-  const double rate = s.elapsed_s > 0 ? s.done / s.elapsed_s : 0;
-  line += "  " + format_rate(rate);
-  line += "  elapsed " + format_duration(s.elapsed_s);
+  // A rate over the first fraction of a second is noise ("330k it/s"); show it once it means
+  // something.
+  const bool timed = s.elapsed_s >= 0.1;
+  const double rate = timed ? s.done / s.elapsed_s : 0;
+  if (timed) line.append("  ").append(format_rate(rate));
+  line.append("  elapsed ").append(format_duration(s.elapsed_s));
   if (known && s.done < s.total)
-    line += "  ETA " + (rate > 0 ? format_duration((s.total - s.done) / rate) : std::string("?"));
-  if (!s.postfix.empty()) line += "  " + s.postfix;
+    line.append("  ETA ").append(rate > 0 ? format_duration((s.total - s.done) / rate) : "?");
+  if (!s.postfix.empty()) line.append("  ").append(s.postfix);
   return line;
 }
 
@@ -95,8 +100,12 @@ ProgressBar::~ProgressBar() {
   }
 }
 
-void ProgressBar::set_quiet(bool q) { g_quiet.store(q); }
-bool ProgressBar::quiet() { return g_quiet.load(); }
+void ProgressBar::set_quiet(bool q) {
+  g_quiet.store(q);
+}
+bool ProgressBar::quiet() {
+  return g_quiet.load();
+}
 
 void ProgressBar::tick(std::int64_t n) {
   const std::int64_t done = done_.fetch_add(n, std::memory_order_relaxed) + n;

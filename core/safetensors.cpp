@@ -127,10 +127,10 @@ Entry parse_entry(const std::string& path, const std::string& name, const json& 
                                  ? static_cast<std::uint64_t>(numel) * dinfo->size
                                  : std::numeric_limits<std::uint64_t>::max();
   if (e.end - e.begin != want)
-    throw Error(where + ": data_offsets " + offsets_text(e.begin, e.end) +
-                " do not match shape " + shape_text(e.tensor.shape) + " of " + dinfo->name + " (" +
+    throw Error(where + ": data_offsets " + offsets_text(e.begin, e.end) + " do not match shape " +
+                shape_text(e.tensor.shape) + " of " + dinfo->name + " (" +
                 (want == std::numeric_limits<std::uint64_t>::max() ? std::string("too many")
-                                                                    : std::to_string(want)) +
+                                                                   : std::to_string(want)) +
                 " bytes)");
   return e;
 }
@@ -145,13 +145,11 @@ void check_tiling(const std::string& path, std::vector<Entry>& entries, std::uin
   const Entry* prev = nullptr;
   for (const Entry& e : entries) {
     if (e.begin < pos)
-      throw Error(path + ": tensor '" + e.name + "': data_offsets " +
-                  offsets_text(e.begin, e.end) + " overlap tensor '" + prev->name + "' " +
-                  offsets_text(prev->begin, prev->end));
+      throw Error(path + ": tensor '" + e.name + "': data_offsets " + offsets_text(e.begin, e.end) +
+                  " overlap tensor '" + prev->name + "' " + offsets_text(prev->begin, prev->end));
     if (e.begin > pos)
-      throw Error(path + ": tensor '" + e.name + "': data_offsets " +
-                  offsets_text(e.begin, e.end) + " leave a gap of " +
-                  std::to_string(e.begin - pos) + " bytes before it");
+      throw Error(path + ": tensor '" + e.name + "': data_offsets " + offsets_text(e.begin, e.end) +
+                  " leave a gap of " + std::to_string(e.begin - pos) + " bytes before it");
     pos = e.end;
     prev = &e;
   }
@@ -257,7 +255,8 @@ File read(const std::string& path) {
   const std::uint64_t header_len = read_u64_le(bytes.data());
   if (header_len > bytes.size() - 8)
     throw Error(path + ": header length " + std::to_string(header_len) + " is larger than the " +
-                std::to_string(bytes.size() - 8) + " bytes after it (truncated or not safetensors)");
+                std::to_string(bytes.size() - 8) +
+                " bytes after it (truncated or not safetensors)");
   if (header_len > kMaxHeaderBytes)
     throw Error(path + ": header length " + std::to_string(header_len) + " exceeds the " +
                 std::to_string(kMaxHeaderBytes) + "-byte limit");

@@ -73,8 +73,9 @@ TEST(Rng, MalformedStateIsAnErrorAndLeavesTheStreamUnchanged) {
   bad_hex[3] = 'g';
   EXPECT_ERROR_HAS(r.set_state(bad_hex), "hex");
   const std::string zero(16, '0');
-  EXPECT_ERROR_HAS(r.set_state(good.substr(0, 16) + " " + zero + " " + zero + " " + zero + " " + zero),
-                   "all-zero");
+  EXPECT_ERROR_HAS(
+      r.set_state(good.substr(0, 16) + " " + zero + " " + zero + " " + zero + " " + zero),
+      "all-zero");
   EXPECT_EQ(r.state(), good);
 }
 
@@ -126,8 +127,8 @@ TEST(Rng, NormalHasMeanZeroVarianceOne) {
     beyond3 += std::abs(x) > 3;
   }
   const double mean = sum / kN, var = sum2 / kN - mean * mean;
-  EXPECT_NEAR(mean, 0.0, 0.02);  // sd of the mean ~0.003
-  EXPECT_NEAR(var, 1.0, 0.03);   // sd of the variance ~0.0045
+  EXPECT_NEAR(mean, 0.0, 0.02);           // sd of the mean ~0.003
+  EXPECT_NEAR(var, 1.0, 0.03);            // sd of the variance ~0.0045
   EXPECT_NEAR(beyond3, kN * 0.0027, 80);  // tails: 270 expected, sd ~16
 }
 

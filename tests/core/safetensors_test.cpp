@@ -149,9 +149,8 @@ TEST_F(BadFile, UnknownDType) {
 }
 
 TEST_F(BadFile, BadShapes) {
-  std::string p =
-      write_raw(raw_file(R"({"w":{"dtype":"F32","shape":[-1,2],"data_offsets":[0,8]}})",
-                         std::string(8, '\0')));
+  std::string p = write_raw(raw_file(R"({"w":{"dtype":"F32","shape":[-1,2],"data_offsets":[0,8]}})",
+                                     std::string(8, '\0')));
   EXPECT_ERROR_HAS(read(p), p.c_str(), "'w'", "shape [-1, 2]");
   p = write_raw(raw_file(R"({"w":{"dtype":"F32","shape":[2.5],"data_offsets":[0,8]}})",
                          std::string(8, '\0')));
@@ -169,8 +168,8 @@ TEST_F(BadFile, BadShapes) {
 
 TEST_F(BadFile, OffsetsOutOfRangeOverlappingOrWithGaps) {
   const std::string d12(12, '\0');
-  std::string p = write_raw(raw_file(
-      R"({"w":{"dtype":"F32","shape":[4],"data_offsets":[0,16]}})", std::string(8, '\0')));
+  std::string p = write_raw(
+      raw_file(R"({"w":{"dtype":"F32","shape":[4],"data_offsets":[0,16]}})", std::string(8, '\0')));
   EXPECT_ERROR_HAS(read(p), p.c_str(), "'w'", "data_offsets [0, 16]", "out of range");
   p = write_raw(raw_file(R"({"w":{"dtype":"F32","shape":[1],"data_offsets":[8,4]}})", d12));
   EXPECT_ERROR_HAS(read(p), p.c_str(), "data_offsets [8, 4]");

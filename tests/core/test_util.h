@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
 #include "core/error.h"
@@ -47,10 +48,10 @@ std::string error_of(F&& f) {
 }  // namespace nerp::test
 
 // Expects `stmt` to throw nerp::Error whose message contains every listed substring.
-#define EXPECT_ERROR_HAS(stmt, ...)                                                  \
-  do {                                                                               \
-    const std::string nerp_msg_ = ::nerp::test::error_of([&] { stmt; });             \
-    for (const char* nerp_part_ : {__VA_ARGS__})                                     \
-      EXPECT_NE(nerp_msg_.find(nerp_part_), std::string::npos)                       \
-          << "message: " << nerp_msg_ << "\n  missing: " << nerp_part_;              \
+#define EXPECT_ERROR_HAS(stmt, ...)                                                       \
+  do {                                                                                    \
+    const std::string nerp_msg_ = ::nerp::test::error_of([&] { stmt; });                  \
+    for (const std::string& nerp_part_ : std::initializer_list<std::string>{__VA_ARGS__}) \
+      EXPECT_NE(nerp_msg_.find(nerp_part_), std::string::npos)                            \
+          << "message: " << nerp_msg_ << "\n  missing: " << nerp_part_;                   \
   } while (0)
