@@ -8,9 +8,15 @@ namespace {
 thread_local bool g_grad_enabled = true;
 }
 
-bool grad_enabled() { return g_grad_enabled; }
-NoGradGuard::NoGradGuard() : previous_(g_grad_enabled) { g_grad_enabled = false; }
-NoGradGuard::~NoGradGuard() { g_grad_enabled = previous_; }
+bool grad_enabled() {
+  return g_grad_enabled;
+}
+NoGradGuard::NoGradGuard() : previous_(g_grad_enabled) {
+  g_grad_enabled = false;
+}
+NoGradGuard::~NoGradGuard() {
+  g_grad_enabled = previous_;
+}
 
 template <typename T>
 T Var<T>::item() const {
@@ -21,17 +27,17 @@ T Var<T>::item() const {
 
 template <typename T>
 void Var<T>::backward() {
-  NERP_CHECK_SHAPE(rows() == 1 && cols() == 1,
-                   "backward(): expected a scalar (1, 1) root, got " + shape_str(value()) +
-                       "; pass a seed of that shape instead");
+  NERP_CHECK_SHAPE(rows() == 1 && cols() == 1, "backward(): expected a scalar (1, 1) root, got " +
+                                                   shape_str(value()) +
+                                                   "; pass a seed of that shape instead");
   backward(MatT<T>::Ones(1, 1));
 }
 
 template <typename T>
 void Var<T>::backward(const MatT<T>& seed) {
-  NERP_CHECK_SHAPE(seed.rows() == rows() && seed.cols() == cols(),
-                   "backward(): seed " + shape_str(seed) + " does not match value " +
-                       shape_str(value()));
+  NERP_CHECK_SHAPE(
+      seed.rows() == rows() && seed.cols() == cols(),
+      "backward(): seed " + shape_str(seed) + " does not match value " + shape_str(value()));
   NERP_CHECK(!n_->consumed, "backward(): this graph was already backpropagated and freed");
   if (!n_->requires_grad) return;  // nothing depends on a parameter
 

@@ -34,8 +34,8 @@ struct IndexLists {
                what + ": malformed index lists (offsets do not cover the items)");
     for (auto i : items)
       NERP_CHECK(i >= 0 && i < rows, what + ": index " + std::to_string(i) +
-                                         " out of range for a tensor with " +
-                                         std::to_string(rows) + " rows");
+                                         " out of range for a tensor with " + std::to_string(rows) +
+                                         " rows");
   }
 };
 

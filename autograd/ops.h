@@ -92,8 +92,10 @@ Var<T> dropout(const Var<T>& x, double p, bool training, Rng& rng);
 // Binary cross-entropy on logits (N, 1) against constant targets (N, 1) in [0, 1].
 // With weights (N, 1): Σ_i w_i l_i; without: mean_i l_i (PyTorch BCEWithLogitsLoss). -> (1, 1)
 template <typename T>
-Var<T> bce_with_logits(const Var<T>& logits, const MatT<T>& targets, const MatT<T>* weights = nullptr);
-// Binary cross-entropy on probabilities (N, 1), PyTorch BCELoss (mean) with its log clamp. -> (1, 1)
+Var<T> bce_with_logits(const Var<T>& logits, const MatT<T>& targets,
+                       const MatT<T>* weights = nullptr);
+// Binary cross-entropy on probabilities (N, 1), PyTorch BCELoss (mean) with its log clamp. -> (1,
+// 1)
 template <typename T>
 Var<T> bce(const Var<T>& probs, const MatT<T>& targets);
 

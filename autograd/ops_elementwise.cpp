@@ -58,15 +58,15 @@ Var<T> binary(Kind kind, const char* name, const Var<T>& a, const Var<T>& b) {
     Node<T>& nb = *self.inputs[1];
     if (na.requires_grad) {
       if (kind == Kind::Mul)
-        na.accumulate(reduce_to<T>(
-            self.grad.cwiseProduct(expand(nb.value, r, c)), na.value.rows(), na.value.cols()));
+        na.accumulate(reduce_to<T>(self.grad.cwiseProduct(expand(nb.value, r, c)), na.value.rows(),
+                                   na.value.cols()));
       else
         na.accumulate(reduce_to<T>(self.grad, na.value.rows(), na.value.cols()));
     }
     if (nb.requires_grad) {
       if (kind == Kind::Mul)
-        nb.accumulate(reduce_to<T>(
-            self.grad.cwiseProduct(expand(na.value, r, c)), nb.value.rows(), nb.value.cols()));
+        nb.accumulate(reduce_to<T>(self.grad.cwiseProduct(expand(na.value, r, c)), nb.value.rows(),
+                                   nb.value.cols()));
       else if (kind == Kind::Sub)
         nb.accumulate(-reduce_to<T>(self.grad, nb.value.rows(), nb.value.cols()));
       else
@@ -93,9 +93,8 @@ Var<T> mul(const Var<T>& a, const Var<T>& b) {
 template <typename T>
 Var<T> scale(const Var<T>& x, T c) {
   MatT<T> out = x.value() * c;
-  return make_op<T>(std::move(out), {x}, [c](Node<T>& self) {
-    self.inputs[0]->accumulate(self.grad * c);
-  });
+  return make_op<T>(std::move(out), {x},
+                    [c](Node<T>& self) { self.inputs[0]->accumulate(self.grad * c); });
 }
 
 template <typename T>
@@ -122,12 +121,12 @@ Var<T> sigmoid(const Var<T>& x) {
   });
 }
 
-#define NERP_INSTANTIATE(T)                                 \
-  template Var<T> add<T>(const Var<T>&, const Var<T>&);     \
-  template Var<T> sub<T>(const Var<T>&, const Var<T>&);     \
-  template Var<T> mul<T>(const Var<T>&, const Var<T>&);     \
-  template Var<T> scale<T>(const Var<T>&, T);               \
-  template Var<T> relu<T>(const Var<T>&);                   \
+#define NERP_INSTANTIATE(T)                             \
+  template Var<T> add<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> sub<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> mul<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> scale<T>(const Var<T>&, T);           \
+  template Var<T> relu<T>(const Var<T>&);               \
   template Var<T> sigmoid<T>(const Var<T>&);
 NERP_INSTANTIATE(float)
 NERP_INSTANTIATE(double)

@@ -11,8 +11,12 @@ void count(Index m, Index k, Index n) {
 }
 }  // namespace
 
-std::int64_t gemm_flops() { return g_flops.load(std::memory_order_relaxed); }
-void reset_gemm_flops() { g_flops.store(0, std::memory_order_relaxed); }
+std::int64_t gemm_flops() {
+  return g_flops.load(std::memory_order_relaxed);
+}
+void reset_gemm_flops() {
+  g_flops.store(0, std::memory_order_relaxed);
+}
 
 template <typename T>
 Var<T> matmul(const Var<T>& a, const Var<T>& b) {
@@ -67,7 +71,7 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
   });
 }
 
-#define NERP_INSTANTIATE(T)                                   \
+#define NERP_INSTANTIATE(T)                                \
   template Var<T> matmul<T>(const Var<T>&, const Var<T>&); \
   template Var<T> linear<T>(const Var<T>&, const Var<T>&, const Var<T>&);
 NERP_INSTANTIATE(float)

@@ -37,15 +37,14 @@ Var<T> bce_with_logits(const Var<T>& logits, const MatT<T>& targets, const MatT<
     const T x = logits.value()(i, 0), y = targets(i, 0);
     total += w(i, 0) * (std::max(x, T(0)) - x * y + std::log1p(std::exp(-std::abs(x))));
   }
-  return make_op<T>(MatT<T>::Constant(1, 1, total), {logits},
-                    [targets, w = std::move(w)](Node<T>& self) {
-                      Node<T>& nx = *self.inputs[0];
-                      MatT<T> g(nx.value.rows(), 1);
-                      for (Index i = 0; i < g.rows(); ++i)
-                        g(i, 0) = self.grad(0, 0) * w(i, 0) *
-                                  (stable_sigmoid(nx.value(i, 0)) - targets(i, 0));
-                      nx.accumulate(g);
-                    });
+  return make_op<T>(
+      MatT<T>::Constant(1, 1, total), {logits}, [targets, w = std::move(w)](Node<T>& self) {
+        Node<T>& nx = *self.inputs[0];
+        MatT<T> g(nx.value.rows(), 1);
+        for (Index i = 0; i < g.rows(); ++i)
+          g(i, 0) = self.grad(0, 0) * w(i, 0) * (stable_sigmoid(nx.value(i, 0)) - targets(i, 0));
+        nx.accumulate(g);
+      });
 }
 
 template <typename T>
@@ -61,21 +60,20 @@ Var<T> bce(const Var<T>& probs, const MatT<T>& targets) {
     total -= y * std::max(std::log(p), T(-100)) + (T(1) - y) * std::max(std::log1p(-p), T(-100));
   }
   const T inv_n = T(1) / static_cast<T>(n);
-  return make_op<T>(MatT<T>::Constant(1, 1, total * inv_n), {probs},
-                    [targets, inv_n](Node<T>& self) {
-                      Node<T>& np = *self.inputs[0];
-                      MatT<T> g(np.value.rows(), 1);
-                      for (Index i = 0; i < g.rows(); ++i) {
-                        const T p = np.value(i, 0), y = targets(i, 0);
-                        g(i, 0) = self.grad(0, 0) * inv_n * (p - y) /
-                                  std::max(p * (T(1) - p), T(1e-12));
-                      }
-                      np.accumulate(g);
-                    });
+  return make_op<T>(
+      MatT<T>::Constant(1, 1, total * inv_n), {probs}, [targets, inv_n](Node<T>& self) {
+        Node<T>& np = *self.inputs[0];
+        MatT<T> g(np.value.rows(), 1);
+        for (Index i = 0; i < g.rows(); ++i) {
+          const T p = np.value(i, 0), y = targets(i, 0);
+          g(i, 0) = self.grad(0, 0) * inv_n * (p - y) / std::max(p * (T(1) - p), T(1e-12));
+        }
+        np.accumulate(g);
+      });
 }
 
-#define NERP_INSTANTIATE(T)                                                                 \
-  template Var<T> bce_with_logits<T>(const Var<T>&, const MatT<T>&, const MatT<T>*);       \
+#define NERP_INSTANTIATE(T)                                                          \
+  template Var<T> bce_with_logits<T>(const Var<T>&, const MatT<T>&, const MatT<T>*); \
   template Var<T> bce<T>(const Var<T>&, const MatT<T>&);
 NERP_INSTANTIATE(float)
 NERP_INSTANTIATE(double)

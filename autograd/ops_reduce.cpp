@@ -100,9 +100,8 @@ Var<T> gather_rows(const Var<T>& x, const std::vector<std::int32_t>& idx) {
   const Index n = x.rows();
   MatT<T> out(static_cast<Index>(idx.size()), x.cols());
   for (std::size_t k = 0; k < idx.size(); ++k) {
-    NERP_CHECK_SHAPE(idx[k] >= 0 && idx[k] < n,
-                     "gather_rows: index " + std::to_string(idx[k]) + " out of range for " +
-                         shape_str(x.value()));
+    NERP_CHECK_SHAPE(idx[k] >= 0 && idx[k] < n, "gather_rows: index " + std::to_string(idx[k]) +
+                                                    " out of range for " + shape_str(x.value()));
     out.row(static_cast<Index>(k)) = x.value().row(idx[k]);
   }
   return make_op<T>(std::move(out), {x}, [idx](Node<T>& self) {
@@ -113,12 +112,12 @@ Var<T> gather_rows(const Var<T>& x, const std::vector<std::int32_t>& idx) {
   });
 }
 
-#define NERP_INSTANTIATE(T)                                                      \
-  template Var<T> row_l2_norm<T>(const Var<T>&);                                 \
-  template Var<T> sum<T>(const Var<T>&);                                         \
-  template Var<T> mean<T>(const Var<T>&);                                        \
-  template Var<T> concat_rows<T>(const std::vector<Var<T>>&);                    \
-  template Var<T> concat_cols<T>(const std::vector<Var<T>>&);                    \
+#define NERP_INSTANTIATE(T)                                   \
+  template Var<T> row_l2_norm<T>(const Var<T>&);              \
+  template Var<T> sum<T>(const Var<T>&);                      \
+  template Var<T> mean<T>(const Var<T>&);                     \
+  template Var<T> concat_rows<T>(const std::vector<Var<T>>&); \
+  template Var<T> concat_cols<T>(const std::vector<Var<T>>&); \
   template Var<T> gather_rows<T>(const Var<T>&, const std::vector<std::int32_t>&);
 NERP_INSTANTIATE(float)
 NERP_INSTANTIATE(double)

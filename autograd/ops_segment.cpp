@@ -14,6 +14,8 @@ Var<T> max_over_lists(const char* name, const Var<T>& x, std::int32_t num_lists,
   const MatT<T>& xv = x.value();
   MatT<T> out(num_lists, m);
   auto argmax = std::make_shared<MatT<std::int32_t>>(num_lists, m);
+  // Lists are independent: split them over the cores when there is enough work.
+#pragma omp parallel for schedule(static) if (static_cast <Index>(num_lists) * m > (1 << 15))
   for (std::int32_t s = 0; s < num_lists; ++s) {
     const auto [begin, end] = list(s);
     auto orow = out.row(s);
@@ -106,9 +108,9 @@ Var<T> segment_mean(const Var<T>& x, const IndexLists& lists) {
   });
 }
 
-#define NERP_INSTANTIATE(T)                                                           \
-  template Var<T> segment_max<T>(const Var<T>&, const IndexLists&);                   \
-  template Var<T> segment_mean<T>(const Var<T>&, const IndexLists&);                  \
+#define NERP_INSTANTIATE(T)                                          \
+  template Var<T> segment_max<T>(const Var<T>&, const IndexLists&);  \
+  template Var<T> segment_mean<T>(const Var<T>&, const IndexLists&); \
   template Var<T> neighbour_max<T>(const Var<T>&, const std::vector<std::int32_t>&, int);
 NERP_INSTANTIATE(float)
 NERP_INSTANTIATE(double)

@@ -27,11 +27,11 @@ inline std::string where(const std::string& file, const std::string& key) {
 }  // namespace nerp
 
 // Checks that stay on in Release: user input and shapes must never reach undefined behaviour.
-#define NERP_CHECK(cond, msg)                                          \
-  do {                                                                 \
-    if (!(cond)) throw ::nerp::Error(std::string(msg));                \
+#define NERP_CHECK(cond, msg)                           \
+  do {                                                  \
+    if (!(cond)) throw ::nerp::Error(std::string(msg)); \
   } while (0)
-#define NERP_CHECK_SHAPE(cond, msg)                                    \
-  do {                                                                 \
-    if (!(cond)) throw ::nerp::ShapeError(std::string(msg));           \
+#define NERP_CHECK_SHAPE(cond, msg)                          \
+  do {                                                       \
+    if (!(cond)) throw ::nerp::ShapeError(std::string(msg)); \
   } while (0)

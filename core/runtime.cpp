@@ -23,7 +23,9 @@ void configure_runtime(int threads) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
-int runtime_threads() { return Eigen::nbThreads(); }
+int runtime_threads() {
+  return Eigen::nbThreads();
+}
 
 std::int64_t peak_rss_bytes() {
   std::ifstream in("/proc/self/status");

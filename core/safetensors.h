@@ -13,8 +13,8 @@ namespace nerp::safetensors {
 
 enum class DType { F16, F32, F64, I32, I64, U8 };
 
-const char* dtype_name(DType d);     // "F32", ...
-std::size_t dtype_size(DType d);     // bytes per element
+const char* dtype_name(DType d);  // "F32", ...
+std::size_t dtype_size(DType d);  // bytes per element
 
 struct Tensor {
   DType dtype = DType::F32;

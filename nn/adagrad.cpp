@@ -26,21 +26,24 @@ Adagrad<T>::Adagrad(std::vector<NamedParameter<T>> params, AdagradOptions option
 template <typename T>
 void Adagrad<T>::step() {
   const T eps = static_cast<T>(options_.eps);
+  const T wd = static_cast<T>(options_.weight_decay);
   for (auto& p : params_) {
     if (!p.var->has_grad()) continue;
     State& s = state_.at(p.name);
     s.step += 1;
-    const double clr = options_.lr / (1.0 + static_cast<double>(s.step - 1) * options_.lr_decay);
-    auto value = p.var->mutable_value().array();
-    auto sum = s.sum.array();
-    if (options_.weight_decay != 0) {
-      const MatT<T> g = p.var->grad() + static_cast<T>(options_.weight_decay) * p.var->value();
-      sum += g.array().square();
-      value -= static_cast<T>(clr) * g.array() / (sum.sqrt() + eps);
-    } else {
-      const auto g = p.var->grad().array();
-      sum += g.square();
-      value -= static_cast<T>(clr) * g / (sum.sqrt() + eps);
+    const T clr =
+        static_cast<T>(options_.lr / (1.0 + static_cast<double>(s.step - 1) * options_.lr_decay));
+    T* value = p.var->mutable_value().data();
+    T* sum = s.sum.data();
+    const T* grad = p.var->grad().data();
+    const Index n = s.sum.size();
+    // One fused pass per parameter (memory-bound: 4.8 M parameters at the paper's sizes), split
+    // over the cores for the large matrices.
+#pragma omp parallel for schedule(static) if (n > (1 << 16))
+    for (Index i = 0; i < n; ++i) {
+      const T g = grad[i] + wd * value[i];
+      sum[i] += g * g;
+      value[i] -= clr * g / (std::sqrt(sum[i]) + eps);
     }
   }
 }
@@ -61,10 +64,8 @@ template <typename T>
 void Adagrad<T>::save_state(safetensors::File& file, const std::string& prefix) const {
   for (const auto& p : params_) {
     const State& s = state_.at(p.name);
-    file.tensors[prefix + p.name + ".sum"] =
-        safetensors::from_matrix<T>(s.sum, p.shape,
-                                    sizeof(T) == 8 ? safetensors::DType::F64
-                                                   : safetensors::DType::F32);
+    file.tensors[prefix + p.name + ".sum"] = safetensors::from_matrix<T>(
+        s.sum, p.shape, sizeof(T) == 8 ? safetensors::DType::F64 : safetensors::DType::F32);
     safetensors::Tensor step;
     step.dtype = safetensors::DType::I64;
     step.shape = {};
@@ -85,9 +86,9 @@ void Adagrad<T>::load_state(const safetensors::File& file, const std::string& so
     NERP_CHECK(sum != file.tensors.end() && step != file.tensors.end(),
                source + ": optimiser state for parameter '" + p.name + "' is missing (expected '" +
                    sum_name + "' and '" + step_name + "')");
-    NERP_CHECK(sum->second.shape == p.shape,
-               source + ": optimiser state '" + sum_name + "' has a different shape than the " +
-                   "parameter (architecture mismatch?)");
+    NERP_CHECK(sum->second.shape == p.shape, source + ": optimiser state '" + sum_name +
+                                                 "' has a different shape than the " +
+                                                 "parameter (architecture mismatch?)");
     NERP_CHECK(step->second.dtype == safetensors::DType::I64 && step->second.data.size() == 8,
                source + ": '" + step_name + "' must be one I64");
     State s;

@@ -49,8 +49,7 @@ template void save_checkpoint<float>(const std::string&, const Module<float>&,
                                      const Adagrad<float>&, const CheckpointMeta&);
 template void save_checkpoint<double>(const std::string&, const Module<double>&,
                                       const Adagrad<double>&, const CheckpointMeta&);
-template CheckpointMeta load_checkpoint<float>(const std::string&, Module<float>&,
-                                               Adagrad<float>&);
+template CheckpointMeta load_checkpoint<float>(const std::string&, Module<float>&, Adagrad<float>&);
 template CheckpointMeta load_checkpoint<double>(const std::string&, Module<double>&,
                                                 Adagrad<double>&);
 

@@ -24,10 +24,11 @@ struct KSetLevel {
 };
 
 struct GraphBatch {
-  std::vector<std::int32_t> node_offset{0};  // graph g owns nodes [node_offset[g], node_offset[g+1])
-  ag::IndexLists node_neighbours;            // level 1
-  KSetLevel pairs;                           // level 2
-  KSetLevel triples;                         // level 3
+  std::vector<std::int32_t> node_offset{
+      0};                          // graph g owns nodes [node_offset[g], node_offset[g+1])
+  ag::IndexLists node_neighbours;  // level 1
+  KSetLevel pairs;                 // level 2
+  KSetLevel triples;               // level 3
 
   std::int32_t num_graphs() const { return static_cast<std::int32_t>(node_offset.size()) - 1; }
   std::int32_t num_nodes() const { return node_offset.back(); }

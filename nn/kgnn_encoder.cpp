@@ -36,8 +36,8 @@ KGnnEncoder<T>::KGnnEncoder(int in_features, int hidden, Rng& rng)
 }
 
 template <typename T>
-ag::Var<T> KGnnEncoder<T>::level(const KSetLevel& sets, const ag::Var<T>& h1,
-                                 const KGnnConv<T>& c0, const KGnnConv<T>& c1) const {
+ag::Var<T> KGnnEncoder<T>::level(const KSetLevel& sets, const ag::Var<T>& h1, const KGnnConv<T>& c0,
+                                 const KGnnConv<T>& c1) const {
   if (sets.num_sets() == 0) return ag::Var<T>(MatT<T>::Zero(h1.rows(), hidden_));
   const ag::Var<T> iso(MatT<T>::Ones(sets.num_sets(), 1));  // one iso type on a complete graph
   ag::Var<T> x = ag::concat_cols<T>({ag::segment_mean(h1, sets.members), iso});
@@ -47,11 +47,11 @@ ag::Var<T> KGnnEncoder<T>::level(const KSetLevel& sets, const ag::Var<T>& h1,
 
 template <typename T>
 ag::Var<T> KGnnEncoder<T>::forward(const GraphBatch& batch, const ag::Var<T>& x) const {
-  NERP_CHECK_SHAPE(x.rows() == batch.num_nodes(),
-                   "KGnnEncoder: features " + shape_str(x.value()) + " but the batch has " +
-                       std::to_string(batch.num_nodes()) + " nodes");
-  ag::Var<T> h1 = conv1_1_.forward(conv1_0_.forward(x, batch.node_neighbours),
-                                   batch.node_neighbours);
+  NERP_CHECK_SHAPE(x.rows() == batch.num_nodes(), "KGnnEncoder: features " + shape_str(x.value()) +
+                                                      " but the batch has " +
+                                                      std::to_string(batch.num_nodes()) + " nodes");
+  ag::Var<T> h1 =
+      conv1_1_.forward(conv1_0_.forward(x, batch.node_neighbours), batch.node_neighbours);
   ag::Var<T> m2 = level(batch.pairs, h1, conv2_0_, conv2_1_);
   ag::Var<T> m3 = level(batch.triples, h1, conv3_0_, conv3_1_);
   return readout_.forward(ag::concat_cols<T>({h1, m2, m3}));

@@ -13,7 +13,8 @@ Mlp<T>::Mlp(const MlpSpec& spec, Rng& init_rng) : spec_(spec) {
              "Mlp: dropout must be in [0, 1), got " + std::to_string(spec.dropout));
   if (spec_.dropout_after.empty()) spec_.dropout_after.assign(hidden, false);
   for (std::size_t i = 0; i + 1 < spec.sizes.size(); ++i) {
-    layers_.push_back(std::make_unique<Linear<T>>(spec.sizes[i], spec.sizes[i + 1], true, init_rng));
+    layers_.push_back(
+        std::make_unique<Linear<T>>(spec.sizes[i], spec.sizes[i + 1], true, init_rng));
     this->register_module("layers." + std::to_string(i), *layers_.back());
   }
 }

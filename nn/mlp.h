@@ -10,9 +10,9 @@
 namespace nerp::nn {
 
 struct MlpSpec {
-  std::vector<int> sizes;          // {in, hidden..., out}, at least 2 entries
+  std::vector<int> sizes;           // {in, hidden..., out}, at least 2 entries
   std::vector<bool> dropout_after;  // per hidden layer (sizes.size() - 2 entries) or empty
-  double dropout = 0.0;            // probability for the layers marked above
+  double dropout = 0.0;             // probability for the layers marked above
 };
 
 template <typename T>

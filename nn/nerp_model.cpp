@@ -70,8 +70,8 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
                        targets.goal.rows() == g_count && targets.goal.cols() == 1,
                    "NerpModel::loss: targets for " + std::to_string(targets.selected.size()) +
                        " graphs, delta " + shape_str(targets.delta) + ", goal " +
-                       shape_str(targets.goal) + " but the batch has " +
-                       std::to_string(g_count) + " graphs");
+                       shape_str(targets.goal) + " but the batch has " + std::to_string(g_count) +
+                       " graphs");
   const std::int32_t n = batch.num_nodes();
   // Selector labels and weights: per-graph mean over nodes, then mean over graphs (eq. 3, 9).
   MatT<T> y = MatT<T>::Zero(n, 1), w(n, 1);

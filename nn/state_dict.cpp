@@ -41,7 +41,8 @@ void load_parameters(Module<T>& module, const safetensors::File& file, const std
   for (const auto& [name, t] : file.tensors)
     if (name.rfind(prefix, 0) == 0 && !expected.count(name))
       throw Error(source + ": unexpected tensor '" + name + "' (not a parameter of this model)");
-  for (std::size_t i = 0; i < params.size(); ++i) params[i].var->mutable_value() = std::move(values[i]);
+  for (std::size_t i = 0; i < params.size(); ++i)
+    params[i].var->mutable_value() = std::move(values[i]);
 }
 
 template <typename T>

@@ -45,11 +45,11 @@ double measure_gemm_gflops(int m, int k, int n, int reps) {
 }
 
 TrainStepBenchResult bench_train_step(const TrainStepBenchOptions& o) {
-  NERP_CHECK(o.batch >= 1 && o.batch <= 4096, "--batch must be in [1, 4096], got " +
-                                                  std::to_string(o.batch));
+  NERP_CHECK(o.batch >= 1 && o.batch <= 4096,
+             "--batch must be in [1, 4096], got " + std::to_string(o.batch));
   NERP_CHECK(o.objects >= 1 && o.objects <= nn::GraphBatch::kMaxObjects,
-             "--objects must be in [1, " + std::to_string(nn::GraphBatch::kMaxObjects) +
-                 "], got " + std::to_string(o.objects));
+             "--objects must be in [1, " + std::to_string(nn::GraphBatch::kMaxObjects) + "], got " +
+                 std::to_string(o.objects));
   NERP_CHECK(o.steps >= 1, "--steps must be >= 1, got " + std::to_string(o.steps));
   NERP_CHECK(o.threads >= 0, "--threads must be >= 0, got " + std::to_string(o.threads));
   configure_runtime(o.threads);

@@ -7,10 +7,10 @@
 namespace nerp::train {
 
 struct TrainStepBenchOptions {
-  int batch = 64;    // graphs per step
-  int objects = 5;   // objects per graph
-  int threads = 0;   // 0 = all cores
-  int steps = 20;    // timed steps (after warm-up)
+  int batch = 64;   // graphs per step
+  int objects = 5;  // objects per graph
+  int threads = 0;  // 0 = all cores
+  int steps = 20;   // timed steps (after warm-up)
   int warmup = 3;
   std::uint64_t seed = 0;
 };
@@ -19,7 +19,7 @@ struct TrainStepBenchResult {
   double median_ms = 0, min_ms = 0, max_ms = 0;
   double graphs_per_s = 0;
   double gflop_per_step = 0;
-  double achieved_gflops = 0;  // at the median step time
+  double achieved_gflops = 0;   // at the median step time
   double gemm_peak_gflops = 0;  // Eigen float GEMM 1600x512x512, same thread count, median
   std::int64_t peak_rss = 0;
   std::int64_t parameters = 0;

@@ -12,7 +12,9 @@ using V = std::vector<Var<double>>;
 using test::random_mat;
 using test::weighted_sum;
 
-Var<double> leaf(const MatD& m) { return Var<double>(m, true); }
+Var<double> leaf(const MatD& m) {
+  return Var<double>(m, true);
+}
 
 void expect_grads_match(const std::function<Var<double>(V&)>& f, V inputs) {
   auto res = ag::gradcheck(f, std::move(inputs));
@@ -27,9 +29,9 @@ TEST(Gradcheck, Matmul) {
 
 TEST(Gradcheck, LinearWithAndWithoutBias) {
   Rng r(2);
-  expect_grads_match([](V& v) { return weighted_sum(ag::linear(v[0], v[1], v[2])); },
-                     {leaf(random_mat(r, 5, 3)), leaf(random_mat(r, 4, 3)),
-                      leaf(random_mat(r, 1, 4))});
+  expect_grads_match(
+      [](V& v) { return weighted_sum(ag::linear(v[0], v[1], v[2])); },
+      {leaf(random_mat(r, 5, 3)), leaf(random_mat(r, 4, 3)), leaf(random_mat(r, 1, 4))});
   expect_grads_match([](V& v) { return weighted_sum(ag::linear(v[0], v[1])); },
                      {leaf(random_mat(r, 5, 3)), leaf(random_mat(r, 4, 3))});
 }
@@ -72,14 +74,22 @@ TEST(Gradcheck, RowNormSumMean) {
 
 TEST(Gradcheck, ConcatAndGather) {
   Rng r(6);
-  expect_grads_match([](V& v) { return weighted_sum(ag::concat_rows<double>({v[0], v[1]})); },
-                     {leaf(random_mat(r, 2, 3)), leaf(random_mat(r, 4, 3))});
   expect_grads_match(
-      [](V& v) { return weighted_sum(ag::concat_cols<double>({v[0], v[1], v[0]})); },
+      [](V& v) {
+        return weighted_sum(ag::concat_rows<double>({v[0], v[1]}));
+      },
+      {leaf(random_mat(r, 2, 3)), leaf(random_mat(r, 4, 3))});
+  expect_grads_match(
+      [](V& v) {
+        return weighted_sum(ag::concat_cols<double>({v[0], v[1], v[0]}));
+      },
       {leaf(random_mat(r, 3, 2)), leaf(random_mat(r, 3, 1))});
   // Repeated indices: gradients of duplicates must add up.
-  expect_grads_match([](V& v) { return weighted_sum(ag::gather_rows(v[0], {2, 0, 2, 1})); },
-                     {leaf(random_mat(r, 3, 4))});
+  expect_grads_match(
+      [](V& v) {
+        return weighted_sum(ag::gather_rows(v[0], {2, 0, 2, 1}));
+      },
+      {leaf(random_mat(r, 3, 4))});
 }
 
 TEST(Gradcheck, SegmentMaxMeanAndNeighbourMax) {
@@ -131,8 +141,7 @@ TEST(Gradcheck, DeepCompositionWithSharedSubexpression) {
         Var<double> b = ag::mul(h, h);
         return ag::mean(ag::row_l2_norm(ag::add(a, b)));
       },
-      {leaf(test::away_from_zero(r, 4, 3)), leaf(random_mat(r, 5, 3)),
-       leaf(random_mat(r, 1, 5))});
+      {leaf(test::away_from_zero(r, 4, 3)), leaf(random_mat(r, 5, 3)), leaf(random_mat(r, 1, 5))});
 }
 
 }  // namespace

@@ -38,7 +38,8 @@ class CheckpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("nerp_ckpt_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("nerp_ckpt_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

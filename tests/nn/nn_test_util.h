@@ -50,8 +50,8 @@ void expect_close(const A& actual, const B& expected, double rtol, double atol_s
       worst_i = i;
     }
   }
-  EXPECT_LE(worst, 0.0) << what << ": element " << worst_i << " is "
-                        << actual.data()[worst_i] << ", expected " << expected.data()[worst_i];
+  EXPECT_LE(worst, 0.0) << what << ": element " << worst_i << " is " << actual.data()[worst_i]
+                        << ", expected " << expected.data()[worst_i];
 }
 
 }  // namespace nerp::test

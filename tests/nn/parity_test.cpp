@@ -27,13 +27,13 @@ void expect_params_match(const nn::Module<T>& module, const safetensors::File& f
     const MatT<double> want = test::fixture_matrix<double>(f, prefix + p.name);
     if (use_grad) {
       ASSERT_TRUE(p.var->has_grad()) << p.name;
-      test::expect_close(p.var->grad(), want.reshaped<Eigen::RowMajor>(p.var->rows(),
-                                                                       p.var->cols()),
-                         rtol<T>(), rtol<T>(), prefix + p.name);
+      test::expect_close(p.var->grad(),
+                         want.reshaped<Eigen::RowMajor>(p.var->rows(), p.var->cols()), rtol<T>(),
+                         rtol<T>(), prefix + p.name);
     } else {
-      test::expect_close(p.var->value(), want.reshaped<Eigen::RowMajor>(p.var->rows(),
-                                                                        p.var->cols()),
-                         rtol<T>(), rtol<T>(), prefix + p.name);
+      test::expect_close(p.var->value(),
+                         want.reshaped<Eigen::RowMajor>(p.var->rows(), p.var->cols()), rtol<T>(),
+                         rtol<T>(), prefix + p.name);
     }
   }
 }

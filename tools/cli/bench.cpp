@@ -21,7 +21,8 @@ void register_bench(CLI::App& app) {
   ts->add_option("--threads", opts->threads, "Threads (0 = all cores)")->capture_default_str();
   ts->add_option("--steps", opts->steps, "Timed steps")->capture_default_str();
   ts->add_option("--warmup", opts->warmup, "Untimed warm-up steps")->capture_default_str();
-  ts->add_option("--seed", opts->seed, "Seed of the synthetic data and init")->capture_default_str();
+  ts->add_option("--seed", opts->seed, "Seed of the synthetic data and init")
+      ->capture_default_str();
   ts->callback([opts] {
     const auto r = train::bench_train_step(*opts);
     std::fputs(train::format_report(*opts, r).c_str(), stdout);

@@ -7,7 +7,8 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"nerp — Neural Rearrangement Planning for unknown objects (C++ framework)"};
-  app.set_version_flag("--version", std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")");
+  app.set_version_flag("--version",
+                       std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")");
   app.require_subcommand(1);
   nerp::cli::register_bench(app);
   try {
