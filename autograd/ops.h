@@ -15,6 +15,8 @@
 //                                                         empty list: 0, no gradient)
 //   segment_mean Y_s = mean_{i∈L_s} X_i  dX_i += d_s / |L_s|   (empty list: 0)
 //   dropout     Y = X m / (1-p)      dX = d m / (1-p)
+//   pooled_linear Y_s = W [mean_{i∈s} h_i, 1] + b   dh_i = Σ_{s∋i} d_s W[:, :H] / |s|,
+//                                    dW = [Σ_i dy_iᵀ h_i, Σ_s d_s], db = Σ_s d_s
 //   bce_with_logits  l = max(x,0) - x y + log(1 + e^-|x|)    dx = σ(x) - y
 //   bce (probabilities) l = -(y max(log p, -100) + (1-y) max(log(1-p), -100))
 //                                    dp = (p - y) / max(p (1-p), 1e-12)   (PyTorch's rule)
@@ -31,6 +33,7 @@ namespace nerp::ag {
 // the benchmark divides by time to report achieved GFLOP/s. Relaxed atomic: cheap, thread-safe.
 std::int64_t gemm_flops();
 void reset_gemm_flops();
+void count_gemm_flops(Index m, Index k, Index n);  // adds 2 m k n
 
 // (N, K) x (K, M) -> (N, M)
 template <typename T>
@@ -83,6 +86,12 @@ Var<T> segment_mean(const Var<T>& x, const IndexLists& lists);
 // x (N, M) -> (S, M). Same semantics as segment_max with every list of length `degree`.
 template <typename T>
 Var<T> neighbour_max(const Var<T>& x, const std::vector<std::int32_t>& table, int degree);
+
+// Linear on mean-pooled rows with a constant 1 appended, without building the pooled input:
+// h (N, H), w (out, H + 1), b (1, out) or undefined, sets over rows of h -> (S, out) with
+//   out_s = w · [mean_{i∈s} h_i, 1] + b.        (Empty set: w[:, H] + b.)
+template <typename T>
+Var<T> pooled_linear(const Var<T>& h, const Var<T>& w, const Var<T>& b, const IndexLists& sets);
 
 // Inverted dropout: in training zeroes each element with probability p and scales the rest by
 // 1/(1-p), drawing the mask from `rng`; with training == false or p == 0 it returns x itself.

@@ -6,10 +6,11 @@
 namespace nerp::ag {
 namespace {
 std::atomic<std::int64_t> g_flops{0};
-void count(Index m, Index k, Index n) {
+}  // namespace
+
+void count_gemm_flops(Index m, Index k, Index n) {
   g_flops.fetch_add(2 * m * k * n, std::memory_order_relaxed);
 }
-}  // namespace
 
 std::int64_t gemm_flops() {
   return g_flops.load(std::memory_order_relaxed);
@@ -24,17 +25,17 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
                                              " by " + shape_str(b.value()));
   MatT<T> out(a.rows(), b.cols());
   out.noalias() = a.value() * b.value();
-  count(a.rows(), a.cols(), b.cols());
+  count_gemm_flops(a.rows(), a.cols(), b.cols());
   return make_op<T>(std::move(out), {a, b}, [](Node<T>& self) {
     Node<T>& na = *self.inputs[0];
     Node<T>& nb = *self.inputs[1];
     if (na.requires_grad) {
       na.accumulate(self.grad * nb.value.transpose());
-      count(na.value.rows(), self.grad.cols(), na.value.cols());
+      count_gemm_flops(na.value.rows(), self.grad.cols(), na.value.cols());
     }
     if (nb.requires_grad) {
       nb.accumulate(na.value.transpose() * self.grad);
-      count(nb.value.rows(), na.value.rows(), nb.value.cols());
+      count_gemm_flops(nb.value.rows(), na.value.rows(), nb.value.cols());
     }
   });
 }
@@ -51,7 +52,7 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
                          shape_str(w.value()) + " (expected (1, out))");
   MatT<T> out(x.rows(), w.rows());
   out.noalias() = x.value() * w.value().transpose();
-  count(x.rows(), x.cols(), w.rows());
+  count_gemm_flops(x.rows(), x.cols(), w.rows());
   if (has_bias) out.rowwise() += b.value().row(0);
   std::vector<Var<T>> inputs{x, w};
   if (has_bias) inputs.push_back(b);
@@ -60,11 +61,11 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
     Node<T>& nw = *self.inputs[1];
     if (nx.requires_grad) {
       nx.accumulate(self.grad * nw.value);
-      count(nx.value.rows(), nw.value.rows(), nw.value.cols());
+      count_gemm_flops(nx.value.rows(), nw.value.rows(), nw.value.cols());
     }
     if (nw.requires_grad) {
       nw.accumulate(self.grad.transpose() * nx.value);
-      count(nw.value.rows(), nx.value.rows(), nw.value.cols());
+      count_gemm_flops(nw.value.rows(), nx.value.rows(), nw.value.cols());
     }
     if (has_bias && self.inputs[2]->requires_grad)
       self.inputs[2]->accumulate(self.grad.colwise().sum());

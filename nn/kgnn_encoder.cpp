@@ -17,6 +17,14 @@ ag::Var<T> KGnnConv<T>::forward(const ag::Var<T>& x, const ag::IndexLists& neigh
 }
 
 template <typename T>
+ag::Var<T> KGnnConv<T>::forward_pooled(const ag::Var<T>& h, const ag::IndexLists& members,
+                                       const ag::IndexLists& neighbours) const {
+  const ag::Var<T> self_term = ag::pooled_linear(h, lin_self_.weight, lin_self_.bias, members);
+  const ag::Var<T> neigh_term = ag::pooled_linear(h, lin_neigh_.weight, ag::Var<T>(), members);
+  return ag::relu(ag::add(self_term, ag::segment_max(neigh_term, neighbours)));
+}
+
+template <typename T>
 KGnnEncoder<T>::KGnnEncoder(int in_features, int hidden, Rng& rng)
     : hidden_(hidden),
       conv1_0_(in_features, hidden, rng),
@@ -39,9 +47,9 @@ template <typename T>
 ag::Var<T> KGnnEncoder<T>::level(const KSetLevel& sets, const ag::Var<T>& h1, const KGnnConv<T>& c0,
                                  const KGnnConv<T>& c1) const {
   if (sets.num_sets() == 0) return ag::Var<T>(MatT<T>::Zero(h1.rows(), hidden_));
-  const ag::Var<T> iso(MatT<T>::Ones(sets.num_sets(), 1));  // one iso type on a complete graph
-  ag::Var<T> x = ag::concat_cols<T>({ag::segment_mean(h1, sets.members), iso});
-  ag::Var<T> h = c1.forward(c0.forward(x, sets.neighbours), sets.neighbours);
+  // Input [mean of members' h1, 1] (one iso type on a complete graph), folded into the first
+  // convolution's GEMM over nodes (see pooled_linear).
+  ag::Var<T> h = c1.forward(c0.forward_pooled(h1, sets.members, sets.neighbours), sets.neighbours);
   return ag::segment_max(h, sets.of_node);
 }
 

@@ -21,6 +21,10 @@ class KGnnConv : public Module<T> {
   KGnnConv(int in, int out, Rng& rng);
   // x (S, in), neighbours over the S rows -> (S, out)
   ag::Var<T> forward(const ag::Var<T>& x, const ag::IndexLists& neighbours) const;
+  // The same on set inputs x_s = [mean_{i∈s} h_i, 1] without building them (pooled_linear):
+  // h (N, in - 1), members and neighbours over the S sets -> (S, out)
+  ag::Var<T> forward_pooled(const ag::Var<T>& h, const ag::IndexLists& members,
+                            const ag::IndexLists& neighbours) const;
 
  private:
   Linear<T> lin_self_;   // W1, b

@@ -146,3 +146,37 @@ TEST(Gradcheck, DeepCompositionWithSharedSubexpression) {
 
 }  // namespace
 }  // namespace nerp
+
+namespace nerp {
+namespace {
+
+TEST(Gradcheck, PooledLinear) {
+  Rng r(11);
+  ag::IndexLists sets;
+  sets.add_list({0, 2});
+  sets.add_list({1, 2, 3});
+  sets.add_list({});
+  sets.add_list({3, 0});
+  expect_grads_match(
+      [&](V& v) { return weighted_sum(ag::pooled_linear(v[0], v[1], v[2], sets)); },
+      {leaf(random_mat(r, 4, 3)), leaf(random_mat(r, 5, 4)), leaf(random_mat(r, 1, 5))});
+  expect_grads_match(
+      [&](V& v) { return weighted_sum(ag::pooled_linear(v[0], v[1], Var<double>(), sets)); },
+      {leaf(random_mat(r, 4, 3)), leaf(random_mat(r, 5, 4))});
+}
+
+TEST(PooledLinear, EqualsLinearOnMaterialisedPooledInput) {
+  Rng r(12);
+  ag::IndexLists sets;
+  sets.add_list({0, 1});
+  sets.add_list({1, 2, 3});
+  const Var<double> h(random_mat(r, 4, 3)), w(random_mat(r, 5, 4)), b(random_mat(r, 1, 5));
+  const Var<double> ones(MatD::Ones(2, 1));
+  const MatD direct =
+      ag::linear(ag::concat_cols<double>({ag::segment_mean(h, sets), ones}), w, b).value();
+  EXPECT_TRUE(ag::pooled_linear(h, w, b, sets).value().isApprox(direct, 1e-12));
+  EXPECT_THROW(ag::pooled_linear(h, Var<double>(random_mat(r, 5, 3)), b, sets), ShapeError);
+}
+
+}  // namespace
+}  // namespace nerp
