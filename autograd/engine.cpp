@@ -26,7 +26,7 @@ T Var<T>::item() const {
 }
 
 template <typename T>
-void Var<T>::backward() {
+void Var<T>::backward() const {
   NERP_CHECK_SHAPE(rows() == 1 && cols() == 1, "backward(): expected a scalar (1, 1) root, got " +
                                                    shape_str(value()) +
                                                    "; pass a seed of that shape instead");
@@ -34,7 +34,7 @@ void Var<T>::backward() {
 }
 
 template <typename T>
-void Var<T>::backward(const MatT<T>& seed) {
+void Var<T>::backward(const MatT<T>& seed) const {
   NERP_CHECK_SHAPE(
       seed.rows() == rows() && seed.cols() == cols(),
       "backward(): seed " + shape_str(seed) + " does not match value " + shape_str(value()));

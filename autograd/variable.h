@@ -68,9 +68,9 @@ class Var {
   T item() const;  // the value of a (1, 1) Var
 
   // Backpropagates from this (1, 1) Var with seed 1.
-  void backward();
+  void backward() const;
   // Backpropagates a seed of this Var's shape.
-  void backward(const MatT<T>& seed);
+  void backward(const MatT<T>& seed) const;
 
   Node<T>* node() const { return n_.get(); }
   const std::shared_ptr<Node<T>>& node_ptr() const { return n_; }

@@ -87,12 +87,15 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   }
   const ag::Var<T> z = encode(batch, x);
   NerpLoss<T> out;
-  out.selector = ag::bce_with_logits(selector_logits(z), y, &w);
+  out.selector_logits = selector_logits(z);
+  out.selector = ag::bce_with_logits(out.selector_logits, y, &w);
   const ag::Var<T> z_sel = ag::gather_rows(z, rows);  // (G, hidden): the mask operator M
   const ag::Var<T> delta_bar(targets.delta);
   const bool stochastic = this->is_training();
-  out.delta = ag::mean(ag::row_l2_norm(ag::sub(propose(z_sel, stochastic, rng), delta_bar)));
-  out.goal = ag::bce_with_logits(goal_logits(z_sel, delta_bar), targets.goal);
+  out.delta_pred = propose(z_sel, stochastic, rng);
+  out.delta = ag::mean(ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar)));
+  out.goal_logits = goal_logits(z_sel, delta_bar);
+  out.goal = ag::bce_with_logits(out.goal_logits, targets.goal);
   out.total = ag::add(ag::add(out.selector, out.delta), out.goal);
   return out;
 }

@@ -32,6 +32,10 @@ struct NerpLoss {
   ag::Var<T> selector;  // (1, 1) mean over graphs of the per-graph mean node BCE (eq. 3)
   ag::Var<T> delta;     // (1, 1) mean ||δ̂ - δ̄|| (eq. 6)
   ag::Var<T> goal;      // (1, 1) mean BCE (eq. 8)
+  // The head outputs behind the losses, for metrics:
+  ag::Var<T> selector_logits;  // (num_nodes, 1)
+  ag::Var<T> delta_pred;       // (G, 3) δ̂ of the selected nodes (dropout as in the forward)
+  ag::Var<T> goal_logits;      // (G, 1) r_Ψ(z_i, δ̄)
 };
 
 template <typename T>

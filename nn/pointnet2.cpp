@@ -150,7 +150,12 @@ PointSet<T> SetAbstraction<T>::forward(const PointSet<T>& in) const {
   ag::Var<T> h = ag::sub(ag::gather_rows(per_point, groups.items),
                          ag::gather_rows(per_centroid, pair_centroid));  // (pairs, h0)
   if (mlp_.num_layers() > 1) h = mlp_.forward_without_last_relu(ag::relu(h), 1);
-  out.x = ag::relu(ag::segment_max(h, groups));  // (M, out)
+  // Pairs are stored centroid after centroid: centroid s pools pair rows groups.offsets[s..s+1).
+  ag::IndexLists pairs_of;
+  pairs_of.offsets = std::move(groups.offsets);
+  pairs_of.items.resize(groups.items.size());
+  std::iota(pairs_of.items.begin(), pairs_of.items.end(), 0);
+  out.x = ag::relu(ag::segment_max(h, pairs_of));  // (M, out)
   return out;
 }
 

@@ -1,0 +1,18 @@
+#pragma once
+// One supervised example for the NeRP core nets: the scene graph of one expert step.
+#include <cstdint>
+#include <vector>
+
+#include "core/tensor.h"
+
+namespace nerp::train {
+
+struct CoreSample {
+  Mat nodes;                  // (n, 6) V_i = [p_t, p_T], table frame, metres
+  std::int32_t selected = 0;  // node the expert moved
+  Vec3 delta = Vec3::Zero();  // the expert's translation δ̄ of that object
+  float goal = 0;             // y_r: 1 for a goal move, 0 for a storage move
+  std::int64_t problem = 0;   // source problem (validation is split by problem, not by step)
+};
+
+}  // namespace nerp::train

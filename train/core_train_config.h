@@ -1,0 +1,33 @@
+#pragma once
+// Settings of a core-model training run, read from YAML (configs/train/nerp.yaml) with
+// validation: every key has a type and a range, unknown keys are errors.
+#include <cstdint>
+#include <string>
+
+#include "core/config.h"
+#include "nn/adagrad.h"
+#include "nn/nerp_model.h"
+
+namespace nerp::train {
+
+struct CoreTrainConfig {
+  nn::NerpNetConfig model;
+  nn::AdagradOptions optim;
+  std::uint64_t seed = 0;
+  int batch = 64;
+  int epochs = 30;
+  int threads = 0;  // 0 = all cores
+  int log_every = 50;
+  int val_every = 500;            // steps; also at the end of every epoch
+  int checkpoint_every = 500;     // steps
+  int keep_checkpoints = 3;       // newest step checkpoints kept (best.safetensors is separate)
+  double val_fraction = 0.1;      // of the problems (split by problem, not by step)
+  int extra_goal_negatives = 0;   // per goal move: perturbed δ labelled by distance (DESIGN §3)
+  double negative_radius = 0.02;  // a perturbed δ within this of δ̄ still counts as a goal move
+
+  // Reads the sections model, optim, train, data of `cfg`. Throws nerp::Error naming the file
+  // and key for wrong types and out-of-range values; the caller runs cfg.check_unknown_keys().
+  static CoreTrainConfig from(const Config& cfg);
+};
+
+}  // namespace nerp::train
