@@ -12,7 +12,8 @@ function(nerp_module_tests module)
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
     NERP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
-    NERP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    NERP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    NERP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

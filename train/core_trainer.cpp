@@ -18,6 +18,7 @@
 #include "nn/checkpoint.h"
 #include "nn/state_dict.h"
 #include "train/collate.h"
+#include "train/curve_plot.h"
 
 namespace nerp::train {
 namespace {
@@ -186,10 +187,12 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   };
   CoreMetrics last_val;
   bool have_val = false;
+  bool plot_pending = false;  // redraw curves.png after the validation row is written
   auto validate = [&] {
     if (val.empty()) return;
     last_val = evaluate(model, val, cfg.batch);
     have_val = true;
+    plot_pending = true;
     if (last_val.loss < st.best_val) {
       st.best_val = last_val.loss;
       save((dir / "best.safetensors").string());
@@ -245,6 +248,10 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
           row += ",,,,,";
         row += fmt(cfg.optim.lr) + "," + fmt(window_graphs / std::max(secs, 1e-9)) + "\n";
         append_line(metrics_path, row);
+        if (plot_pending) {
+          plot_training_curves(metrics_path, (dir / "curves.png").string());
+          plot_pending = false;
+        }
         bar.set_postfix("loss " + fmt(st.sum[0] / st.sum_count) +
                         (have_val ? " val " + fmt(last_val.loss) : ""));
         for (double& s : st.sum) s = 0;
@@ -266,6 +273,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
     }
   }
   bar.finish();
+  plot_training_curves(metrics_path, (dir / "curves.png").string());
   // Every epoch ends with a checkpoint, so a finished run needs only the inference weights.
   if (!result.interrupted) nn::save_weights(model, (dir / "model.safetensors").string());
   if (!have_val) validate();

@@ -3,6 +3,7 @@
 //
 // Run folder layout (everything is written atomically):
 //   config.yaml                 the resolved config of the run
+//   curves.png                  the curves of metrics.csv (PNG), redrawn at every validation
 //   metrics.csv                 step, epoch, train losses per head, validation metrics, lr,
 //   graphs/s checkpoints/step-N.safetensors   the newest `keep_checkpoints` (model, Adagrad, step,
 //   RNGs,

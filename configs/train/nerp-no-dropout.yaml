@@ -1,0 +1,29 @@
+# Table III ablation "w/o Dropout": the δ-proposal net without dropout, so its proposals are
+# deterministic. The other two ablations (no object selector, no goal net) are planner-time
+# switches of the same trained model (configs/eval/table3.yaml), not separate trainings.
+# Identical to configs/train/nerp.yaml except model.delta_dropout.
+model:
+  hidden: 512
+  selector_hidden: [512, 256]
+  delta_hidden: [512, 384, 256, 128]
+  goal_hidden: [512, 256]
+  delta_dropout: 0.0
+optim:
+  lr: 0.01
+  lr_decay: 0.0
+  weight_decay: 0.0
+  initial_accumulator_value: 0.0
+  eps: 1.0e-10
+train:
+  seed: 0
+  batch: 64
+  epochs: 30
+  threads: 0
+  log_every: 50
+  val_every: 500
+  checkpoint_every: 500
+  keep_checkpoints: 3
+data:
+  val_fraction: 0.1
+  extra_goal_negatives: 0
+  negative_radius: 0.02

@@ -1,0 +1,53 @@
+// The shipped training configs parse, have no unknown keys and mean what their comments say.
+#include <gtest/gtest.h>
+
+#include "train/core_train_config.h"
+
+namespace nerp {
+namespace {
+
+const std::string kConfigs = std::string(NERP_SOURCE_DIR) + "/configs/train/";
+
+TEST(ConfigFiles, NerpYamlIsThePaperSetup) {
+  Config cfg = Config::load(kConfigs + "nerp.yaml");
+  const auto c = train::CoreTrainConfig::from(cfg);
+  cfg.check_unknown_keys();
+  EXPECT_EQ(c.model.hidden, 512);
+  EXPECT_EQ(c.model.delta_hidden, (std::vector<int>{512, 384, 256, 128}));
+  EXPECT_EQ(c.model.delta_dropout, 0.5);
+  EXPECT_EQ(c.optim.lr, 0.01);
+  EXPECT_EQ(c.optim.eps, 1e-10);
+}
+
+TEST(ConfigFiles, NoDropoutAblationDiffersOnlyInDropout) {
+  Config a = Config::load(kConfigs + "nerp.yaml");
+  Config b = Config::load(kConfigs + "nerp-no-dropout.yaml");
+  auto ca = train::CoreTrainConfig::from(a), cb = train::CoreTrainConfig::from(b);
+  b.check_unknown_keys();
+  EXPECT_EQ(cb.model.delta_dropout, 0.0);
+  ca.model.delta_dropout = 0.0;
+  EXPECT_EQ(ca.model.delta_hidden, cb.model.delta_hidden);
+  EXPECT_EQ(ca.batch, cb.batch);
+  EXPECT_EQ(ca.epochs, cb.epochs);
+}
+
+TEST(ConfigFiles, TyposAndBadValuesAreNamed) {
+  Config typo = Config::parse("train:\n  bacth: 64\n", "typo.yaml");
+  train::CoreTrainConfig::from(typo);
+  try {
+    typo.check_unknown_keys();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("train.bacth"), std::string::npos) << e.what();
+  }
+  Config bad = Config::parse("train:\n  batch: 0\n", "bad.yaml");
+  try {
+    train::CoreTrainConfig::from(bad);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml: train.batch"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nerp
