@@ -9,6 +9,7 @@ BUILD_PKGS=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libbullet-dev
+  libpcl-dev libopencv-dev
 )
 FIXTURE_PKGS=(python3 python3-numpy python3-torch libopenblas0-pthread)
 

@@ -1,0 +1,25 @@
+# graph/: segmentation of observed clouds, object features, alignment, the scene graph.
+# Depends on core, PCL and OpenCV; PCL and OpenCV types stay inside graph/*.cpp, so both are
+# PRIVATE and users of nerp_graph never compile their headers (DESIGN.md section 2).
+file(GLOB NERP_GRAPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(nerp_graph STATIC ${NERP_GRAPH_SOURCES})
+target_include_directories(nerp_graph PUBLIC ${CMAKE_SOURCE_DIR})
+
+# Only the components used: the full PCL config drags in VTK (which needs MPI::MPI_C, hence the
+# C language in the top-level project(), DESIGN.md section 6) and many more libraries.
+find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search sample_consensus segmentation)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+target_link_libraries(nerp_graph PUBLIC nerp_core PRIVATE pcl_common pcl_kdtree pcl_search
+                                                   pcl_sample_consensus pcl_segmentation ${OpenCV_LIBS})
+# SYSTEM: warnings inside PCL/OpenCV headers are not ours to fix.
+target_include_directories(nerp_graph SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+# Debian's libpcl is built for baseline x86-64 (16-byte Eigen alignment). Code compiled with
+# -march=native (AVX-512: 64-byte Eigen alignment, handmade aligned malloc) must not share Eigen
+# or PCL objects with it: a PointCloud allocated on one side and freed on the other corrupts the
+# heap. So the one file that touches PCL is compiled for baseline x86-64 like libpcl, and its
+# interface (graph/pcl_clustering.h) passes only std::vector and raw floats.
+if(NERP_NATIVE)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/pcl_clustering.cpp PROPERTIES
+                              COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
+endif()

@@ -1,0 +1,26 @@
+#pragma once
+// One segmented object of an observation: which points of the cloud it owns, and its cloud.
+#include <cstdint>
+#include <vector>
+
+#include "core/tensor.h"
+#include "graph/observed_cloud.h"
+
+namespace nerp::graph {
+
+struct Segment {
+  std::vector<std::int32_t> indices;  // (n) rows of the observed cloud, ascending
+  Mat points;                         // (n, 3) those rows' xyz, table frame
+  Mat rgb;                            // (n, 3) those rows' colours in [0, 1]
+  std::int32_t instance_id = -1;      // oracle: the renderer's id; pcl: -1 (unknown)
+
+  Index size() const { return points.rows(); }
+  Vec3 centroid() const;  // requires: size() > 0
+};
+
+// Gathers the rows `indices` of `cloud` into a Segment.
+//   requires: every index in [0, cloud.size()); throws nerp::Error otherwise.
+Segment make_segment(const ObservedCloud& cloud, std::vector<std::int32_t> indices,
+                     std::int32_t instance_id = -1);
+
+}  // namespace nerp::graph
