@@ -1,5 +1,6 @@
 #include "nn/collision_net.h"
 
+#include <algorithm>
 #include <numeric>
 #include <string>
 

@@ -18,11 +18,17 @@ void check_points(const PointsRef<T>& pos, const char* what) {
   NERP_CHECK(pos.allFinite(), std::string(what) + ": point cloud has non-finite coordinates");
 }
 
+// A cloud as three coordinate columns, so distance passes over all points vectorise.
 template <typename T>
-T squared_distance(const T* a, const T* b) {
-  const T dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-  return dx * dx + dy * dy + dz * dz;
-}
+struct Columns {
+  using Array = Eigen::Array<T, Eigen::Dynamic, 1>;
+  Array x, y, z;
+  explicit Columns(const PointsRef<T>& pos) : x(pos.col(0)), y(pos.col(1)), z(pos.col(2)) {}
+  // out(i) = ||p_i - p_c||^2, summed in the order (dx^2 + dy^2) + dz^2.
+  void squared_distances(std::int32_t c, Array& out) const {
+    out = (x - x(c)).square() + (y - y(c)).square() + (z - z(c)).square();
+  }
+};
 
 }  // namespace
 
@@ -41,24 +47,19 @@ std::vector<std::int32_t> farthest_point_sampling(const PointsRef<T>& pos, doubl
   const std::int32_t k = fps_sample_count(n, ratio);
   std::vector<std::int32_t> chosen;
   chosen.reserve(static_cast<std::size_t>(k));
-  // dist[i]: squared distance of point i to the chosen set, updated once per pick.
-  std::vector<T> dist(static_cast<std::size_t>(n), std::numeric_limits<T>::infinity());
-  const T* p = pos.data();
-  const Index stride = pos.outerStride();
+  const Columns<T> cols(pos);
+  // dist(i): squared distance of point i to the chosen set; d: to the latest pick.
+  typename Columns<T>::Array dist(n), d(n);
+  dist.setConstant(std::numeric_limits<T>::infinity());
   std::int32_t last = 0;
   chosen.push_back(last);
   for (std::int32_t pick = 1; pick < k; ++pick) {
-    const T* c = p + last * stride;
-    T best = -1;  // below every distance, so the first maximum wins (torch.argmax)
+    cols.squared_distances(last, d);
+    dist = dist.min(d);
+    // The first index holding the maximum (torch.argmax): a vectorised max, then a scan.
+    const T best = dist.maxCoeff();
     std::int32_t arg = 0;
-    for (std::int32_t i = 0; i < n; ++i) {
-      const T d = std::min(dist[i], squared_distance(p + i * stride, c));
-      dist[i] = d;
-      if (d > best) {
-        best = d;
-        arg = i;
-      }
-    }
+    while (dist(arg) != best) ++arg;
     last = arg;
     chosen.push_back(last);
   }
@@ -75,21 +76,24 @@ void append_ball_query(const PointsRef<T>& pos, const std::vector<std::int32_t>&
              "ball query: max_neighbours must be >= 1, got " + std::to_string(max_neighbours));
   const auto n = static_cast<std::int32_t>(pos.rows());
   const T r2 = static_cast<T>(r * r);
-  const T* p = pos.data();
-  const Index stride = pos.outerStride();
+  const Columns<T> cols(pos);
+  typename Columns<T>::Array d(n);
+  std::vector<std::int32_t> hits(static_cast<std::size_t>(n) + 1);  // one spare slot, see below
   out.items.reserve(out.items.size() + centroids.size() * static_cast<std::size_t>(max_neighbours));
   out.offsets.reserve(out.offsets.size() + centroids.size());
   for (const std::int32_t c : centroids) {
     NERP_CHECK(c >= 0 && c < n, "ball query: centroid index " + std::to_string(c) +
                                     " out of range for " + std::to_string(n) + " points");
-    const T* pc = p + c * stride;
+    cols.squared_distances(c, d);
+    // Branch-free collection: always write the candidate, advance only on a hit (the write
+    // past the last hit lands in the spare slot).
     int found = 0;
     for (std::int32_t i = 0; i < n && found < max_neighbours; ++i) {
-      if (squared_distance(p + i * stride, pc) < r2) {
-        out.items.push_back(i + item_offset);
-        ++found;
-      }
+      hits[static_cast<std::size_t>(found)] = i;
+      found += d(i) < r2 ? 1 : 0;
     }
+    for (int k = 0; k < found; ++k)
+      out.items.push_back(hits[static_cast<std::size_t>(k)] + item_offset);
     out.offsets.push_back(static_cast<std::int32_t>(out.items.size()));
   }
 }

@@ -1,5 +1,6 @@
 #include "nn/pointnet2.h"
 
+#include <algorithm>
 #include <numeric>
 #include <string>
 
@@ -132,11 +133,7 @@ PointSet<T> SetAbstraction<T>::forward(const PointSet<T>& in) const {
     for (const std::int32_t c : local) centroids.push_back(c + o);
     out.offsets.push_back(static_cast<std::int32_t>(centroids.size()));
   }
-  out.pos = take_rows(in.pos, centroids);                        // (M, 3)
-  std::vector<std::int32_t> pair_centroid(groups.items.size());  // pair -> its centroid s
-  for (std::int32_t s = 0; s < groups.num_lists(); ++s)
-    std::fill(pair_centroid.begin() + groups.offsets[s],
-              pair_centroid.begin() + groups.offsets[s + 1], s);
+  out.pos = take_rows(in.pos, centroids);  // (M, 3)
 
   // The first layer on a pair is W [x_j, pos_j - pos_c] + b = (W [x_j, pos_j] + b) - W [0, pos_c]:
   // computed once per point and once per centroid, then gathered, instead of a GEMM over every
@@ -147,16 +144,48 @@ PointSet<T> SetAbstraction<T>::forward(const PointSet<T>& in) const {
   centroid_input.rightCols(3) = out.pos;
   const ag::Var<T> per_centroid =
       ag::linear(ag::Var<T>(std::move(centroid_input)), first.weight);  // (M, h0)
-  ag::Var<T> h = ag::sub(ag::gather_rows(per_point, groups.items),
-                         ag::gather_rows(per_centroid, pair_centroid));  // (pairs, h0)
-  if (mlp_.num_layers() > 1) h = mlp_.forward_without_last_relu(ag::relu(h), 1);
-  // Pairs are stored centroid after centroid: centroid s pools pair rows groups.offsets[s..s+1).
-  ag::IndexLists pairs_of;
-  pairs_of.offsets = std::move(groups.offsets);
-  pairs_of.items.resize(groups.items.size());
-  std::iota(pairs_of.items.begin(), pairs_of.items.end(), 0);
-  out.x = ag::relu(ag::segment_max(h, pairs_of));  // (M, out)
+
+  // Without gradients (the planner), centroids go in blocks of ~kChunkPairs pairs so the pair
+  // tensors stay in cache; with gradients one block, since every gather's backward scatters
+  // into a buffer the size of its source. Same values either way.
+  const std::int32_t m = groups.num_lists();
+  if (ag::grad_enabled()) {
+    out.x = pool(per_point, per_centroid, groups, 0, m);
+    return out;
+  }
+  std::vector<ag::Var<T>> blocks;
+  for (std::int32_t s0 = 0; s0 < m;) {
+    std::int32_t s1 = s0 + 1;
+    while (s1 < m && groups.offsets[s1 + 1] - groups.offsets[s0] <= kChunkPairs) ++s1;
+    blocks.push_back(pool(per_point, per_centroid, groups, s0, s1));
+    s0 = s1;
+  }
+  out.x = blocks.size() == 1 ? blocks.front() : ag::concat_rows(blocks);
   return out;
+}
+
+template <typename T>
+ag::Var<T> SetAbstraction<T>::pool(const ag::Var<T>& per_point, const ag::Var<T>& per_centroid,
+                                   const ag::IndexLists& groups, std::int32_t s0,
+                                   std::int32_t s1) const {
+  const std::int32_t p0 = groups.offsets[s0], p1 = groups.offsets[s1];
+  const std::vector<std::int32_t> neighbour(groups.items.begin() + p0,
+                                            groups.items.begin() + p1);   // pair -> its point
+  std::vector<std::int32_t> centroid(static_cast<std::size_t>(p1 - p0));  // pair -> its centroid
+  // Pairs are stored centroid after centroid: centroid s pools a contiguous range of pair rows.
+  ag::IndexLists pairs_of;
+  pairs_of.offsets.resize(static_cast<std::size_t>(s1 - s0) + 1);
+  for (std::int32_t s = s0; s < s1; ++s) {
+    std::fill(centroid.begin() + (groups.offsets[s] - p0),
+              centroid.begin() + (groups.offsets[s + 1] - p0), s);
+    pairs_of.offsets[static_cast<std::size_t>(s - s0) + 1] = groups.offsets[s + 1] - p0;
+  }
+  pairs_of.items.resize(centroid.size());
+  std::iota(pairs_of.items.begin(), pairs_of.items.end(), 0);
+  ag::Var<T> h = ag::sub(ag::gather_rows(per_point, neighbour),
+                         ag::gather_rows(per_centroid, centroid));  // (pairs, h0)
+  if (mlp_.num_layers() > 1) h = mlp_.forward_without_last_relu(ag::relu(h), 1);
+  return ag::relu(ag::segment_max(h, pairs_of));  // (s1 - s0, out)
 }
 
 template <typename T>

@@ -85,6 +85,12 @@ class SetAbstraction : public Module<T> {
   PointSet<T> forward(const PointSet<T>& in) const;
 
  private:
+  static constexpr std::int32_t kChunkPairs = 8192;
+  // relu(max over each centroid's pairs of the MLP) for centroids [s0, s1).
+  // per_point (N, h0), per_centroid (M, h0) -> (s1 - s0, out)
+  ag::Var<T> pool(const ag::Var<T>& per_point, const ag::Var<T>& per_centroid,
+                  const ag::IndexLists& groups, std::int32_t s0, std::int32_t s1) const;
+
   double ratio_, radius_;
   int max_neighbours_;
   ReluMlp<T> mlp_;

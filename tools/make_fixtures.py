@@ -257,12 +257,144 @@ def joint_fixture(out_dir):
     write_safetensors(os.path.join(out_dir, "joint.safetensors"), t, meta("joint", 3, cfg))
 
 
+# ---------------------------------------------------------------- PointNet++ collision net
+# Written from the definitions (torch_cluster's fps/radius, PyG's NormalizeScale and PointNet
+# convolution), without torch_geometric and without the C++ side's first-layer factorisation.
+
+
+def normalize_scale(pos):
+    """PyG NormalizeScale: centre at the mean, scale by 0.999999 / max |coordinate|."""
+    pos = pos - pos.mean(dim=-2, keepdim=True)
+    return pos * ((1 / pos.abs().max()) * 0.999999)
+
+
+def fps(pos, ratio):
+    """torch_cluster.fps(random_start=False): start at 0, take the argmax of the distance."""
+    k = int(np.ceil(np.float32(pos.shape[0]) * np.float32(ratio)))
+    chosen = [0]
+    dist = ((pos - pos[0]) ** 2).sum(dim=1)
+    for _ in range(1, k):
+        i = int(torch.argmax(dist))  # first maximum on ties
+        chosen.append(i)
+        dist = torch.minimum(dist, ((pos - pos[i]) ** 2).sum(dim=1))
+    return chosen
+
+
+def ball(pos, c, r, max_neighbours):
+    """torch_cluster.radius (CUDA order): the first max_neighbours points with d^2 < r^2."""
+    d = ((pos - pos[c]) ** 2).sum(dim=1)
+    return [j for j in range(pos.shape[0]) if d[j] < r * r][:max_neighbours]
+
+
+class ReluMlp(tnn.Module):
+    """Linear -> ReLU per layer (PyG's PointNet++ example MLP without BatchNorm)."""
+
+    def __init__(self, sizes):
+        super().__init__()
+        self.layers = tnn.ModuleList(tnn.Linear(a, b) for a, b in zip(sizes[:-1], sizes[1:]))
+
+    def forward(self, x):
+        for layer in self.layers:
+            x = torch.relu(layer(x))
+        return x
+
+
+class SetAbstraction(tnn.Module):
+    def __init__(self, ratio, r, max_neighbours, sizes):
+        super().__init__()
+        self.ratio, self.r, self.max_neighbours = ratio, r, max_neighbours
+        self.mlp = ReluMlp(sizes)
+
+    def forward(self, x, pos, offsets):
+        out, new_pos, new_offsets, centroids = [], [], [0], []
+        for b in range(len(offsets) - 1):
+            px, xx = pos[offsets[b]:offsets[b + 1]], x[offsets[b]:offsets[b + 1]]
+            idx = fps(px, self.ratio)
+            for c in idx:
+                nb = ball(px, c, self.r, self.max_neighbours)
+                msg = torch.cat([xx[nb], px[nb] - px[c]], dim=1)
+                out.append(self.mlp(msg).max(dim=0).values)
+            new_pos.append(px[idx])
+            new_offsets.append(new_offsets[-1] + len(idx))
+            centroids.append(idx)
+        return torch.stack(out), torch.cat(new_pos), new_offsets, centroids
+
+
+class GlobalSetAbstraction(tnn.Module):
+    def __init__(self, sizes):
+        super().__init__()
+        self.mlp = ReluMlp(sizes)
+
+    def forward(self, x, pos, offsets):
+        h = self.mlp(torch.cat([x, pos], dim=1))
+        return torch.stack([h[offsets[b]:offsets[b + 1]].max(dim=0).values
+                            for b in range(len(offsets) - 1)])
+
+
+class CollisionNet(tnn.Module):
+    def __init__(self, c):
+        super().__init__()
+        mn = c["max_neighbours"]
+        self.sa1 = SetAbstraction(c["sa1_ratio"], c["sa1_radius"], mn,
+                                  [c["in_features"] + 3] + c["sa1_hidden"])
+        self.sa2 = SetAbstraction(c["sa2_ratio"], c["sa2_radius"], mn,
+                                  [c["sa1_hidden"][-1] + 3] + c["sa2_hidden"])
+        self.global_sa = GlobalSetAbstraction([c["sa2_hidden"][-1] + 3] + c["global_hidden"])
+        self.head = Mlp([c["global_hidden"][-1]] + c["head_hidden"] + [1])
+
+    def forward(self, x, pos, offsets):
+        x, pos, offsets, c1 = self.sa1(x, pos, offsets)
+        x, pos, offsets, c2 = self.sa2(x, pos, offsets)
+        return self.head(self.global_sa(x, pos, offsets)), c1, c2
+
+
+def collision_config():
+    """The paper's ratios and radii with narrow layers (a small fixture), and a neighbour cap
+    the ~40-point clouds reach, so truncation in index order is exercised."""
+    return dict(in_features=1, max_neighbours=8, sa1_ratio=0.5, sa1_radius=0.4,
+                sa1_hidden=[8, 8, 16], sa2_ratio=0.25, sa2_radius=0.6, sa2_hidden=[16, 12],
+                global_hidden=[16, 24], head_hidden=[16, 8])
+
+
+def collision_fixture(out_dir):
+    torch.manual_seed(4)
+    cfg = collision_config()
+    net = CollisionNet(cfg)
+    t = params(net, "param")
+    sizes = [(19, 21), (26, 18)]  # (moved, other) points of each pair
+    xs, poss, offsets = [], [], [0]
+    for b, (p0, p1) in enumerate(sizes):
+        moved = torch.randn(p0, 3) * 0.04 + torch.tensor([0.1, 0.0, 0.05])
+        other = torch.randn(p1, 3) * torch.tensor([0.05, 0.03, 0.04]) + \
+            torch.tensor([0.1 + 0.06 * b, 0.02, 0.05])
+        pos = normalize_scale(torch.cat([moved, other]))
+        x = torch.cat([torch.zeros(p0, 1), torch.ones(p1, 1)])
+        t.update({f"cloud{b}.moved": moved.numpy(), f"cloud{b}.other": other.numpy(),
+                  f"cloud{b}.pos": pos.numpy()})
+        xs.append(x)
+        poss.append(pos)
+        offsets.append(offsets[-1] + p0 + p1)
+    targets = torch.tensor([[1.0], [0.0]])
+    logits, c1, c2 = net(torch.cat(xs), torch.cat(poss), offsets)
+    loss = tnn.functional.binary_cross_entropy_with_logits(logits, targets)
+    loss.backward()
+    t.update(grads(net))
+    for b in range(len(sizes)):
+        t[f"cloud{b}.sa1_centroids"] = np.array(c1[b], dtype=np.int64)
+        t[f"cloud{b}.sa2_centroids"] = np.array(c2[b], dtype=np.int64)
+    t.update({"logits": logits.detach().numpy(), "targets": targets.numpy(),
+              "loss": np.array([loss.item()])})
+    write_safetensors(os.path.join(out_dir, "collision.safetensors"), t,
+                      meta("collision", 4, cfg))
+
+
 def main():
     out_dir = sys.argv[1] if len(sys.argv) > 1 else "tests/fixtures"
     os.makedirs(out_dir, exist_ok=True)
     mlp_fixture(out_dir)
     kgnn_fixture(out_dir)
     joint_fixture(out_dir)
+    collision_fixture(out_dir)
     for f in sorted(os.listdir(out_dir)):
         print(f"{out_dir}/{f}: {os.path.getsize(os.path.join(out_dir, f))} bytes")
 
