@@ -1,0 +1,63 @@
+#pragma once
+// Random rearrangement problems (paper IV-D): N objects placed collision-free at random (x, y,
+// yaw) on a table of random size; the target gives every object the place of another one (a
+// derangement), so each goal is occupied at the start. A problem whose target arrangement
+// cannot be made collision-free within the attempt limits is reported as a failure, never a hang.
+#include <optional>
+
+#include "core/rng.h"
+#include "sim/scene.h"
+#include "sim/shape_sampler.h"
+
+namespace nerp::sim {
+
+struct Range {
+  double lo, hi;
+};
+
+struct SceneSamplerParams {
+  int num_objects = 5;  // 2..8
+  Range table_size_x{0.6, 0.9};
+  Range table_size_y{0.45, 0.7};
+  double table_thickness = 0.04;
+  std::vector<ShapeFamily> families = FamilySplit{}.train;
+  ShapeSamplerParams shapes;
+  double min_gap = 0.01;           // clearance between objects, in both arrangements (metres)
+  double edge_margin = 0.01;       // clearance from the table edge (metres)
+  bool random_target_yaw = false;  // false: objects keep their yaw (moves are translations)
+  int placement_attempts = 200;    // random poses tried per object
+  int layout_attempts = 20;        // initial layouts tried per problem
+  int target_attempts = 50;        // derangements tried per layout
+
+  // Throws nerp::Error naming the field and value: num_objects outside 2..8, bad ranges,
+  // non-positive attempt limits, or more objects than can fit on the largest table.
+  void validate() const;
+};
+
+struct SamplerStats {
+  int problems = 0;        // sample() calls
+  int failures = 0;        // of those, problems that could not be made
+  int layout_retries = 0;  // initial layouts abandoned
+  int target_retries = 0;  // derangements rejected (collision or off the table)
+};
+
+class SceneSampler {
+ public:
+  explicit SceneSampler(const SceneSamplerParams& params);  // validates
+
+  // One problem drawn from rng (its state advances), or nullopt when it could not be made
+  // (counted in stats().failures). Same rng state, same problem.
+  std::optional<SceneSpec> sample(Rng& rng);
+
+  const SamplerStats& stats() const { return stats_; }
+  const SceneSamplerParams& params() const { return params_; }
+
+ private:
+  SceneSamplerParams params_;
+  SamplerStats stats_;
+};
+
+// A uniformly random permutation of 0..n-1 without fixed points (n >= 2).
+std::vector<int> random_derangement(int n, Rng& rng);
+
+}  // namespace nerp::sim

@@ -1,0 +1,437 @@
+#include "sim/world.h"
+
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+
+#include "core/error.h"
+
+namespace nerp::sim {
+namespace {
+
+// Small margins keep Bullet's surfaces within 0.1 mm of the analytic ones (DESIGN.md section 6).
+// Box and cylinder keep their outer size (Bullet shrinks the core); hulls and cones grow by it.
+constexpr btScalar kMargin = btScalar(1e-4);
+
+btVector3 bt(const Eigen::Vector3d& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
+Eigen::Vector3d eig(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
+
+btTransform bt(const Eigen::Isometry3d& p) {
+  const Eigen::Quaterniond q(p.linear());
+  return btTransform(
+      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+      bt(Eigen::Vector3d(p.translation())));
+}
+Eigen::Isometry3d eig(const btTransform& t) {
+  const btQuaternion q = t.getRotation();
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  p.translation() = eig(t.getOrigin());
+  return p;
+}
+
+// An exact ellipsoid for GJK/EPA by its support function, S^2 d / |S d| (S = diag(semi-axes)).
+// Bullet has none, and a fine hull of one made support queries (a linear scan of its points)
+// the cost of every collision test.
+class EllipsoidShape : public btConvexInternalShape {
+ public:
+  // The core shrinks by the margin so that core + margin stays within ~margin of the ellipsoid.
+  EllipsoidShape(const btVector3& semi, btScalar margin) : semi_(semi) {
+    m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
+    setMargin(margin);
+    core_ = semi_ - btVector3(margin, margin, margin);
+  }
+  btVector3 localGetSupportingVertexWithoutMargin(const btVector3& d) const override {
+    const btVector3 sd = core_ * d;
+    const btScalar n = sd.length();
+    if (n < SIMD_EPSILON) return btVector3(core_.x(), 0, 0);
+    return core_ * sd / n;
+  }
+  void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* dirs, btVector3* out,
+                                                         int count) const override {
+    for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(dirs[i]);
+  }
+  void getAabb(const btTransform& t, btVector3& lo, btVector3& hi) const override {
+    // Half extent along world axis i: |row i of (R S)|.
+    const btMatrix3x3& r = t.getBasis();
+    btVector3 e;
+    for (int i = 0; i < 3; ++i) e[i] = (r[i] * semi_).length();
+    lo = t.getOrigin() - e;
+    hi = t.getOrigin() + e;
+  }
+  void calculateLocalInertia(btScalar mass, btVector3& inertia) const override {
+    const btVector3 s2 = semi_ * semi_;
+    inertia = btVector3(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y()) * (mass / 5);
+  }
+  const char* getName() const override { return "nerp::EllipsoidShape"; }
+
+ private:
+  btVector3 semi_, core_;
+};
+
+// The convex hull of a union of convex parts, by its support function (the best of the parts'
+// supports). One GJK against it tells that two objects are clear of each other, which saves the
+// hundreds of part-pair tests that two bowls near each other would otherwise need.
+class UnionHullShape : public btConvexInternalShape {
+ public:
+  UnionHullShape() {
+    m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
+    setMargin(0);  // the parts' supports already include their margins
+  }
+  void add(const btConvexShape* part, const btTransform& local) { parts_.push_back({part, local}); }
+  btVector3 localGetSupportingVertexWithoutMargin(const btVector3& d) const override {
+    btVector3 best(0, 0, 0);
+    btScalar best_dot = -BT_LARGE_FLOAT;
+    for (const auto& [part, local] : parts_) {
+      const btVector3 p = local(part->localGetSupportingVertex(local.getBasis().transpose() * d));
+      const btScalar dot = p.dot(d);
+      if (dot > best_dot) {
+        best_dot = dot;
+        best = p;
+      }
+    }
+    return best;
+  }
+  void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* dirs, btVector3* out,
+                                                         int count) const override {
+    for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(dirs[i]);
+  }
+  void getAabb(const btTransform& t, btVector3& lo, btVector3& hi) const override {
+    lo = btVector3(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT);
+    hi = -lo;
+    for (const auto& [part, local] : parts_) {
+      btVector3 a, b;
+      part->getAabb(t * local, a, b);
+      lo.setMin(a);
+      hi.setMax(b);
+    }
+  }
+  void calculateLocalInertia(btScalar, btVector3& inertia) const override { inertia.setZero(); }
+  const char* getName() const override { return "nerp::UnionHullShape"; }
+
+ private:
+  std::vector<std::pair<const btConvexShape*, btTransform>> parts_;
+};
+
+std::unique_ptr<btConvexShape> make_bullet_shape(const ConvexPart& part) {
+  std::unique_ptr<btConvexShape> s;
+  const Eigen::Vector3d& d = part.dims;
+  switch (part.kind) {
+    case PartKind::kBox:
+      s = std::make_unique<btBoxShape>(bt(d));
+      break;
+    case PartKind::kSphere:
+      return std::make_unique<btSphereShape>(btScalar(d.x()));  // its margin is its radius
+    case PartKind::kCylinder:
+      s = std::make_unique<btCylinderShapeZ>(bt(d));
+      break;
+    case PartKind::kCone:
+      s = std::make_unique<btConeShapeZ>(btScalar(d.x()), btScalar(d.z()));
+      break;
+    case PartKind::kEllipsoid:
+      return std::make_unique<EllipsoidShape>(bt(d), kMargin);
+    case PartKind::kHull: {
+      auto h = std::make_unique<btConvexHullShape>();
+      for (Eigen::Index i = 0; i < part.points.rows(); ++i)
+        h->addPoint(bt(Eigen::Vector3d(part.points.row(i).transpose())), false);
+      h->recalcLocalAabb();
+      s = std::move(h);
+      break;
+    }
+  }
+  s->setMargin(kMargin);
+  return s;
+}
+
+struct Object {
+  Shape shape;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  std::vector<std::unique_ptr<btConvexShape>> parts;  // one per shape.parts entry
+  std::unique_ptr<UnionHullShape> hull;               // convex hull of all parts
+  std::vector<btTransform> part_world;                // part frame -> table frame
+  std::vector<std::pair<btVector3, btVector3>> part_aabb;
+  btVector3 lo, hi;  // object AABB
+
+  void update() {  // after every move: Bullet's cached AABBs are not refreshed by itself
+    part_world.resize(parts.size());
+    part_aabb.resize(parts.size());
+    lo = btVector3(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT);
+    hi = -lo;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      part_world[i] = bt(pose * shape.parts[i].pose);
+      parts[i]->getAabb(part_world[i], part_aabb[i].first, part_aabb[i].second);
+      lo.setMin(part_aabb[i].first);
+      hi.setMax(part_aabb[i].second);
+    }
+  }
+};
+
+// Gap between the AABBs (0 when they overlap): a lower bound on the surface distance.
+double aabb_gap(const btVector3& alo, const btVector3& ahi, const btVector3& blo,
+                const btVector3& bhi) {
+  double g2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double g = std::max({0.0, double(alo[k] - bhi[k]), double(blo[k] - ahi[k])});
+    g2 += g * g;
+  }
+  return std::sqrt(g2);
+}
+
+}  // namespace
+
+struct World::Impl {
+  TableSpec table;
+  int next_id = 1;
+  std::map<int, Object> objects;
+
+  Object& get(int id) {
+    auto it = objects.find(id);
+    NERP_CHECK(it != objects.end(), "World: no object with id " + std::to_string(id));
+    return it->second;
+  }
+  const Object& get(int id) const { return const_cast<Impl*>(this)->get(id); }
+};
+
+World::World(const TableSpec& table) : impl_(std::make_unique<Impl>()) {
+  table.validate();
+  impl_->table = table;
+}
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+const TableSpec& World::table() const {
+  return impl_->table;
+}
+
+int World::add(const Shape& shape, const Eigen::Isometry3d& pose) {
+  NERP_CHECK(!shape.parts.empty(), "World::add: shape has no collision parts");
+  const int id = impl_->next_id++;
+  Object& o = impl_->objects[id];
+  o.shape = shape;
+  o.pose = pose;
+  o.hull = std::make_unique<UnionHullShape>();
+  for (const ConvexPart& p : shape.parts) {
+    o.parts.push_back(make_bullet_shape(p));
+    o.hull->add(o.parts.back().get(), bt(p.pose));
+  }
+  o.update();
+  return id;
+}
+
+void World::set_pose(int id, const Eigen::Isometry3d& pose) {
+  Object& o = impl_->get(id);
+  o.pose = pose;
+  o.update();
+}
+
+void World::remove(int id) {
+  impl_->get(id);
+  impl_->objects.erase(id);
+}
+
+bool World::contains(int id) const {
+  return impl_->objects.count(id) > 0;
+}
+
+std::vector<int> World::ids() const {
+  std::vector<int> v;
+  for (const auto& [id, o] : impl_->objects) v.push_back(id);
+  return v;
+}
+
+const Shape& World::shape(int id) const {
+  return impl_->get(id).shape;
+}
+const Eigen::Isometry3d& World::pose(int id) const {
+  return impl_->get(id).pose;
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> World::bounds(int id) const {
+  const Object& o = impl_->get(id);
+  return {eig(o.lo), eig(o.hi)};
+}
+
+namespace {
+
+double gjk_distance(const btConvexShape* a, const btTransform& ta, const btConvexShape* b,
+                    const btTransform& tb, btVoronoiSimplexSolver& simplex,
+                    btGjkEpaPenetrationDepthSolver& epa) {
+  btGjkPairDetector gjk(a, b, &simplex, &epa);
+  btGjkPairDetector::ClosestPointInput in;
+  in.m_transformA = ta;
+  in.m_transformB = tb;
+  in.m_maximumDistanceSquared = BT_LARGE_FLOAT;
+  btPointCollector out;
+  gjk.getClosestPoints(in, out, nullptr);
+  return out.m_hasResult ? double(out.m_distance) : std::numeric_limits<double>::infinity();
+}
+
+// Minimum signed distance over the part pairs of two objects. Shortcuts, all exact for what the
+// callers ask: when the objects' hulls are farther apart than `enough`, that lower bound is
+// returned; part pairs whose bounds are farther apart than max_distance are skipped; and it
+// returns as soon as a pair is closer than stop_below (a collision needs only one such pair).
+double min_part_distance(const Object& oa, const Object& ob, double max_distance, double stop_below,
+                         double enough) {
+  const double far = aabb_gap(oa.lo, oa.hi, ob.lo, ob.hi);
+  if (far > max_distance) return far;
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  const btTransform ta = bt(oa.pose), tb = bt(ob.pose);
+  if (oa.parts.size() > 1 || ob.parts.size() > 1) {
+    const double hull = gjk_distance(oa.hull.get(), ta, ob.hull.get(), tb, simplex, epa);
+    if (hull > enough) return hull;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < oa.parts.size(); ++i) {
+    for (std::size_t j = 0; j < ob.parts.size(); ++j) {
+      const auto& [alo, ahi] = oa.part_aabb[i];
+      const auto& [blo, bhi] = ob.part_aabb[j];
+      // A part pair whose bounds are apart by more than the best distance so far cannot lower
+      // the minimum; overlapping bounds (gap 0) can always hold a deeper penetration.
+      const double gap = aabb_gap(alo, ahi, blo, bhi);
+      if (gap > max_distance || (gap > 0 && gap > best)) continue;
+      best = std::min(best, gjk_distance(oa.parts[i].get(), oa.part_world[i], ob.parts[j].get(),
+                                         ob.part_world[j], simplex, epa));
+      if (best < stop_below) return best;
+    }
+  }
+  // Every part pair was culled: the bounds gap is a lower bound, and larger than max_distance
+  // or than a pair we did compute.
+  return std::isfinite(best) ? best : std::max(far, max_distance + 1e-9);
+}
+
+}  // namespace
+
+double World::distance(int a, int b, double max_distance) const {
+  NERP_CHECK(a != b, "World::distance: a and b are the same object (id " + std::to_string(a) + ")");
+  return min_part_distance(impl_->get(a), impl_->get(b), max_distance,
+                           -std::numeric_limits<double>::infinity(), max_distance);
+}
+
+bool World::collides(int a, int b, double clearance) const {
+  NERP_CHECK(a != b, "World::collides: a and b are the same object (id " + std::to_string(a) + ")");
+  const double threshold = clearance - kContactTolerance;
+  return min_part_distance(impl_->get(a), impl_->get(b), std::max(clearance, 0.0) + 1e-3, threshold,
+                           threshold) < threshold;
+}
+
+std::vector<int> World::colliding_with(int id, double clearance) const {
+  impl_->get(id);
+  std::vector<int> out;
+  for (const auto& [other, o] : impl_->objects)
+    if (other != id && collides(id, other, clearance)) out.push_back(other);
+  return out;
+}
+
+bool World::on_table(int id, double inset) const {
+  const Object& o = impl_->get(id);
+  const TableSpec& t = impl_->table;
+  const double hx = t.half_x() - inset, hy = t.half_y() - inset;
+  const btVector3 dirs[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, -1}};
+  for (std::size_t i = 0; i < o.parts.size(); ++i) {
+    const btTransform& w = o.part_world[i];
+    for (const btVector3& d : dirs) {
+      // Support point of the part in world direction d (with its margin).
+      const btVector3 p = w(o.parts[i]->localGetSupportingVertex(w.getBasis().transpose() * d));
+      if (std::abs(p.x()) > hx + kContactTolerance || std::abs(p.y()) > hy + kContactTolerance ||
+          p.z() < -kContactTolerance)
+        return false;
+    }
+  }
+  return true;
+}
+
+Eigen::Isometry3d World::settle(int id, const SettleParams& sp) {
+  Object& o = impl_->get(id);
+  NERP_CHECK(sp.time_step > 0 && sp.max_time > 0 && sp.drop_height >= 0,
+             "World::settle: expected time_step > 0, max_time > 0, drop_height >= 0");
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld dyn(&dispatcher, &broadphase, &solver, &config);
+  dyn.setGravity(btVector3(0, 0, -9.81));
+
+  const TableSpec& t = impl_->table;
+  btBoxShape table_shape(
+      btVector3(btScalar(t.half_x()), btScalar(t.half_y()), btScalar(t.thickness / 2)));
+  table_shape.setMargin(kMargin);
+  btRigidBody table_body(0, nullptr, &table_shape);
+  table_body.setWorldTransform(
+      btTransform(btQuaternion::getIdentity(), btVector3(0, 0, btScalar(-t.thickness / 2))));
+  table_body.setFriction(0.8f);
+  dyn.addRigidBody(&table_body);
+
+  // The other objects, fixed. Compounds borrow the world's part shapes.
+  std::vector<std::unique_ptr<btCompoundShape>> compounds;
+  std::vector<std::unique_ptr<btRigidBody>> statics;
+  for (auto& [other, ob] : impl_->objects) {
+    if (other == id) continue;
+    auto c = std::make_unique<btCompoundShape>();
+    for (std::size_t i = 0; i < ob.parts.size(); ++i)
+      c->addChildShape(bt(ob.shape.parts[i].pose), ob.parts[i].get());
+    auto body = std::make_unique<btRigidBody>(0, nullptr, c.get());
+    body->setWorldTransform(bt(ob.pose));
+    body->setFriction(0.8f);
+    dyn.addRigidBody(body.get());
+    compounds.push_back(std::move(c));
+    statics.push_back(std::move(body));
+  }
+
+  // Bullet takes a body's origin as its centre of mass: shift the parts by an approximate one
+  // (bound-volume weighted part centres), and undo the shift when reading the pose back.
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  double total = 0;
+  for (const ConvexPart& p : o.shape.parts) {
+    const auto [lo, hi] = p.local_bounds();
+    const double v = (hi - lo).prod();
+    com += v * (p.pose * ((lo + hi) / 2));
+    total += v;
+  }
+  com /= total;
+  const Eigen::Isometry3d shift{Eigen::Translation3d(com)};
+  btCompoundShape moving;
+  for (std::size_t i = 0; i < o.parts.size(); ++i)
+    moving.addChildShape(bt(shift.inverse() * o.shape.parts[i].pose), o.parts[i].get());
+  const btScalar mass = 0.2f;
+  btVector3 inertia;
+  moving.calculateLocalInertia(mass, inertia);
+  btRigidBody body(mass, nullptr, &moving, inertia);
+  Eigen::Isometry3d start = o.pose;
+  start.translation().z() += sp.drop_height;
+  body.setWorldTransform(bt(start * shift));
+  body.setFriction(0.8f);
+  body.setRollingFriction(0.01f);
+  body.setDamping(0.05f, 0.2f);
+  dyn.addRigidBody(&body);
+
+  const int steps = static_cast<int>(std::ceil(sp.max_time / sp.time_step));
+  int still = 0;
+  for (int s = 0; s < steps && still < 30; ++s) {
+    dyn.stepSimulation(btScalar(sp.time_step), 1, btScalar(sp.time_step));
+    const bool at_rest =
+        body.getLinearVelocity().length() < 2e-3f && body.getAngularVelocity().length() < 2e-2f;
+    still = at_rest ? still + 1 : 0;
+  }
+  const Eigen::Isometry3d final_pose = eig(body.getWorldTransform()) * shift.inverse();
+  dyn.removeRigidBody(&body);
+  for (auto& b : statics) dyn.removeRigidBody(b.get());
+  dyn.removeRigidBody(&table_body);
+  set_pose(id, final_pose);
+  return final_pose;
+}
+
+}  // namespace nerp::sim

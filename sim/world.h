@@ -1,0 +1,76 @@
+#pragma once
+// A Bullet tabletop world: objects added, moved and removed by pose; exact pairwise distance and
+// penetration (GJK/EPA on the convex parts); table-bounds checks; settling a dropped object.
+//
+// Not thread-safe (Debian's Bullet is built without BT_THREADSAFE): use one World per thread.
+// Bullet types stay in world.cpp.
+#include <Eigen/Geometry>
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "sim/shape.h"
+#include "sim/table.h"
+
+namespace nerp::sim {
+
+// Surfaces closer than this into each other do not count as colliding: it absorbs the GJK/EPA
+// tolerance and Bullet's 0.1 mm collision margins.
+inline constexpr double kContactTolerance = 2e-4;
+
+struct SettleParams {
+  double drop_height = 0.03;  // metres above the resting height the object is released from
+  double max_time = 2.0;      // simulated seconds before giving up on coming to rest
+  double time_step = 1.0 / 240;
+};
+
+class World {
+ public:
+  // Throws nerp::Error when the table is invalid.
+  explicit World(const TableSpec& table);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  const TableSpec& table() const;
+
+  // Adds a copy of `shape` at `pose` (object frame -> table frame); returns its id (>= 1, never
+  // reused within a World, so ids double as instance ids in the camera's mask; 0 is the table).
+  int add(const Shape& shape, const Eigen::Isometry3d& pose);
+  int add(const Shape& shape, const PlanarPose& pose) { return add(shape, pose.isometry()); }
+  void set_pose(int id, const Eigen::Isometry3d& pose);
+  void set_pose(int id, const PlanarPose& pose) { set_pose(id, pose.isometry()); }
+  void remove(int id);
+
+  bool contains(int id) const;
+  std::vector<int> ids() const;  // ascending
+  const Shape& shape(int id) const;
+  const Eigen::Isometry3d& pose(int id) const;
+  // World-frame axis-aligned bounds of an object: (min, max).
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds(int id) const;
+
+  // Signed distance between the surfaces of objects a and b: > 0 the gap, < 0 minus the
+  // penetration depth. Exact up to GJK/EPA's tolerance (~1e-5 m). When the objects' bounds are
+  // more than `max_distance` apart it returns a value > max_distance without running GJK.
+  double distance(int a, int b, double max_distance = 0.05) const;
+  // distance(a, b) < clearance - kContactTolerance.
+  bool collides(int a, int b, double clearance = 0) const;
+  // Ids of the other objects that collide with `id`, ascending.
+  std::vector<int> colliding_with(int id, double clearance = 0) const;
+  // Whether the object's footprint lies inside the table top shrunk by `inset` on every side
+  // and nothing of it is below the top surface (beyond kContactTolerance). Exact: uses the
+  // support points of the convex parts.
+  bool on_table(int id, double inset = 0) const;
+
+  // Drops the object from drop_height above its current pose onto the table (other objects stay
+  // fixed), simulates until it rests or max_time passes, then freezes it at the final pose.
+  // Returns that pose; the object may have tipped over.
+  Eigen::Isometry3d settle(int id, const SettleParams& params = {});
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nerp::sim

@@ -1,0 +1,151 @@
+#include "sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace nerp::sim {
+namespace {
+
+Shape cube(double side) {
+  return make_shape(ShapeFamily::kBox, {side, side, side});
+}
+
+TEST(World, DistanceBetweenBoxesIsExact) {
+  World w(TableSpec{});
+  const int a = w.add(cube(0.1), PlanarPose{0, 0, 0});
+  const int b = w.add(cube(0.1), PlanarPose{0.13, 0, 0});
+  EXPECT_NEAR(w.distance(a, b), 0.03, 2e-5);
+  EXPECT_FALSE(w.collides(a, b));
+  EXPECT_TRUE(w.collides(a, b, 0.04));  // closer than the asked clearance
+  w.set_pose(b, PlanarPose{0.09, 0, 0});
+  EXPECT_NEAR(w.distance(a, b), -0.01, 2e-5);  // penetration depth
+  EXPECT_TRUE(w.collides(a, b));
+  EXPECT_EQ(w.colliding_with(a), std::vector<int>{b});
+}
+
+TEST(World, CylinderDistanceFollowsRotation) {
+  World w(TableSpec{});
+  const int a = w.add(make_shape(ShapeFamily::kCylinder, {0.03, 0.1}), PlanarPose{0, 0, 0});
+  const int b = w.add(cube(0.1), PlanarPose{0.1, 0.0, M_PI / 4});
+  // The cube's corner points at the cylinder: corner at 0.1 - 0.05 * sqrt(2) from the axis.
+  EXPECT_NEAR(w.distance(a, b), 0.1 - 0.05 * std::sqrt(2.0) - 0.03, 3e-4);
+}
+
+TEST(World, EllipsoidDistanceIsExact) {
+  World w(TableSpec{});
+  // Semi-axes (0.06, 0.03, 0.02) standing at the origin; a cube 1 cm beyond its x tip.
+  const int e = w.add(make_shape(ShapeFamily::kEllipsoid, {0.06, 0.03, 0.02}), PlanarPose{});
+  const int b = w.add(cube(0.04), PlanarPose{0.06 + 0.01 + 0.02, 0, 0});
+  EXPECT_NEAR(w.distance(e, b), 0.01, 5e-5);
+  w.set_pose(e, PlanarPose{0, 0, M_PI / 2});  // now the short axis points at the cube
+  EXPECT_NEAR(w.distance(e, b), 0.04, 5e-5);
+  w.set_pose(b, PlanarPose{0.045, 0, 0});  // 5 mm into the ellipsoid's short tip
+  EXPECT_NEAR(w.distance(e, b), -0.005, 5e-5);
+  EXPECT_TRUE(w.on_table(e));
+}
+
+TEST(World, FarObjectsSkipGjk) {
+  World w(TableSpec{});
+  const int a = w.add(cube(0.05), PlanarPose{-0.3, 0, 0});
+  const int b = w.add(cube(0.05), PlanarPose{0.3, 0, 0});
+  EXPECT_GT(w.distance(a, b, 0.01), 0.01);
+  EXPECT_FALSE(w.collides(a, b));
+}
+
+TEST(World, BowlIsConcave) {
+  World w(TableSpec{});
+  const int bowl = w.add(make_shape(ShapeFamily::kBowl, {0.08, 0.05, 0.005, 0.04}), PlanarPose{});
+  // A small cube resting on the bowl's floor is inside the bowl's hull but touches nothing.
+  Eigen::Isometry3d inside = PlanarPose{}.isometry();
+  inside.translation().z() = 0.006;  // 1 mm above the floor (thickness 5 mm)
+  const int c = w.add(cube(0.03), inside);
+  EXPECT_FALSE(w.collides(bowl, c));
+  // Hull parts carry Bullet's 0.1 mm margin outside their points.
+  EXPECT_NEAR(w.distance(bowl, c), 0.001 - 1e-4, 5e-5);
+  // Pushed into the wall it collides.
+  inside.translation().x() = 0.07;
+  inside.translation().z() = 0.03;
+  w.set_pose(c, inside);
+  EXPECT_TRUE(w.collides(bowl, c));
+}
+
+TEST(World, MugHandleCollides) {
+  World w(TableSpec{});
+  const int mug =
+      w.add(make_shape(ShapeFamily::kMug, {0.04, 0.1, 0.005, 0.02, 0.01}), PlanarPose{});
+  // A thin box beside the mug on the handle side, clear of the body but not of the handle.
+  const int b = w.add(make_shape(ShapeFamily::kBox, {0.01, 0.01, 0.1}), PlanarPose{0.055, 0, 0});
+  EXPECT_TRUE(w.collides(mug, b));
+  w.set_pose(b, PlanarPose{0, 0.055, 0});  // same radius, away from the handle
+  EXPECT_FALSE(w.collides(mug, b));
+}
+
+TEST(World, TableBounds) {
+  World w(TableSpec{0.6, 0.4, 0.04});
+  const int a = w.add(cube(0.1), PlanarPose{0.24, 0, 0});
+  EXPECT_TRUE(w.on_table(a));
+  EXPECT_FALSE(w.on_table(a, 0.02));             // 0.01 from the edge
+  w.set_pose(a, PlanarPose{0.24, 0, M_PI / 4});  // corner now over the edge
+  EXPECT_FALSE(w.on_table(a));
+  Eigen::Isometry3d sunk = PlanarPose{}.isometry();
+  sunk.translation().z() = -0.005;
+  w.set_pose(a, sunk);
+  EXPECT_FALSE(w.on_table(a));
+}
+
+TEST(World, BoundsFollowMoves) {
+  World w(TableSpec{});
+  const int a = w.add(cube(0.1), PlanarPose{0, 0, 0});
+  w.set_pose(a, PlanarPose{0.2, 0.1, 0});
+  const auto [lo, hi] = w.bounds(a);
+  EXPECT_NEAR(lo.x(), 0.15, 1e-3);
+  EXPECT_NEAR(hi.y(), 0.15, 1e-3);
+}
+
+TEST(World, AddRemoveIds) {
+  World w(TableSpec{});
+  const int a = w.add(cube(0.05), PlanarPose{});
+  const int b = w.add(cube(0.05), PlanarPose{0.2, 0, 0});
+  EXPECT_EQ(a, 1);
+  EXPECT_EQ(w.ids(), (std::vector<int>{a, b}));
+  w.remove(a);
+  EXPECT_FALSE(w.contains(a));
+  const int c = w.add(cube(0.05), PlanarPose{});
+  EXPECT_EQ(c, 3);  // ids are never reused
+  EXPECT_THROW(w.pose(a), Error);
+}
+
+TEST(World, SettleRestsOnTable) {
+  World w(TableSpec{});
+  const int a = w.add(make_shape(ShapeFamily::kCylinder, {0.03, 0.08}), PlanarPose{0.1, 0, 0.5});
+  const Eigen::Isometry3d p = w.settle(a);
+  EXPECT_NEAR(p.translation().z(), 0.0, 2e-3);
+  EXPECT_NEAR(p.translation().x(), 0.1, 5e-3);
+  EXPECT_GT(p.linear()(2, 2), 0.999);  // still upright
+  EXPECT_TRUE(w.on_table(a));
+}
+
+TEST(World, SettleOnAnotherObject) {
+  World w(TableSpec{});
+  w.add(cube(0.1), PlanarPose{});
+  Eigen::Isometry3d above = PlanarPose{}.isometry();
+  above.translation().z() = 0.12;
+  const int b = w.add(cube(0.04), above);
+  const Eigen::Isometry3d p = w.settle(b);
+  EXPECT_NEAR(p.translation().z(), 0.1, 3e-3);  // on top of the big cube
+}
+
+TEST(World, BadTableIsRejected) {
+  try {
+    World w(TableSpec{-0.5, 0.6, 0.04});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "table.size_x: expected a positive length in metres, got -0.5");
+  }
+}
+
+}  // namespace
+}  // namespace nerp::sim
