@@ -1,5 +1,6 @@
 #include "nn/adagrad.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -37,13 +38,24 @@ void Adagrad<T>::step() {
     T* sum = s.sum.data();
     const T* grad = p.var->grad().data();
     const Index n = s.sum.size();
-    // One fused pass per parameter (memory-bound: 4.8 M parameters at the paper's sizes), split
-    // over the cores for the large matrices.
-#pragma omp parallel for schedule(static) if (n > (1 << 16))
-    for (Index i = 0; i < n; ++i) {
-      const T g = grad[i] + wd * value[i];
-      sum[i] += g * g;
-      value[i] -= clr * g / (std::sqrt(sum[i]) + eps);
+    // One fused, vectorised pass per parameter (memory-bound: 4.8 M parameters at the paper's
+    // sizes), in chunks split over the cores for the large matrices.
+    constexpr Index kChunk = 1 << 14;
+    const Index chunks = (n + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(static) if (chunks > 4)
+    for (Index c = 0; c < chunks; ++c) {
+      const Index begin = c * kChunk, len = std::min(kChunk, n - begin);
+      using Arr = Eigen::Array<T, Eigen::Dynamic, 1>;
+      Eigen::Map<Arr> v(value + begin, len), acc(sum + begin, len);
+      const Eigen::Map<const Arr> g0(grad + begin, len);
+      if (wd != T(0)) {
+        const Arr g = g0 + wd * v;
+        acc += g.square();
+        v -= clr * g / (acc.sqrt() + eps);
+      } else {
+        acc += g0.square();
+        v -= clr * g0 / (acc.sqrt() + eps);
+      }
     }
   }
 }
