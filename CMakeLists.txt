@@ -19,10 +19,11 @@ option(NERP_BUILD_TESTS "Build the GoogleTest suites" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 # GCC 12 reports false positives inside its own AVX-512 intrinsics when Eigen's kernels are
-# inlined (-Wmaybe-uninitialized) and inside std::string (-Wrestrict, GCC bug 105329); neither
-# points at our code, and they would bury our warnings.
+# inlined (-Wmaybe-uninitialized; -Warray-bounds on the masked 512-bit loads Eigen uses for a
+# Vector3f) and inside std::string (-Wrestrict, GCC bug 105329); none points at our code, and
+# they would bury our warnings.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
+  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict -Wno-array-bounds)
 endif()
 if(NERP_NATIVE)
   add_compile_options(-march=native)

@@ -36,8 +36,7 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
 
   const Config d = cfg.section("data");
   c.val_fraction = d.get_double("val_fraction", c.val_fraction, 0.0, 0.9);
-  c.extra_goal_negatives = d.get_int("extra_goal_negatives", c.extra_goal_negatives, 0, 16);
-  c.negative_radius = d.get_double("negative_radius", c.negative_radius, 0.0, 1.0);
+  c.alignment = d.get_string("alignment", c.alignment, {"oracle"});
   return c;
 }
 

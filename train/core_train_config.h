@@ -18,12 +18,14 @@ struct CoreTrainConfig {
   int epochs = 30;
   int threads = 0;  // 0 = all cores
   int log_every = 50;
-  int val_every = 500;            // steps; also at the end of every epoch
-  int checkpoint_every = 500;     // steps
-  int keep_checkpoints = 3;       // newest step checkpoints kept (best.safetensors is separate)
-  double val_fraction = 0.1;      // of the problems (split by problem, not by step)
-  int extra_goal_negatives = 0;   // per goal move: perturbed δ labelled by distance (DESIGN §3)
-  double negative_radius = 0.02;  // a perturbed δ within this of δ̄ still counts as a goal move
+  int val_every = 500;         // steps; also at the end of every epoch
+  int checkpoint_every = 500;  // steps
+  int keep_checkpoints = 3;    // newest step checkpoints kept (best.safetensors is separate)
+  double val_fraction = 0.1;   // of the problems (split by problem, not by step)
+  // Object correspondence between the current and the target observation when building
+  // samples: "oracle" (the renderer's instance ids). Feature-based alignment (graph/alignment)
+  // for training samples is not wired yet.
+  std::string alignment = "oracle";
 
   // Reads the sections model, optim, train, data of `cfg`. Throws nerp::Error naming the file
   // and key for wrong types and out-of-range values; the caller runs cfg.check_unknown_keys().

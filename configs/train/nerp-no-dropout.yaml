@@ -24,6 +24,5 @@ train:
   checkpoint_every: 500
   keep_checkpoints: 3
 data:
+  alignment: oracle                    # object correspondence current<->target: oracle (instance ids)
   val_fraction: 0.1
-  extra_goal_negatives: 0
-  negative_radius: 0.02

@@ -23,6 +23,5 @@ train:
   checkpoint_every: 500
   keep_checkpoints: 3
 data:
+  alignment: oracle                    # object correspondence current<->target: oracle (instance ids)
   val_fraction: 0.1                    # of the problems: the split is by problem, not by step
-  extra_goal_negatives: 0              # extra r_Ψ negatives per goal move (perturbed δ)
-  negative_radius: 0.02                # a perturbed δ this close to δ̄ is still labelled 1

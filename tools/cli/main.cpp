@@ -11,6 +11,10 @@ int main(int argc, char** argv) {
                        std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")");
   app.require_subcommand(1);
   nerp::cli::register_bench(app);
+  nerp::cli::register_bench_datagen(*app.get_subcommand("bench"));
+  nerp::cli::register_datagen(app);
+  nerp::cli::register_render(app);
+  nerp::cli::register_train(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

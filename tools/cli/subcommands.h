@@ -5,5 +5,10 @@
 namespace nerp::cli {
 
 void register_bench(CLI::App& app);
+void register_datagen(CLI::App& app);
+void register_render(CLI::App& app);
+// Adds `datagen` under the `bench` subcommand.
+void register_bench_datagen(CLI::App& bench);
+void register_train(CLI::App& app);
 
 }  // namespace nerp::cli
