@@ -1,9 +1,16 @@
 # nerp datagen: synthetic rearrangement problems solved by the model-based expert
 # (paper IV-D). Lengths in metres, angles in degrees. The keys mirror sim/ parameter structs
-# (SceneSamplerParams, ExpertParams, CameraIntrinsics, CameraPoseRanges, DepthNoise); the
-# datagen command that reads this file comes with issue 3's second half.
-seed: 0
-problems: 7000
+# (SceneSamplerParams, ExpertParams, CameraIntrinsics, CameraPoseRanges, DepthNoise) and
+# sim/datagen_params.h. Used by `nerp datagen` and `nerp bench datagen`; unknown keys are errors.
+seed: 0               # problem i's randomness is Rng(seed).split(i)
+problems: 7000        # generator indices 0..problems-1 (scenes the sampler cannot make are skipped)
+
+datagen:
+  problems_per_shard: 250   # shard-NNNNN.h5 files; a shard is the unit of resume
+  points_per_object: 256    # each segmented object cloud resampled to this many points
+  render_scale: 0.5         # views rendered at camera.width/height times this (320x240)
+  new_pose_per_observation: false  # false: one random camera pose per problem (a fixed camera)
+  families: train           # train | held_out (unseen-object evaluation data)
 
 objects:
   # Families drawn for training scenes; the held-out ones are for unseen-object evaluation.

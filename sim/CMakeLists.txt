@@ -14,3 +14,12 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # PRIVATE: no Bullet type appears in a sim/ header, so users of nerp_sim never see Bullet headers
 # (and never need BT_USE_DOUBLE_PRECISION).
 target_link_libraries(nerp_sim PUBLIC nerp_core PRIVATE PkgConfig::BULLET)
+
+# Dataset shards (sim/dataset_*.cpp only): HDF5's C API, PRIVATE like Bullet, so no HDF5 header
+# reaches nerp_sim's users.
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_link_libraries(nerp_sim PRIVATE HDF5::HDF5)
+# PNG pictures of problems (sim/problem_pictures.cpp, sim/top_down_view.cpp only).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(nerp_sim PRIVATE ${OpenCV_LIBS})
+target_include_directories(nerp_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -10,6 +10,7 @@ BUILD_PKGS=(
   libgtest-dev libgmock-dev
   libbullet-dev
   libpcl-dev libopencv-dev
+  libhdf5-dev
 )
 FIXTURE_PKGS=(python3 python3-numpy python3-torch libopenblas0-pthread)
 

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# nerp train end to end on a tiny generated dataset: a run extended with --resume equals a run
+# that was never stopped (byte-identical weights, same loss curve), and bad input is refused.
+set -u
+nerp="$1"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$nerp" datagen --config "$root/configs/datagen.yaml" --out "$tmp/data" --problems 6 --seed 3 \
+  --jobs 1 --quiet scene.num_objects=3 datagen.render_scale=0.25 datagen.points_per_object=32 \
+  datagen.problems_per_shard=3 >/dev/null 2>&1 || fail "datagen failed"
+
+small=(model.hidden=16 "model.selector_hidden=[16,8]" "model.delta_hidden=[16,16,8,8]"
+       "model.goal_hidden=[16,8]" train.batch=4 train.threads=1 train.log_every=2
+       train.val_every=3 train.checkpoint_every=2 data.val_fraction=0.2)
+cfg="$root/configs/train/nerp.yaml"
+
+"$nerp" train --config "$cfg" --data "$tmp/data" --out "$tmp/straight" --quiet "${small[@]}" \
+  train.epochs=3 >"$tmp/log1" 2>&1 || fail "training failed: $(cat "$tmp/log1")"
+for f in config.yaml metrics.csv curves.png model.safetensors best.safetensors run.json; do
+  [[ -s "$tmp/straight/$f" ]] || fail "run folder lacks $f"
+done
+
+"$nerp" train --config "$cfg" --data "$tmp/data" --out "$tmp/resumed" --quiet "${small[@]}" \
+  train.epochs=1 >/dev/null 2>&1 || fail "first part failed"
+"$nerp" train --resume "$tmp/resumed" --quiet train.epochs=3 >"$tmp/log2" 2>&1 ||
+  fail "resume failed: $(cat "$tmp/log2")"
+cmp -s "$tmp/straight/model.safetensors" "$tmp/resumed/model.safetensors" ||
+  fail "resumed weights differ from the uninterrupted run"
+diff <(cut -d, -f1-11 "$tmp/straight/metrics.csv") <(cut -d, -f1-11 "$tmp/resumed/metrics.csv") \
+  >/dev/null || fail "resumed loss curve differs"
+
+expect_error() {  # expect_error WORD command...: non-zero exit and WORD in the message
+  local word="$1"; shift
+  local msg
+  msg=$("$@" 2>&1) && fail "accepted: $*"
+  grep -q -- "$word" <<<"$msg" || fail "error for '$*' lacks '$word': $msg"
+}
+expect_error "train.bacth" "$nerp" train --config "$cfg" --data "$tmp/data" --out "$tmp/x" train.bacth=3
+expect_error "train.batch" "$nerp" train --config "$cfg" --data "$tmp/data" --out "$tmp/x" train.batch=0
+expect_error "already holds a run" "$nerp" train --config "$cfg" --data "$tmp/data" --out "$tmp/straight"
+expect_error "config.yaml" "$nerp" train --resume "$tmp/nothing-here"
+expect_error "encoder." "$nerp" train --resume "$tmp/resumed" model.hidden=24 train.epochs=4
+expect_error "manifest" "$nerp" train --config "$cfg" --data "$tmp/no-data" --out "$tmp/y"
+[[ ! -e "$tmp/x/checkpoints" ]] || fail "a refused run left files behind"
+echo "train_resume: ok"
