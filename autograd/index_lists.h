@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/tensor.h"
 
 namespace nerp::ag {
 
@@ -38,5 +39,33 @@ struct IndexLists {
                                          " rows");
   }
 };
+
+// Mean of each list's rows: x (N, M) -> (S, M); an empty list gives a zero row.
+template <typename T>
+MatT<T> mean_rows(const MatT<T>& x, const IndexLists& lists) {
+  MatT<T> out = MatT<T>::Zero(lists.num_lists(), x.cols());
+  for (std::int32_t s = 0; s < lists.num_lists(); ++s) {
+    const std::int32_t n = lists.size(s);
+    if (n == 0) continue;
+    for (std::int32_t k = lists.offsets[s]; k < lists.offsets[s + 1]; ++k)
+      out.row(s) += x.row(lists.items[k]);
+    out.row(s) /= static_cast<T>(n);
+  }
+  return out;
+}
+
+// The adjoint of mean_rows: g (S, M) -> (rows, M), each list's row shared equally by its items.
+template <typename T>
+MatT<T> spread_mean(const MatT<T>& g, const IndexLists& lists, Index rows) {
+  MatT<T> out = MatT<T>::Zero(rows, g.cols());
+  for (std::int32_t s = 0; s < lists.num_lists(); ++s) {
+    const std::int32_t n = lists.size(s);
+    if (n == 0) continue;
+    const T inv = T(1) / static_cast<T>(n);
+    for (std::int32_t k = lists.offsets[s]; k < lists.offsets[s + 1]; ++k)
+      out.row(lists.items[k]) += g.row(s) * inv;
+  }
+  return out;
+}
 
 }  // namespace nerp::ag

@@ -27,17 +27,8 @@ Var<T> pooled_linear(const Var<T>& h, const Var<T>& w, const Var<T>& b, const In
   count_gemm_flops(h.rows(), in, w.rows());
   RowVecT<T> constant = w.value().col(in).transpose();
   if (has_bias) constant += b.value().row(0);
-  const std::int32_t s_count = sets.num_lists();
-  MatT<T> out(s_count, w.rows());
-  for (std::int32_t s = 0; s < s_count; ++s) {
-    auto row = out.row(s);
-    row = constant;
-    const std::int32_t n = sets.size(s);
-    if (n == 0) continue;
-    const T inv = T(1) / static_cast<T>(n);
-    for (std::int32_t k = sets.offsets[s]; k < sets.offsets[s + 1]; ++k)
-      row += y.row(sets.items[k]) * inv;
-  }
+  MatT<T> out = mean_rows(y, sets);
+  out.rowwise() += constant;
   std::vector<Var<T>> inputs{h, w};
   if (has_bias) inputs.push_back(b);
   return make_op<T>(std::move(out), std::move(inputs), [sets, has_bias](Node<T>& self) {
@@ -45,14 +36,7 @@ Var<T> pooled_linear(const Var<T>& h, const Var<T>& w, const Var<T>& b, const In
     Node<T>& nw = *self.inputs[1];
     const Index in = nh.value.cols();
     // dy (N, out): each set's gradient shared equally by its members.
-    MatT<T> dy = MatT<T>::Zero(nh.value.rows(), nw.value.rows());
-    for (std::int32_t s = 0; s < sets.num_lists(); ++s) {
-      const std::int32_t n = sets.size(s);
-      if (n == 0) continue;
-      const T inv = T(1) / static_cast<T>(n);
-      for (std::int32_t k = sets.offsets[s]; k < sets.offsets[s + 1]; ++k)
-        dy.row(sets.items[k]) += self.grad.row(s) * inv;
-    }
+    const MatT<T> dy = spread_mean(self.grad, sets, nh.value.rows());
     if (nh.requires_grad) {
       nh.accumulate(dy * nw.value.leftCols(in));
       count_gemm_flops(dy.rows(), dy.cols(), in);

@@ -85,26 +85,9 @@ Var<T> neighbour_max(const Var<T>& x, const std::vector<std::int32_t>& table, in
 template <typename T>
 Var<T> segment_mean(const Var<T>& x, const IndexLists& lists) {
   lists.check(x.rows(), "segment_mean over " + shape_str(x.value()));
-  const std::int32_t s_count = lists.num_lists();
-  MatT<T> out = MatT<T>::Zero(s_count, x.cols());
-  for (std::int32_t s = 0; s < s_count; ++s) {
-    const std::int32_t n = lists.size(s);
-    if (n == 0) continue;
-    for (std::int32_t k = lists.offsets[s]; k < lists.offsets[s + 1]; ++k)
-      out.row(s) += x.value().row(lists.items[k]);
-    out.row(s) /= static_cast<T>(n);
-  }
-  return make_op<T>(std::move(out), {x}, [lists](Node<T>& self) {
+  return make_op<T>(mean_rows(x.value(), lists), {x}, [lists](Node<T>& self) {
     Node<T>& nx = *self.inputs[0];
-    MatT<T> g = MatT<T>::Zero(nx.value.rows(), nx.value.cols());
-    for (std::int32_t s = 0; s < lists.num_lists(); ++s) {
-      const std::int32_t n = lists.size(s);
-      if (n == 0) continue;
-      const T inv = T(1) / static_cast<T>(n);
-      for (std::int32_t k = lists.offsets[s]; k < lists.offsets[s + 1]; ++k)
-        g.row(lists.items[k]) += self.grad.row(s) * inv;
-    }
-    nx.accumulate(g);
+    nx.accumulate(spread_mean(self.grad, lists, nx.value.rows()));
   });
 }
 
