@@ -7,5 +7,7 @@ target_link_libraries(nerp_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlo
 if(NERP_OPENMP)
   target_link_libraries(nerp_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
-target_compile_definitions(nerp_core PUBLIC NERP_VERSION="${NERP_VERSION_STRING}"
-                                            NERP_GIT_REV="${NERP_GIT_REV}")
+# Only log.cpp sees the version and revision: a PUBLIC definition would recompile every file of
+# every module whenever the git revision changes (each commit).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/log.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "NERP_VERSION=\"${NERP_VERSION_STRING}\";NERP_GIT_REV=\"${NERP_GIT_REV}\"")

@@ -13,7 +13,7 @@
 namespace nerp {
 
 // "nerp 0.1.0 (abc1234)": the project version and git revision this binary was built from
-// (NERP_VERSION / NERP_GIT_REV, set by core/CMakeLists.txt). Recorded in every run folder,
+// (NERP_VERSION / NERP_GIT_REV, defined for log.cpp only by core/CMakeLists.txt). Recorded in every run folder,
 // checkpoint and result file so numbers can be traced to code.
 std::string version_string();
 

@@ -17,7 +17,7 @@ function(nerp_module_tests module)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module core autograd nn train sim graph)
+foreach(module core autograd nn train sim graph plan)
   if(TARGET nerp_${module})
     nerp_module_tests(${module} nerp_${module})
   endif()

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <regex>
 #include <string>
 
 namespace nerp {
@@ -50,7 +51,9 @@ TEST(Log, LevelsFilterAndLinesAreFormatted) {
 
 TEST(Log, VersionStringNamesVersionAndRevision) {
   const std::string v = version_string();
-  EXPECT_EQ(v, std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")");
+  // "nerp X.Y.Z (rev)": rev is the short git hash, or "unknown" outside a git checkout.
+  EXPECT_TRUE(std::regex_match(v, std::regex(R"(nerp \d+\.\d+\.\d+ \(([0-9a-f]{7,}|unknown)\))")))
+      << v;
   EXPECT_EQ(v.rfind("nerp 0.", 0), 0u) << v;
   EXPECT_EQ(v.back(), ')');
 }

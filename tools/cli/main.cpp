@@ -3,18 +3,23 @@
 #include <exception>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "subcommands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"nerp — Neural Rearrangement Planning for unknown objects (C++ framework)"};
-  app.set_version_flag("--version",
-                       std::string("nerp ") + NERP_VERSION + " (" + NERP_GIT_REV + ")");
+  app.set_version_flag("--version", nerp::version_string());
   app.require_subcommand(1);
   nerp::cli::register_bench(app);
   nerp::cli::register_bench_datagen(*app.get_subcommand("bench"));
   nerp::cli::register_datagen(app);
   nerp::cli::register_render(app);
   nerp::cli::register_train(app);
+  nerp::cli::register_plan(app);
+  nerp::cli::register_eval(app);
+  nerp::cli::register_bench_plan(*app.get_subcommand("bench"));
+  nerp::cli::register_bench_train(*app.get_subcommand("bench"));
+  nerp::cli::register_bench_align(*app.get_subcommand("bench"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

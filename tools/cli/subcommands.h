@@ -10,5 +10,11 @@ void register_render(CLI::App& app);
 // Adds `datagen` under the `bench` subcommand.
 void register_bench_datagen(CLI::App& bench);
 void register_train(CLI::App& app);
+void register_plan(CLI::App& app);
+void register_eval(CLI::App& app);
+// Add `plan`, `train` and `align` under the `bench` subcommand.
+void register_bench_plan(CLI::App& bench);
+void register_bench_train(CLI::App& bench);
+void register_bench_align(CLI::App& bench);
 
 }  // namespace nerp::cli

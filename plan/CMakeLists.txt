@@ -1,0 +1,10 @@
+# plan/: Algorithm 1 (the NeRP planner), perception glue (render -> segment -> align -> graph),
+# baselines, ablation switches, executors (teleport; the Panda executor later) and the
+# evaluation harness. Depends on nn, graph, sim, train (model loading), core.
+file(GLOB NERP_PLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(nerp_plan STATIC ${NERP_PLAN_SOURCES})
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(nerp_plan PUBLIC nerp_train nerp_graph nerp_nn nerp_sim nerp_core
+                                PRIVATE ${OpenCV_LIBS})
+target_include_directories(nerp_plan PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(nerp_plan SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

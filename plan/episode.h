@@ -1,0 +1,64 @@
+#pragma once
+// One rearrangement episode in simulation: the true world starts at the scene's initial poses,
+// the target view is rendered once from the target poses, and until the policy stops or the
+// horizon is spent: observe (render, perceive), decide, execute. A failed execution gives the
+// horizon back (paper IV-C), up to max_failed_executions in a row. Success is judged on the true
+// poses at the end.
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "plan/policy.h"
+#include "train/observed_view.h"
+
+namespace nerp::plan {
+
+enum class HorizonMode { kTwiceObjects, kObjectsPlusOne };  // 2|K| (simulation) or |K| + 1
+
+struct EpisodeParams {
+  PerceptionParams perception;
+  train::ViewParams view;  // camera intrinsics, render scale, noise
+  // false: every view from the problem's camera pose (a fixed camera); true: a new random pose
+  // per observation from `poses` (harder; reported separately).
+  bool new_pose_per_observation = false;
+  sim::CameraPoseRanges poses;
+  HorizonMode horizon = HorizonMode::kTwiceObjects;
+  int max_failed_executions = 3;               // in a row; then the episode ends
+  std::vector<double> thresholds{0.005, 0.01, 0.02};  // success radii, metres
+
+  // Keys: perception.*, camera.* (as configs/datagen.yaml), render_scale,
+  // new_pose_per_observation, horizon (2k|k+1), max_failed_executions, thresholds.
+  static EpisodeParams from_config(const Config& section);
+};
+
+struct EpisodeStep {
+  Decision decision;
+  int object = -1;  // scene object moved (-1: none, e.g. the node had no object under it)
+  ExecutionResult execution;
+  double true_error = 0;  // after the step: mean over objects of ||true - target position||
+};
+
+struct EpisodeResult {
+  std::vector<EpisodeStep> steps;  // every decision that led to an action attempt
+  int actions = 0;                 // actions attempted (executed or failed): "planning steps"
+  int failed_executions = 0;
+  bool stopped_by_policy = false;  // the policy said stop (else: out of budget or failures)
+  bool out_of_budget = false;
+  std::vector<std::uint8_t> success;  // per thresholds[k]: every object within it of its goal
+  double final_error = 0;  // mean over objects of ||true position - target position||, metres
+  double max_error = 0;    // max over objects
+  std::vector<double> decision_seconds;  // planning time of every decision (incl. perception)
+};
+
+// Called after every step (pictures, logs, progress). `world` is the true world after it.
+using StepObserver = std::function<void(const EpisodeStep&, const Perceived*, const sim::World&)>;
+
+// requires: scene valid (from a dataset or the scene sampler), params valid.
+// ensures: deterministic given rng's state. Throws nerp::Error only on invalid inputs; a policy
+//          or perception that finds no objects ends the episode (stopped, not a crash).
+EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& camera_pose,
+                          Policy& policy, Executor& executor, const EpisodeParams& params,
+                          Rng& rng, const StepObserver& observer = {});
+
+}  // namespace nerp::plan

@@ -1,0 +1,53 @@
+#pragma once
+// Perception for planning (Algorithm 1 lines 1, 6, 7): from a current and a target observation
+// to the aligned scene graph, with every node's current and target cloud.
+//
+// The observations are whole camera clouds (graph::ObservedCloud, table frame). In simulation
+// they carry the renderer's instance ids; perception-based planners never read them except
+// through `node_object`, which stands for "the robot grasps the object under that segment" and
+// is used only by the executor and by diagnostics.
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/tensor.h"
+#include "graph/alignment.h"
+#include "graph/scene_graph.h"
+#include "graph/segmentation.h"
+
+namespace nerp::plan {
+
+enum class AlignmentMethod { kOracle, kFeatures };
+
+struct PerceptionParams {
+  graph::SegmentationParams segmentation;  // oracle | pcl
+  AlignmentMethod alignment = AlignmentMethod::kFeatures;  // oracle: by instance id
+  graph::AlignmentParams features;                         // the feature alignment's settings
+
+  // Keys: segmentation.{method, oracle_min_points, pcl.*}, alignment (oracle|features),
+  // features.{max_cost, ...}. Throws nerp::Error naming the file and key.
+  static PerceptionParams from_config(const Config& section);
+};
+
+struct Perceived {
+  std::vector<graph::Segment> current_segments, target_segments;
+  graph::Alignment alignment;  // which current segment is which target segment
+  graph::SceneGraph graph;     // nodes (n, 6) = [p_t, p_T], node -> segments
+  std::vector<Mat> clouds;         // (n) node i's current cloud (P_i, 3), table frame
+  std::vector<Mat> target_clouds;  // (n) node i's target cloud (Q_i, 3)
+  // (n) scene object index (instance id - 1) of the majority of node i's current points, or -1
+  // when the cloud has no ids. Simulation only: the executor's "object under the gripper".
+  std::vector<int> node_object;
+
+  int num_nodes() const { return graph.num_nodes(); }
+  // e = sum_i ||p_t,i - p_T,i|| over the nodes (Algorithm 1's ComputeError), metres.
+  double error() const;
+};
+
+// requires: both clouds valid (graph::validate); oracle segmentation/alignment need ids.
+// ensures: nodes in the order of alignment.matches; never throws on zero segments or unequal
+//          counts (the graph is then smaller, possibly empty). Throws nerp::Error on bad clouds.
+Perceived perceive(const graph::ObservedCloud& current, const graph::ObservedCloud& target,
+                   const PerceptionParams& params);
+
+}  // namespace nerp::plan

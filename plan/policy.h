@@ -1,0 +1,79 @@
+#pragma once
+// The interfaces between planners, executors and the episode runner.
+//
+// A Policy makes one decision per call (Algorithm 1 is re-run after every executed action:
+// observe, re-segment, re-align, replan). Perception-based policies (NeRP, its ablations, the
+// classical baselines) read `perceived`; the model-based expert reads the ground truth
+// (`world`, `scene`), as the paper's expert does. An Executor carries a decision out on the
+// true world (teleport now, the Panda later).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/tensor.h"
+#include "plan/perception.h"
+#include "sim/scene.h"
+#include "sim/world.h"
+
+namespace nerp::plan {
+
+// What a policy may look at for one decision.
+struct DecisionContext {
+  const Perceived* perceived = nullptr;   // this view's graph and clouds (perception policies)
+  const sim::World* world = nullptr;      // true world (the expert only)
+  const sim::SceneSpec* scene = nullptr;  // shapes and target poses (the expert only)
+  const std::vector<int>* world_ids = nullptr;  // (K) scene object k -> World id
+  int horizon_left = 0;                         // h: decisions left in the budget
+  int step = 0;                                 // actions executed so far in the episode
+};
+
+// Seconds spent in each part of one decision (zero where a policy has no such part).
+struct DecisionTiming {
+  double perception = 0, encoder = 0, proposals = 0, collision = 0, goal = 0, total = 0;
+};
+
+struct Decision {
+  bool stop = false;  // the policy thinks the scene matches the target (no action)
+  int node = -1;      // perceived node to move (perception policies), else -1
+  int object = -1;    // scene object to move; -1: the runner takes perceived->node_object[node]
+  Vec3 delta = Vec3::Zero();  // translation, table frame, metres (teleport settles z)
+  bool to_goal = false;       // the policy's belief: goal move (true) or storage move
+  double goal_score = -1;     // r_Ψ probability of the chosen δ, -1 when not computed
+  // Algorithm 1 lines 34-38 (empty for baselines without them):
+  Mat placement_points;  // (M, 3) X_B^i: placement centroids near p_best, table frame
+  RowVec placement_cost; // (M) their cost (distance to p_best, metres)
+  // The chosen step's proposals, for pictures and tests:
+  Mat proposals;                  // (B, 3) δ proposals of the executed rollout's first step
+  std::vector<std::uint8_t> rejected;  // (B) 1 = rejected (collision or off the table)
+  RowVec proposal_scores;         // (B) goal-net probability, -1 where rejected
+  double rollout_error = -1;      // e at the end of the chosen rollout, -1 when not planned
+  int rollouts = 0;
+  DecisionTiming timing;
+};
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  // false: the runner may skip perception (the model-based expert).
+  virtual bool uses_perception() const { return true; }
+  // requires: ctx fields the policy needs are set. Deterministic given rng's state.
+  virtual Decision decide(const DecisionContext& ctx, Rng& rng) = 0;
+};
+
+struct ExecutionResult {
+  bool ok = false;      // false: failed execution; the runner gives the horizon back
+  std::string failure;  // why, when !ok (e.g. "interpenetrates object 3", "off the table")
+};
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  virtual std::string name() const = 0;
+  // Moves World object `world_id` by `delta` (table frame). On failure the world is left as it
+  // was before the call.
+  virtual ExecutionResult execute(sim::World& world, int world_id, const Vec3& delta) = 0;
+};
+
+}  // namespace nerp::plan
