@@ -1,0 +1,2 @@
+// STUB (owned by the planner work): replaced by the real implementation.
+#include "plan/perception.h"
