@@ -45,4 +45,15 @@ expect_error "config.yaml" "$nerp" train --resume "$tmp/nothing-here"
 expect_error "encoder." "$nerp" train --resume "$tmp/resumed" model.hidden=24 train.epochs=4
 expect_error "manifest" "$nerp" train --config "$cfg" --data "$tmp/no-data" --out "$tmp/y"
 [[ ! -e "$tmp/x/checkpoints" ]] || fail "a refused run left files behind"
+# nerp export: half-precision weights, same tensor names, about half the size.
+"$nerp" export --run "$tmp/straight" --out "$tmp/exported" >/dev/null 2>&1 || fail "export failed"
+for f in config.yaml run.json model.safetensors; do
+  [[ -s "$tmp/exported/$f" ]] || fail "export lacks $f"
+done
+full=$(stat -c %s "$tmp/straight/model.safetensors")
+half=$(stat -c %s "$tmp/exported/model.safetensors")
+(( half * 10 < full * 6 && half * 10 > full * 4 )) || fail "f16 export is $half bytes vs $full"
+grep -q '"F16"' <(head -c 4000 "$tmp/exported/model.safetensors") || fail "export is not F16"
+grep -q '"F32"' <(head -c 4000 "$tmp/exported/model.safetensors") && fail "export kept F32 tensors"
+expect_error "not a finished training run" "$nerp" export --run "$tmp/nothing-here" --out "$tmp/z"
 echo "train_resume: ok"

@@ -17,9 +17,11 @@ int main(int argc, char** argv) {
   nerp::cli::register_train(app);
   nerp::cli::register_plan(app);
   nerp::cli::register_eval(app);
+  nerp::cli::register_export(app);
   nerp::cli::register_bench_plan(*app.get_subcommand("bench"));
   nerp::cli::register_bench_train(*app.get_subcommand("bench"));
   nerp::cli::register_bench_align(*app.get_subcommand("bench"));
+  nerp::cli::register_bench_collision(*app.get_subcommand("bench"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

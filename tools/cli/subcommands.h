@@ -12,9 +12,12 @@ void register_bench_datagen(CLI::App& bench);
 void register_train(CLI::App& app);
 void register_plan(CLI::App& app);
 void register_eval(CLI::App& app);
+void register_export(CLI::App& app);
 // Add `plan`, `train` and `align` under the `bench` subcommand.
 void register_bench_plan(CLI::App& bench);
 void register_bench_train(CLI::App& bench);
 void register_bench_align(CLI::App& bench);
+// Adds `collision` under the `bench` subcommand (tools/cli/bench_collision.cpp).
+void register_bench_collision(CLI::App& bench);
 
 }  // namespace nerp::cli
