@@ -23,3 +23,9 @@ if(NERP_NATIVE)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/pcl_clustering.cpp PROPERTIES
                               COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
 endif()
+# The same mismatch through the dynamic linker: an executable that links our static libraries
+# exports their weak inline Eigen functions (e.g. Eigen::internal::aligned_malloc, 64-byte
+# handmade alignment under AVX-512) whenever libpcl also defines them, and libpcl then calls the
+# executable's copy and frees its result with std::free ("double free or corruption" in RANSAC).
+# Symbols of static libraries are not exported, so libpcl keeps its own.
+target_link_options(nerp_graph INTERFACE "LINKER:--exclude-libs,ALL")

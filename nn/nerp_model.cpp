@@ -94,8 +94,34 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   const bool stochastic = this->is_training();
   out.delta_pred = propose(z_sel, stochastic, rng);
   out.delta = ag::mean(ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar)));
-  out.goal_logits = goal_logits(z_sel, delta_bar);
-  out.goal = ag::bce_with_logits(out.goal_logits, targets.goal);
+  const auto m = static_cast<std::int32_t>(targets.extra_graph.size());
+  if (m == 0) {
+    out.goal_logits = goal_logits(z_sel, delta_bar);
+    out.goal = ag::bce_with_logits(out.goal_logits, targets.goal);
+  } else {
+    NERP_CHECK_SHAPE(targets.extra_delta.rows() == m && targets.extra_delta.cols() == 3 &&
+                         targets.extra_goal.rows() == m && targets.extra_goal.cols() == 1,
+                     "NerpModel::loss: " + std::to_string(m) + " extra goal rows, delta " +
+                         shape_str(targets.extra_delta) + ", goal " +
+                         shape_str(targets.extra_goal) + " (expected (M, 3) and (M, 1))");
+    // The extra rows reuse their graph's z_i: rows 0..G-1 are the expert's, then the extras.
+    std::vector<std::int32_t> goal_rows(static_cast<std::size_t>(g_count + m));
+    for (std::int32_t g = 0; g < g_count; ++g) goal_rows[g] = g;
+    for (std::int32_t k = 0; k < m; ++k) {
+      const std::int32_t g = targets.extra_graph[k];
+      NERP_CHECK(g >= 0 && g < g_count, "NerpModel::loss: extra goal row " + std::to_string(k) +
+                                            " names graph " + std::to_string(g) + " of " +
+                                            std::to_string(g_count));
+      goal_rows[g_count + k] = g;
+    }
+    MatT<T> deltas(g_count + m, 3), labels(g_count + m, 1);  // (G + M, 3), (G + M, 1)
+    deltas << targets.delta, targets.extra_delta;
+    labels << targets.goal, targets.extra_goal;
+    const ag::Var<T> all = goal_logits(ag::gather_rows(z_sel, goal_rows), ag::Var<T>(deltas));
+    goal_rows.resize(static_cast<std::size_t>(g_count));  // 0..G-1: the expert's rows
+    out.goal_logits = ag::gather_rows(all, goal_rows);
+    out.goal = ag::bce_with_logits(all, labels);
+  }
   out.total = ag::add(ag::add(out.selector, out.delta), out.goal);
   return out;
 }

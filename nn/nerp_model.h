@@ -24,6 +24,12 @@ struct NerpTargets {
   std::vector<std::int32_t> selected;  // (G) local index of the moved object in each graph
   MatT<T> delta;                       // (G, 3) the expert's translation δ̄
   MatT<T> goal;                        // (G, 1) y_r: 1 for a goal move, 0 for a storage move
+  // Optional extra goal-net rows (data.goal_negatives): row k asks r_Ψ about translation
+  // extra_delta[k] of graph extra_graph[k]'s selected object, with label extra_goal[k]. Empty:
+  // none (the paper's setup, and what evaluation uses).
+  std::vector<std::int32_t> extra_graph;  // (M) graph of each extra row, in [0, G)
+  MatT<T> extra_delta;                    // (M, 3) perturbed translations
+  MatT<T> extra_goal;                     // (M, 1) 1 if the translation still reaches the goal
 };
 
 template <typename T>
@@ -31,7 +37,7 @@ struct NerpLoss {
   ag::Var<T> total;     // (1, 1) eq. 9: mean over graphs of the three terms
   ag::Var<T> selector;  // (1, 1) mean over graphs of the per-graph mean node BCE (eq. 3)
   ag::Var<T> delta;     // (1, 1) mean ||δ̂ - δ̄|| (eq. 6)
-  ag::Var<T> goal;      // (1, 1) mean BCE (eq. 8)
+  ag::Var<T> goal;      // (1, 1) mean BCE (eq. 8) over the G rows and the M extra rows
   // The head outputs behind the losses, for metrics:
   ag::Var<T> selector_logits;  // (num_nodes, 1)
   ag::Var<T> delta_pred;       // (G, 3) δ̂ of the selected nodes (dropout as in the forward)

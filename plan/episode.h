@@ -24,7 +24,7 @@ struct EpisodeParams {
   bool new_pose_per_observation = false;
   sim::CameraPoseRanges poses;
   HorizonMode horizon = HorizonMode::kTwiceObjects;
-  int max_failed_executions = 3;               // in a row; then the episode ends
+  int max_failed_executions = 3;                      // in a row; then the episode ends
   std::vector<double> thresholds{0.005, 0.01, 0.02};  // success radii, metres
 
   // Keys: perception.*, camera.* (as configs/datagen.yaml), render_scale,
@@ -37,11 +37,15 @@ struct EpisodeStep {
   int object = -1;  // scene object moved (-1: none, e.g. the node had no object under it)
   ExecutionResult execution;
   double true_error = 0;  // after the step: mean over objects of ||true - target position||
+  int horizon_left = 0;   // h when the decision was made
+  Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity();  // the view it was made from
 };
 
 struct EpisodeResult {
-  std::vector<EpisodeStep> steps;  // every decision that led to an action attempt
-  int actions = 0;                 // actions attempted (executed or failed): "planning steps"
+  // Every decision that led to an action attempt, and decisions that found no action (object
+  // -1, execution failed with the decision's reason); not the final stop.
+  std::vector<EpisodeStep> steps;
+  int actions = 0;  // actions attempted (executed or failed): "planning steps"
   int failed_executions = 0;
   bool stopped_by_policy = false;  // the policy said stop (else: out of budget or failures)
   bool out_of_budget = false;
@@ -49,6 +53,8 @@ struct EpisodeResult {
   double final_error = 0;  // mean over objects of ||true position - target position||, metres
   double max_error = 0;    // max over objects
   std::vector<double> decision_seconds;  // planning time of every decision (incl. perception)
+  int horizon = 0;         // the initial budget h (2|K| or |K| + 1, K the segments first seen)
+  std::string end_reason;  // "policy stop", "out of budget", "failed executions", ...
 };
 
 // Called after every step (pictures, logs, progress). `world` is the true world after it.
@@ -58,7 +64,7 @@ using StepObserver = std::function<void(const EpisodeStep&, const Perceived*, co
 // ensures: deterministic given rng's state. Throws nerp::Error only on invalid inputs; a policy
 //          or perception that finds no objects ends the episode (stopped, not a crash).
 EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& camera_pose,
-                          Policy& policy, Executor& executor, const EpisodeParams& params,
-                          Rng& rng, const StepObserver& observer = {});
+                          Policy& policy, Executor& executor, const EpisodeParams& params, Rng& rng,
+                          const StepObserver& observer = {});
 
 }  // namespace nerp::plan

@@ -1,2 +1,132 @@
-// STUB (owned by the planner work): replaced by the real implementation.
 #include "plan/perception.h"
+
+#include <map>
+#include <string>
+
+#include "core/error.h"
+
+namespace nerp::plan {
+namespace {
+
+// The instance id most of the segment's points carry (ids > 0 only), or -1 when the cloud has
+// no ids or the segment lies on the table/background only.
+int majority_id(const graph::Segment& s, const graph::ObservedCloud& cloud) {
+  if (!cloud.has_ids()) return -1;
+  std::map<std::int32_t, int> votes;
+  for (const std::int32_t i : s.indices)
+    if (cloud.ids[static_cast<std::size_t>(i)] > 0) ++votes[cloud.ids[static_cast<std::size_t>(i)]];
+  int best = -1, count = 0;
+  for (const auto& [id, n] : votes)
+    if (n > count) best = id, count = n;
+  return best;
+}
+
+// Oracle alignment: a current and a target segment are the same object when their majority
+// instance ids agree. Cost 0 for such pairs, 1 otherwise (the cost matrix is only for
+// diagnostics). When segmentation splits an object, the first segment of each side pairs up.
+graph::Alignment align_by_id(const std::vector<int>& current_ids,
+                             const std::vector<int>& target_ids) {
+  graph::Alignment a;
+  const auto nt = static_cast<Index>(current_ids.size()),
+             nT = static_cast<Index>(target_ids.size());
+  a.cost = MatD::Ones(nt, nT);
+  std::vector<bool> target_used(target_ids.size(), false);
+  for (Index i = 0; i < nt; ++i) {
+    int match = -1;
+    for (Index j = 0; j < nT; ++j) {
+      if (current_ids[i] > 0 && current_ids[i] == target_ids[j]) {
+        a.cost(i, j) = 0;
+        if (match < 0 && !target_used[j]) match = static_cast<int>(j);
+      }
+    }
+    if (match >= 0) {
+      target_used[match] = true;
+      a.matches.emplace_back(static_cast<int>(i), match);
+    } else {
+      a.unmatched_current.push_back(static_cast<int>(i));
+    }
+  }
+  for (Index j = 0; j < nT; ++j)
+    if (!target_used[j]) a.unmatched_target.push_back(static_cast<int>(j));
+  return a;
+}
+
+bool needs_ids(const PerceptionParams& params) {
+  return params.segmentation.method == graph::SegmentationMethod::kOracle ||
+         params.alignment == AlignmentMethod::kOracle;
+}
+
+}  // namespace
+
+PerceptionParams PerceptionParams::from_config(const Config& section) {
+  PerceptionParams p;
+  p.segmentation = graph::SegmentationParams::from_config(section.section("segmentation"));
+  p.alignment = section.get_string("alignment", "features", {"oracle", "features"}) == "oracle"
+                    ? AlignmentMethod::kOracle
+                    : AlignmentMethod::kFeatures;
+  const Config f = section.section("features");
+  graph::ObjectDescriptorParams& d = p.features.descriptor;
+  p.features.max_cost = f.get_double("max_cost", p.features.max_cost, 1e-9, 1.0);
+  d.hue_bins = f.get_int("hue_bins", d.hue_bins, 1, 360);
+  d.sat_bins = f.get_int("sat_bins", d.sat_bins, 1, 256);
+  d.value_bins = f.get_int("value_bins", d.value_bins, 1, 256);
+  d.weight_hue_sat = f.get_double("weight_hue_sat", d.weight_hue_sat, 0.0);
+  d.weight_value = f.get_double("weight_value", d.weight_value, 0.0);
+  d.weight_shape = f.get_double("weight_shape", d.weight_shape, 0.0);
+  try {
+    p.features.validate();
+  } catch (const Error& e) {
+    throw Error(where(section.file(), f.path()) + ": " + e.what());
+  }
+  return p;
+}
+
+double Perceived::error() const {
+  double e = 0;
+  for (int i = 0; i < num_nodes(); ++i)
+    e += (graph.nodes.block<1, 3>(i, 0) - graph.nodes.block<1, 3>(i, 3)).norm();
+  return e;
+}
+
+PerceivedTarget perceive_target(const graph::ObservedCloud& target,
+                                const PerceptionParams& params) {
+  graph::validate(target, "perceive: target view", needs_ids(params));
+  PerceivedTarget t;
+  t.segments = graph::segment(target, params.segmentation);
+  for (const auto& s : t.segments) t.ids.push_back(majority_id(s, target));
+  return t;
+}
+
+Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& target,
+                   const PerceptionParams& params) {
+  graph::validate(current, "perceive: current view", needs_ids(params));
+  Perceived out;
+  out.current_segments = graph::segment(current, params.segmentation);
+  out.target_segments = target.segments;
+  std::vector<int> current_ids;  // majority instance id per segment (-1: none)
+  for (const auto& s : out.current_segments) current_ids.push_back(majority_id(s, current));
+
+  if (params.alignment == AlignmentMethod::kOracle)
+    out.alignment = align_by_id(current_ids, target.ids);
+  else
+    out.alignment =
+        graph::align_segments(out.current_segments, out.target_segments, params.features);
+  out.graph = graph::build_scene_graph(out.current_segments, out.target_segments, out.alignment);
+  for (int i = 0; i < out.num_nodes(); ++i) {
+    const auto cs =
+        static_cast<std::size_t>(out.graph.current_segment[static_cast<std::size_t>(i)]);
+    const auto ts = static_cast<std::size_t>(out.graph.target_segment[static_cast<std::size_t>(i)]);
+    out.clouds.push_back(out.current_segments[cs].points);
+    out.target_clouds.push_back(out.target_segments[ts].points);
+    // Instance id k + 1 is scene object k (sim::build_world).
+    out.node_object.push_back(current_ids[cs] > 0 ? current_ids[cs] - 1 : -1);
+  }
+  return out;
+}
+
+Perceived perceive(const graph::ObservedCloud& current, const graph::ObservedCloud& target,
+                   const PerceptionParams& params) {
+  return perceive(current, perceive_target(target, params), params);
+}
+
+}  // namespace nerp::plan

@@ -20,7 +20,7 @@ namespace nerp::plan {
 enum class AlignmentMethod { kOracle, kFeatures };
 
 struct PerceptionParams {
-  graph::SegmentationParams segmentation;  // oracle | pcl
+  graph::SegmentationParams segmentation;                  // oracle | pcl
   AlignmentMethod alignment = AlignmentMethod::kFeatures;  // oracle: by instance id
   graph::AlignmentParams features;                         // the feature alignment's settings
 
@@ -31,8 +31,8 @@ struct PerceptionParams {
 
 struct Perceived {
   std::vector<graph::Segment> current_segments, target_segments;
-  graph::Alignment alignment;  // which current segment is which target segment
-  graph::SceneGraph graph;     // nodes (n, 6) = [p_t, p_T], node -> segments
+  graph::Alignment alignment;      // which current segment is which target segment
+  graph::SceneGraph graph;         // nodes (n, 6) = [p_t, p_T], node -> segments
   std::vector<Mat> clouds;         // (n) node i's current cloud (P_i, 3), table frame
   std::vector<Mat> target_clouds;  // (n) node i's target cloud (Q_i, 3)
   // (n) scene object index (instance id - 1) of the majority of node i's current points, or -1
@@ -48,6 +48,17 @@ struct Perceived {
 // ensures: nodes in the order of alignment.matches; never throws on zero segments or unequal
 //          counts (the graph is then smaller, possibly empty). Throws nerp::Error on bad clouds.
 Perceived perceive(const graph::ObservedCloud& current, const graph::ObservedCloud& target,
+                   const PerceptionParams& params);
+
+// The target side of perception, segmented once: the target view does not change during an
+// episode, so the runner segments it once and perceives every current view against it.
+struct PerceivedTarget {
+  std::vector<graph::Segment> segments;
+  std::vector<int> ids;  // (segments) majority instance id, -1 when the cloud has no ids
+};
+PerceivedTarget perceive_target(const graph::ObservedCloud& target, const PerceptionParams& params);
+// The same as perceive(current, target cloud, params) with the target segmented beforehand.
+Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& target,
                    const PerceptionParams& params);
 
 }  // namespace nerp::plan

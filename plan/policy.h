@@ -24,11 +24,13 @@ struct DecisionContext {
   const sim::World* world = nullptr;      // true world (the expert only)
   const sim::SceneSpec* scene = nullptr;  // shapes and target poses (the expert only)
   const std::vector<int>* world_ids = nullptr;  // (K) scene object k -> World id
+  const sim::TableSpec* table = nullptr;        // the table top (every policy may know its extents)
   int horizon_left = 0;                         // h: decisions left in the budget
   int step = 0;                                 // actions executed so far in the episode
 };
 
-// Seconds spent in each part of one decision (zero where a policy has no such part).
+// Seconds spent in each part of one decision (zero where a policy has no such part). `total` is
+// the whole decision; the episode runner adds the perception time to it.
 struct DecisionTiming {
   double perception = 0, encoder = 0, proposals = 0, collision = 0, goal = 0, total = 0;
 };
@@ -41,14 +43,16 @@ struct Decision {
   bool to_goal = false;       // the policy's belief: goal move (true) or storage move
   double goal_score = -1;     // r_Ψ probability of the chosen δ, -1 when not computed
   // Algorithm 1 lines 34-38 (empty for baselines without them):
-  Mat placement_points;  // (M, 3) X_B^i: placement centroids near p_best, table frame
-  RowVec placement_cost; // (M) their cost (distance to p_best, metres)
+  Mat placement_points;   // (M, 3) X_B^i: placement centroids near p_best, table frame
+  RowVec placement_cost;  // (M) their cost (distance to p_best, metres)
   // The chosen step's proposals, for pictures and tests:
-  Mat proposals;                  // (B, 3) δ proposals of the executed rollout's first step
+  Mat proposals;                       // (B, 3) δ proposals of the executed rollout's first step
   std::vector<std::uint8_t> rejected;  // (B) 1 = rejected (collision or off the table)
-  RowVec proposal_scores;         // (B) goal-net probability, -1 where rejected
-  double rollout_error = -1;      // e at the end of the chosen rollout, -1 when not planned
+  RowVec proposal_scores;              // (B) goal-net probability, -1 where rejected
+  double rollout_error = -1;           // e at the end of the chosen rollout, -1 when not planned
   int rollouts = 0;
+  int rollout_steps = 0;  // length of the chosen rollout (imagined steps)
+  std::string reason;     // why there is no action (stop, or every proposal rejected)
   DecisionTiming timing;
 };
 

@@ -12,9 +12,9 @@ bool same_pose(const PlanarPose& a, const PlanarPose& b) {
   return std::hypot(a.x - b.x, a.y - b.y) < 1e-9 && std::abs(wrap_angle(a.yaw - b.yaw)) < 1e-9;
 }
 
-// A random pose for object `j` (keeping its yaw) that is on the table, clear of every other
-// object where it stands now and of object `i` at its goal. Leaves j there and returns true, or
-// restores j and returns false.
+}  // namespace
+
+// Declared in the header: plan/'s expert policy takes the same storage moves.
 bool move_to_storage(World& w, int j, int i, const PlanarPose& goal_i, const ExpertParams& p,
                      Rng& rng) {
   const TableSpec& t = w.table();
@@ -35,6 +35,8 @@ bool move_to_storage(World& w, int j, int i, const PlanarPose& goal_i, const Exp
   w.set_pose(j, start);
   return false;
 }
+
+namespace {
 
 ExpertStep record(int object, const PlanarPose& from, const PlanarPose& to, bool to_goal) {
   ExpertStep s;

@@ -39,6 +39,13 @@ struct ExpertResult {
   std::vector<PlanarPose> final_poses;  // object k's pose after the last step
 };
 
+// One storage move of the expert, also used by plan/'s expert policy: a random pose for World
+// object `j` (keeping its yaw) on the table, clear of every other object where it stands now
+// and of object `i` placed at `goal_i`. Leaves j there and returns true, or restores j and
+// returns false after params.storage_attempts tries. i is put back at its planar pose.
+bool move_to_storage(World& w, int j, int i, const PlanarPose& goal_i, const ExpertParams& params,
+                     Rng& rng);
+
 // Solves one problem. Deterministic given rng's state. Throws nerp::Error on bad params.
 ExpertResult solve_with_expert(const SceneSpec& scene, Rng& rng, const ExpertParams& params = {});
 

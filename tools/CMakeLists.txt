@@ -12,3 +12,8 @@ endforeach()
 if(CLI11_FOUND)
   target_link_libraries(nerp PRIVATE CLI11::CLI11)
 endif()
+# Nothing of the executable's own objects may be exported: an inline Eigen function that one of
+# them instantiates out of line (e.g. Eigen::internal::aligned_malloc, 64-byte handmade alignment
+# under -march=native) would otherwise be exported because libpcl references it, and libpcl
+# would call it and free the result with std::free (see graph/CMakeLists.txt).
+target_compile_options(nerp PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden)

@@ -1,19 +1,18 @@
 #!/usr/bin/env bash
 # Quick start, step 1: install what is missing (apt), build Release with native code generation,
-# and run nerp's newest end-to-end job on its defaults: the training-step benchmark, then a small
-# dataset (200 problems) and a short training run on it, into runs/quickstart-<time>/.
+# and run nerp's main job on its defaults: the NeRP planner (Algorithm 1) with the shipped model
+# (models/default: core nets + collision net) on an unseen 5-object problem, executed in the
+# simulator (teleport executor), leaving per-step pictures and a JSON log in
+# runs/quickstart-<time>/plan/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
 tools/build.sh
 out="runs/quickstart-$(date +%Y%m%d-%H%M%S)"
-echo "== nerp bench train-step (batch 64, 5 objects)"
-build/tools/nerp bench train-step
-echo "== nerp datagen: 200 problems -> $out/data"
-build/tools/nerp datagen --config configs/datagen.yaml --out "$out/data" --problems 200 --jobs 2
-echo "== nerp train: 5 epochs -> $out/train (see metrics.csv and curves.png there)"
-build/tools/nerp train --config configs/train/nerp.yaml --data "$out/data" --out "$out/train" \
-  train.epochs=5 train.val_every=100
-echo "== nerp render: problem 0 -> $out/render"
-build/tools/nerp render --data "$out/data" --problem 0 --out "$out/render"
-echo "done: $out"
+echo "== nerp datagen: 3 unseen 5-object problems (evaluation seed 1000) -> $out/problems"
+build/tools/nerp datagen --config configs/datagen-eval.yaml --out "$out/problems" --problems 3 \
+  --jobs 2 --quiet
+echo "== nerp plan: problem 0 with models/default -> $out/plan"
+build/tools/nerp plan --model models/default/core --collision models/default/collision \
+  --config configs/plan/nerp.yaml --data "$out/problems" --problem 0 --out "$out/plan"
+echo "done: pictures (step-NN.png, episode.png) and plan.json in $out/plan"

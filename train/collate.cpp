@@ -1,5 +1,7 @@
 #include "train/collate.h"
 
+#include <cmath>
+
 #include "core/error.h"
 
 namespace nerp::train {
@@ -30,6 +32,42 @@ CoreBatch collate(const std::vector<const CoreSample*>& samples) {
     b.targets.goal(i, 0) = s.goal;
   }
   return b;
+}
+
+void GoalNegativeOptions::validate() const {
+  NERP_CHECK(count >= 0 && count <= 1000,
+             "data.goal_negatives: expected 0..1000, got " + std::to_string(count));
+  NERP_CHECK(std::isfinite(scale) && scale > 0,
+             "data.goal_negative_scale: expected metres > 0, got " + std::to_string(scale));
+  NERP_CHECK(
+      std::isfinite(positive_radius) && positive_radius >= 0,
+      "data.goal_positive_radius: expected metres >= 0, got " + std::to_string(positive_radius));
+}
+
+void add_goal_negatives(CoreBatch& batch, const GoalNegativeOptions& options, Rng& rng) {
+  options.validate();
+  auto& t = batch.targets;
+  const Index g_count = t.goal.rows();
+  Index goal_moves = 0;
+  for (Index g = 0; g < g_count; ++g) goal_moves += t.goal(g, 0) > 0.5f ? 1 : 0;
+  const Index m = goal_moves * options.count;
+  t.extra_graph.clear();
+  t.extra_graph.reserve(static_cast<std::size_t>(m));
+  t.extra_delta.resize(m, 3);
+  t.extra_goal.resize(m, 1);
+  Index k = 0;
+  const double r2 = options.positive_radius * options.positive_radius;
+  for (Index g = 0; g < g_count; ++g) {
+    if (!(t.goal(g, 0) > 0.5f)) continue;
+    for (int n = 0; n < options.count; ++n, ++k) {
+      const double ex = options.scale * rng.normal(), ey = options.scale * rng.normal();
+      t.extra_graph.push_back(static_cast<std::int32_t>(g));
+      t.extra_delta.row(k) = t.delta.row(g);
+      t.extra_delta(k, 0) += static_cast<float>(ex);
+      t.extra_delta(k, 1) += static_cast<float>(ey);
+      t.extra_goal(k, 0) = ex * ex + ey * ey <= r2 ? 1.0f : 0.0f;
+    }
+  }
 }
 
 }  // namespace nerp::train

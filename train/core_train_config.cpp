@@ -36,7 +36,26 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
 
   const Config d = cfg.section("data");
   c.val_fraction = d.get_double("val_fraction", c.val_fraction, 0.0, 0.9);
-  c.alignment = d.get_string("alignment", c.alignment, {"oracle"});
+  GoalNegativeOptions& gn = c.goal_negatives;
+  gn.count = d.get_int("goal_negatives", gn.count, 0, 1000);
+  gn.scale = d.get_double("goal_negative_scale", gn.scale, 1e-6, 10.0);
+  gn.positive_radius = d.get_double("goal_positive_radius", gn.positive_radius, 0.0, 10.0);
+  c.samples.alignment = parse_sample_alignment(
+      d.get_string("alignment", "oracle", {"oracle", "features"}), "data.alignment");
+  const Config f = d.section("features");
+  graph::AlignmentParams& a = c.samples.features;
+  a.max_cost = f.get_double("max_cost", a.max_cost, 1e-9, 1.0);
+  a.descriptor.hue_bins = f.get_int("hue_bins", a.descriptor.hue_bins, 1, 360);
+  a.descriptor.sat_bins = f.get_int("sat_bins", a.descriptor.sat_bins, 1, 360);
+  a.descriptor.value_bins = f.get_int("value_bins", a.descriptor.value_bins, 1, 360);
+  a.descriptor.weight_hue_sat = f.get_double("weight_hue_sat", a.descriptor.weight_hue_sat, 0.0);
+  a.descriptor.weight_value = f.get_double("weight_value", a.descriptor.weight_value, 0.0);
+  a.descriptor.weight_shape = f.get_double("weight_shape", a.descriptor.weight_shape, 0.0);
+  try {
+    a.validate();
+  } catch (const Error& e) {
+    throw Error(where(cfg.file(), "data.features") + ": " + e.what());
+  }
   return c;
 }
 

@@ -7,6 +7,8 @@
 #include "core/config.h"
 #include "nn/adagrad.h"
 #include "nn/nerp_model.h"
+#include "train/collate.h"
+#include "train/dataset_samples.h"
 
 namespace nerp::train {
 
@@ -22,10 +24,13 @@ struct CoreTrainConfig {
   int checkpoint_every = 500;  // steps
   int keep_checkpoints = 3;    // newest step checkpoints kept (best.safetensors is separate)
   double val_fraction = 0.1;   // of the problems (split by problem, not by step)
-  // Object correspondence between the current and the target observation when building
-  // samples: "oracle" (the renderer's instance ids). Feature-based alignment (graph/alignment)
-  // for training samples is not wired yet.
-  std::string alignment = "oracle";
+  // How samples are made from the dataset (data.alignment: oracle | features, data.features.*:
+  // the feature alignment's settings, as the planner's perception.features.*).
+  SampleOptions samples;
+  // Extra goal-net rows per goal-move sample (data.goal_negatives, data.goal_negative_scale,
+  // data.goal_positive_radius); drawn afresh at every step from Rng(seed).split("goal_negatives")
+  // .split(step), so a resumed run draws the same ones.
+  GoalNegativeOptions goal_negatives;
 
   // Reads the sections model, optim, train, data of `cfg`. Throws nerp::Error naming the file
   // and key for wrong types and out-of-range values; the caller runs cfg.check_unknown_keys().

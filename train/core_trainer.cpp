@@ -5,10 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/interrupt.h"
@@ -19,6 +17,7 @@
 #include "nn/state_dict.h"
 #include "train/collate.h"
 #include "train/curve_plot.h"
+#include "train/run_folder.h"
 
 namespace nerp::train {
 namespace {
@@ -28,25 +27,6 @@ namespace fs = std::filesystem;
 const char* kCsvHeader =
     "step,epoch,loss,selector_loss,delta_loss,goal_loss,val_loss,val_selector_top1,"
     "val_delta_error_goal,val_delta_error_storage,val_goal_auc,lr,graphs_per_s\n";
-
-// Exact text for doubles in checkpoint metadata (hex float round-trips bit for bit).
-std::string exact(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%a", v);
-  return buf;
-}
-double parse_exact(const std::map<std::string, std::string>& m, const std::string& key,
-                   const std::string& path) {
-  auto it = m.find(key);
-  NERP_CHECK(it != m.end(), path + ": checkpoint metadata lacks '" + key + "'");
-  return std::strtod(it->second.c_str(), nullptr);
-}
-
-std::string step_name(std::int64_t step) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "step-%09lld.safetensors", static_cast<long long>(step));
-  return buf;
-}
 
 // Everything the loop needs to continue exactly where it stopped.
 struct LoopState {
@@ -85,50 +65,7 @@ LoopState from_meta(const nn::CheckpointMeta& m, Rng& dropout, const std::string
   return s;
 }
 
-// Keeps the rows of metrics.csv up to `step` (a resumed run rewrites what came after).
-void truncate_metrics(const std::string& path, std::int64_t step) {
-  std::ifstream in(path);
-  if (!in) {
-    atomic_write(path, std::string(kCsvHeader));
-    return;
-  }
-  std::string line, out;
-  std::getline(in, line);
-  out = line + "\n";
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (std::stoll(line.substr(0, line.find(','))) <= step) out += line + "\n";
-  }
-  atomic_write(path, out);
-}
-
-void append_line(const std::string& path, const std::string& line) {
-  std::ofstream out(path, std::ios::app);
-  NERP_CHECK(out.good(), path + ": cannot append");
-  out << line;
-  out.flush();
-  NERP_CHECK(out.good(), path + ": write failed");
-}
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 }  // namespace
-
-std::string latest_checkpoint(const std::string& run_dir) {
-  const fs::path dir = fs::path(run_dir) / "checkpoints";
-  if (!fs::is_directory(dir)) return "";
-  std::string best;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("step-", 0) == 0 && e.path().extension() == ".safetensors" && name > best)
-      best = name;
-  }
-  return best.empty() ? "" : (dir / best).string();
-}
 
 CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_yaml,
                          const std::vector<CoreSample>& train, const std::vector<CoreSample>& val,
@@ -138,15 +75,14 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   configure_runtime(cfg.threads);
   const fs::path dir(run_dir);
   const std::string metrics_path = (dir / "metrics.csv").string();
-  if (!resume && fs::exists(dir / "config.yaml"))
-    throw Error(run_dir + ": already holds a run (config.yaml exists); use --resume " + run_dir +
-                " to continue it, or another --out");
+  if (!resume) refuse_existing_run(run_dir);
   fs::create_directories(dir / "checkpoints");
 
   Rng root(cfg.seed);
   Rng init = root.split("init");
   Rng dropout = root.split("dropout");
   const Rng shuffle = root.split("shuffle");
+  const Rng negatives = root.split("goal_negatives");  // split by step: nothing to checkpoint
   nn::NerpModel<float> model(cfg.model, init);
   model.train();
   nn::Adagrad<float> optim(model.named_parameters(), cfg.optim);
@@ -157,7 +93,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
     NERP_CHECK(!ckpt.empty(), run_dir + ": --resume needs a checkpoint in " +
                                   (dir / "checkpoints").string() + ", found none");
     st = from_meta(nn::load_checkpoint(ckpt, model, optim), dropout, ckpt);
-    truncate_metrics(metrics_path, st.step);
+    truncate_metrics(metrics_path, st.step, kCsvHeader);
     logging::info("resuming ", run_dir, " from step ", st.step, " (epoch ", st.epoch, ")");
   } else {
     atomic_write((dir / "config.yaml").string(), config_yaml);
@@ -168,22 +104,15 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   const std::int64_t steps_per_epoch =
       static_cast<std::int64_t>((n + static_cast<std::size_t>(cfg.batch) - 1) / cfg.batch);
   const std::int64_t total_steps = steps_per_epoch * cfg.epochs;
-  std::vector<std::string> kept;  // step checkpoints written by this invocation, oldest first
-  for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
-    if (e.path().filename().string().rfind("step-", 0) == 0) kept.push_back(e.path().string());
-  std::sort(kept.begin(), kept.end());
+  CheckpointRing ring(run_dir, cfg.keep_checkpoints);
 
   auto save = [&](const std::string& path) {
     nn::save_checkpoint(path, model, optim, to_meta(st, dropout));
   };
   auto save_step_checkpoint = [&] {
-    const std::string path = (dir / "checkpoints" / step_name(st.step)).string();
+    const std::string path = ring.path_for(st.step);
     save(path);
-    if (kept.empty() || kept.back() != path) kept.push_back(path);
-    while (static_cast<int>(kept.size()) > cfg.keep_checkpoints) {
-      fs::remove(kept.front());
-      kept.erase(kept.begin());
-    }
+    ring.added(path);
   };
   CoreMetrics last_val;
   bool have_val = false;
@@ -216,7 +145,11 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
       std::vector<const CoreSample*> part;
       for (std::size_t i = st.pos; i < std::min(n, st.pos + cfg.batch); ++i)
         part.push_back(&train[order[i]]);
-      const CoreBatch b = collate(part);
+      CoreBatch b = collate(part);
+      if (cfg.goal_negatives.count > 0) {
+        Rng step_rng = negatives.split(static_cast<std::uint64_t>(st.step));
+        add_goal_negatives(b, cfg.goal_negatives, step_rng);
+      }
       optim.zero_grad();
       const auto loss = model.loss(b.graphs, ag::Var<float>(b.x), b.targets, dropout);
       const double parts[4] = {loss.total.item(), loss.selector.item(), loss.delta.item(),

@@ -19,6 +19,7 @@
 #include "train/core_sample.h"
 #include "train/core_train_config.h"
 #include "train/metrics.h"
+#include "train/run_folder.h"  // latest_checkpoint
 
 namespace nerp::train {
 
@@ -35,8 +36,5 @@ struct CoreRunResult {
 CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_yaml,
                          const std::vector<CoreSample>& train, const std::vector<CoreSample>& val,
                          const std::string& run_dir, bool resume, bool show_progress = true);
-
-// The newest checkpoint in run_dir/checkpoints, or "" if there is none.
-std::string latest_checkpoint(const std::string& run_dir);
 
 }  // namespace nerp::train

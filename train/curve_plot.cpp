@@ -53,22 +53,32 @@ std::string tick_label(double v) {
   return buf;
 }
 
+// Evenly spaced ticks of a linear axis (the range's ends and three between).
+std::vector<double> linear_ticks(double lo, double hi) {
+  std::vector<double> t;
+  for (int i = 0; i <= 4; ++i) t.push_back(lo + (hi - lo) * i / 4.0);
+  return t;
+}
+
+// log_y: values are drawn at log10(value), and values <= 0 (which have none) are left out.
 void draw_panel(cv::Mat& img, cv::Rect area, const std::string& title,
-                const std::vector<Series>& series) {
+                const std::vector<Series>& series, bool log_y) {
   const cv::Scalar ink(40, 40, 40), grid(220, 220, 220);
   const int left = 60, right = 10, top = 28, bottom = 30;
   const cv::Rect plot(area.x + left, area.y + top, area.width - left - right,
                       area.height - top - bottom);
-  cv::putText(img, title, {area.x + left, area.y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1,
-              cv::LINE_AA);
+  cv::putText(img, title + (log_y ? " (log scale)" : ""), {area.x + left, area.y + 18},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1, cv::LINE_AA);
+  auto drawable = [&](double y) { return std::isfinite(y) && (!log_y || y > 0); };
+  auto axis = [&](double y) { return log_y ? std::log10(y) : y; };  // value -> axis coordinate
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const auto& s : series)
     for (auto [x, y] : s.points) {
-      if (!std::isfinite(y)) continue;
+      if (!drawable(y)) continue;
       x0 = std::min(x0, x);
       x1 = std::max(x1, x);
-      y0 = std::min(y0, y);
-      y1 = std::max(y1, y);
+      y0 = std::min(y0, axis(y));
+      y1 = std::max(y1, axis(y));
     }
   cv::rectangle(img, plot, ink, 1);
   if (!(x1 >= x0)) {
@@ -77,19 +87,20 @@ void draw_panel(cv::Mat& img, cv::Rect area, const std::string& title,
     return;
   }
   if (x1 == x0) x1 = x0 + 1;
-  if (y1 == y0) y1 = y0 + 1e-6 + std::abs(y0) * 0.1;
+  if (y1 == y0) y1 = y0 + (log_y ? 0.1 : 1e-6 + std::abs(y0) * 0.1);
   const double pad = 0.05 * (y1 - y0);
   y0 -= pad;
   y1 += pad;
-  auto to_px = [&](double x, double y) {
+  auto to_px = [&](double x, double a) {  // a: axis coordinate
     return cv::Point(plot.x + static_cast<int>((x - x0) / (x1 - x0) * plot.width),
-                     plot.y + plot.height - static_cast<int>((y - y0) / (y1 - y0) * plot.height));
+                     plot.y + plot.height - static_cast<int>((a - y0) / (y1 - y0) * plot.height));
   };
-  for (int i = 0; i <= 4; ++i) {
-    const double y = y0 + (y1 - y0) * i / 4.0;
-    const cv::Point p = to_px(x0, y);
+  const std::vector<double> ticks =
+      log_y ? log_axis_ticks(std::pow(10.0, y0), std::pow(10.0, y1)) : linear_ticks(y0, y1);
+  for (double v : ticks) {
+    const cv::Point p = to_px(x0, axis(v));
     cv::line(img, {plot.x + 1, p.y}, {plot.x + plot.width - 1, p.y}, grid, 1);
-    cv::putText(img, tick_label(y), {area.x + 4, p.y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, ink, 1,
+    cv::putText(img, tick_label(v), {area.x + 4, p.y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, ink, 1,
                 cv::LINE_AA);
   }
   cv::putText(img, "step " + tick_label(x0), {plot.x, plot.y + plot.height + 16},
@@ -98,11 +109,12 @@ void draw_panel(cv::Mat& img, cv::Rect area, const std::string& title,
               cv::FONT_HERSHEY_SIMPLEX, 0.35, ink, 1, cv::LINE_AA);
   int legend_y = plot.y + 14;
   for (const auto& s : series) {
-    for (std::size_t i = 1; i < s.points.size(); ++i)
-      cv::line(img, to_px(s.points[i - 1].first, s.points[i - 1].second),
-               to_px(s.points[i].first, s.points[i].second), s.colour, 2, cv::LINE_AA);
-    if (s.points.size() == 1)
-      cv::circle(img, to_px(s.points[0].first, s.points[0].second), 3, s.colour, -1);
+    std::vector<cv::Point> px;  // the drawable points; a gap (e.g. a zero loss) is bridged
+    for (auto [x, y] : s.points)
+      if (drawable(y)) px.push_back(to_px(x, axis(y)));
+    for (std::size_t i = 1; i < px.size(); ++i)
+      cv::line(img, px[i - 1], px[i], s.colour, 2, cv::LINE_AA);
+    if (px.size() == 1) cv::circle(img, px[0], 3, s.colour, -1);
     cv::line(img, {plot.x + plot.width - 150, legend_y - 4},
              {plot.x + plot.width - 130, legend_y - 4}, s.colour, 2);
     cv::putText(img, s.name, {plot.x + plot.width - 125, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
@@ -113,27 +125,76 @@ void draw_panel(cv::Mat& img, cv::Rect area, const std::string& title,
 
 }  // namespace
 
-void plot_training_curves(const std::string& metrics_csv, const std::string& png_path) {
+std::vector<double> log_axis_ticks(double lo, double hi) {
+  NERP_CHECK(
+      lo > 0 && hi >= lo && std::isfinite(hi),
+      "log_axis_ticks: expected 0 < lo <= hi, got " + tick_label(lo) + ", " + tick_label(hi));
+  const int k0 = static_cast<int>(std::floor(std::log10(lo))) - 1;
+  const int k1 = static_cast<int>(std::ceil(std::log10(hi))) + 1;
+  auto steps = [&](const std::vector<double>& mantissas) {
+    std::vector<double> out;
+    for (int k = k0; k <= k1; ++k)
+      for (double m : mantissas) {
+        const double v = m * std::pow(10.0, k);
+        if (v >= lo * (1 - 1e-12) && v <= hi * (1 + 1e-12)) out.push_back(v);
+      }
+    return out;
+  };
+  constexpr std::size_t kMost = 7;  // labelled lines that still fit a panel's height
+  // The densest of: every digit, 1-2-5, powers of ten, that fits.
+  for (const std::vector<double>& m : {std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9},
+                                       std::vector<double>{1, 2, 5}, std::vector<double>{1}}) {
+    std::vector<double> out = steps(m);
+    if (out.size() > kMost && m.size() > 1) continue;
+    while (out.size() > kMost) {  // many decades: every other power of ten
+      std::vector<double> half;
+      for (std::size_t i = 0; i < out.size(); i += 2) half.push_back(out[i]);
+      out.swap(half);
+    }
+    if (out.size() >= 2) return out;
+    break;  // a sparser set has even fewer
+  }
+  // Inside one digit step: log-evenly spaced, as a linear axis would be.
+  std::vector<double> out;
+  for (int i = 0; i <= 4; ++i) out.push_back(lo * std::pow(hi / lo, i / 4.0));
+  return out;
+}
+
+void plot_curve_panels(const std::string& metrics_csv, const std::string& png_path,
+                       const std::vector<CurvePanel>& panels) {
+  NERP_CHECK(panels.size() <= 4,
+             png_path + ": at most 4 panels, got " + std::to_string(panels.size()));
   auto cols = read_columns(metrics_csv);
-  const cv::Scalar blue(180, 90, 30), orange(20, 130, 240), green(60, 160, 60), red(50, 50, 200);
+  const cv::Scalar palette[4] = {{180, 90, 30}, {20, 130, 240}, {60, 160, 60}, {50, 50, 200}};
   const int w = 560, h = 320;
   cv::Mat img(2 * h, 2 * w, CV_8UC3, cv::Scalar(255, 255, 255));
-  draw_panel(img, {0, 0, w, h}, "joint loss (eq. 9)",
-             {{"train", blue, cols["loss"]}, {"validation", orange, cols["val_loss"]}});
-  draw_panel(img, {w, 0, w, h}, "train loss per head",
-             {{"selector (BCE)", blue, cols["selector_loss"]},
-              {"delta (L2, m)", orange, cols["delta_loss"]},
-              {"goal (BCE)", green, cols["goal_loss"]}});
-  draw_panel(img, {0, h, w, h}, "validation: selector top-1, goal AUC",
-             {{"selector top-1", blue, cols["val_selector_top1"]},
-              {"goal ROC AUC", green, cols["val_goal_auc"]}});
-  draw_panel(img, {w, h, w, h}, "validation: delta error (m)",
-             {{"goal moves", blue, cols["val_delta_error_goal"]},
-              {"storage moves", red, cols["val_delta_error_storage"]}});
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    std::vector<Series> series;
+    for (const auto& s : panels[p].series)
+      series.push_back({s.label, palette[static_cast<std::size_t>(s.colour) % 4], cols[s.column]});
+    const int x = static_cast<int>(p % 2) * w, y = static_cast<int>(p / 2) * h;
+    draw_panel(img, {x, y, w, h}, panels[p].title, series, panels[p].log_y);
+  }
   // Through a temp file and rename, like every other output.
   const std::string tmp = png_path + ".tmp.png";
   NERP_CHECK(cv::imwrite(tmp, img), png_path + ": cannot write PNG");
   NERP_CHECK(std::rename(tmp.c_str(), png_path.c_str()) == 0, png_path + ": cannot rename");
+}
+
+void plot_training_curves(const std::string& metrics_csv, const std::string& png_path) {
+  plot_curve_panels(
+      metrics_csv, png_path,
+      {{"joint loss (eq. 9)", {{"train", "loss", 0}, {"validation", "val_loss", 1}}, true},
+       {"train loss per head",
+        {{"selector (BCE)", "selector_loss", 0},
+         {"delta (L2, m)", "delta_loss", 1},
+         {"goal (BCE)", "goal_loss", 2}},
+        true},
+       {"validation: selector top-1, goal AUC",
+        {{"selector top-1", "val_selector_top1", 0}, {"goal ROC AUC", "val_goal_auc", 2}}},
+       {"validation: delta error (m)",
+        {{"goal moves", "val_delta_error_goal", 0},
+         {"storage moves", "val_delta_error_storage", 3}}}});
 }
 
 }  // namespace nerp::train

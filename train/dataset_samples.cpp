@@ -12,20 +12,64 @@
 namespace nerp::train {
 namespace {
 
-// Instance id -> centroid (table frame) of that object's resampled cloud in one view.
+// Centroid (table frame) of object j's resampled cloud in one view.
+Vec3 centroid(const sim::Observation& obs, int j) {
+  const Index per = obs.xyz.rows() / obs.num_objects();
+  return obs.xyz.middleRows(j * per, per).colwise().mean().transpose();
+}
+
+// Instance id -> centroid of that object in one view.
 std::map<std::int32_t, Vec3> centroids(const sim::Observation& obs) {
   std::map<std::int32_t, Vec3> out;
-  const int k = obs.num_objects();
-  if (k == 0) return out;
-  const Index per = obs.xyz.rows() / k;
-  for (int j = 0; j < k; ++j)
-    out[obs.instance_ids[j]] = obs.xyz.middleRows(j * per, per).colwise().mean().transpose();
+  for (int j = 0; j < obs.num_objects(); ++j) out[obs.instance_ids[j]] = centroid(obs, j);
   return out;
+}
+
+// Object j's stored cloud as a segment (instance_id kept for scoring only): what the planner's
+// segmentation would hand to the alignment.
+graph::Segment segment_of(const sim::Observation& obs, int j) {
+  const Index per = obs.xyz.rows() / obs.num_objects();
+  graph::Segment s;
+  s.indices.resize(static_cast<std::size_t>(per));
+  for (Index i = 0; i < per; ++i) s.indices[i] = static_cast<std::int32_t>(j * per + i);
+  s.points = obs.xyz.middleRows(j * per, per);                      // (P, 3)
+  s.rgb = obs.rgb.middleRows(j * per, per).cast<float>() / 255.0f;  // (P, 3)
+  s.instance_id = obs.instance_ids[j];
+  return s;
+}
+
+std::vector<graph::ObjectDescriptor> describe_all(const sim::Observation& obs,
+                                                  const graph::ObjectDescriptorParams& params) {
+  std::vector<graph::ObjectDescriptor> out;
+  for (int j = 0; j < obs.num_objects(); ++j)
+    out.push_back(graph::describe_object(segment_of(obs, j), params));
+  return out;
+}
+
+CoreSample labelled(const sim::Problem& problem, std::size_t k, Mat nodes, std::int32_t selected) {
+  CoreSample s;
+  s.nodes = std::move(nodes);
+  s.selected = selected;
+  s.delta = problem.steps[k].translation.cast<float>();
+  s.goal = problem.steps[k].to_goal ? 1.0f : 0.0f;
+  s.problem = problem.index;
+  return s;
 }
 
 }  // namespace
 
-void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, SampleStats& stats) {
+SampleAlignment parse_sample_alignment(const std::string& name, const std::string& what) {
+  if (name == "oracle") return SampleAlignment::kOracle;
+  if (name == "features") return SampleAlignment::kFeatures;
+  throw Error(what + ": expected one of oracle, features, got '" + name + "'");
+}
+
+std::string to_string(SampleAlignment a) {
+  return a == SampleAlignment::kOracle ? "oracle" : "features";
+}
+
+void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, SampleStats& stats,
+                    const SampleOptions& options) {
   stats.problems += 1;
   if (!problem.success) {
     stats.failed_problems += 1;
@@ -36,35 +80,67 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
              "problem " + std::to_string(problem.index) + ": " +
                  std::to_string(problem.observations.size()) + " observations for " +
                  std::to_string(steps) + " expert steps, expected " + std::to_string(2 + steps));
-  const auto target = centroids(problem.observations[1]);
+  const bool features = options.alignment == SampleAlignment::kFeatures;
+  if (features) options.features.validate();
+  const sim::Observation& target_view = problem.observations[1];
+  const auto target = centroids(target_view);
+  // The target's descriptors are the same for every step.
+  const std::vector<graph::ObjectDescriptor> target_desc =
+      features ? describe_all(target_view, options.features.descriptor)
+               : std::vector<graph::ObjectDescriptor>{};
   for (std::size_t k = 0; k < steps; ++k) {
-    const auto now = centroids(problem.observations[k == 0 ? 0 : 2 + (k - 1)]);
-    std::vector<std::int32_t> ids;  // seen in both views, ascending
-    for (const auto& [id, c] : now)
-      if (target.count(id)) ids.push_back(id);
+    const sim::Observation& view = problem.observations[k == 0 ? 0 : 2 + (k - 1)];
+    const auto now = centroids(view);
     const std::int32_t moved = problem.steps[k].object + 1;  // instance id of the moved object
-    const auto it = std::find(ids.begin(), ids.end(), moved);
-    if (it == ids.end()) {
+    if (!now.count(moved) || !target.count(moved)) {
       stats.unseen_moved += 1;
       continue;
     }
-    CoreSample s;
-    s.nodes.resize(static_cast<Index>(ids.size()), 6);
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      s.nodes.block<1, 3>(static_cast<Index>(i), 0) = now.at(ids[i]).transpose();
-      s.nodes.block<1, 3>(static_cast<Index>(i), 3) = target.at(ids[i]).transpose();
+    if (!features) {
+      std::vector<std::int32_t> ids;  // seen in both views, ascending
+      for (const auto& [id, c] : now)
+        if (target.count(id)) ids.push_back(id);
+      Mat nodes(static_cast<Index>(ids.size()), 6);  // (n, 6)
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        nodes.block<1, 3>(static_cast<Index>(i), 0) = now.at(ids[i]).transpose();
+        nodes.block<1, 3>(static_cast<Index>(i), 3) = target.at(ids[i]).transpose();
+      }
+      const auto sel = std::find(ids.begin(), ids.end(), moved) - ids.begin();
+      out.push_back(labelled(problem, k, std::move(nodes), static_cast<std::int32_t>(sel)));
+      stats.samples += 1;
+      continue;
     }
-    s.selected = static_cast<std::int32_t>(it - ids.begin());
-    s.delta = problem.steps[k].translation.cast<float>();
-    s.goal = problem.steps[k].to_goal ? 1.0f : 0.0f;
-    s.problem = problem.index;
-    out.push_back(std::move(s));
-    stats.samples += 1;
+    const graph::Alignment a = graph::align(describe_all(view, options.features.descriptor),
+                                            target_desc, options.features);
+    Mat nodes(static_cast<Index>(a.matches.size()), 6);  // (n, 6) in match order
+    std::int32_t selected = -1;
+    bool moved_mismatched = false;
+    std::int64_t mismatched = 0;
+    for (std::size_t i = 0; i < a.matches.size(); ++i) {
+      const auto [c, t] = a.matches[i];
+      const std::int32_t id_now = view.instance_ids[c], id_target = target_view.instance_ids[t];
+      nodes.block<1, 3>(static_cast<Index>(i), 0) = centroid(view, c).transpose();
+      nodes.block<1, 3>(static_cast<Index>(i), 3) = centroid(target_view, t).transpose();
+      if (id_now != id_target) mismatched += 1;
+      if (id_now == moved) {
+        selected = static_cast<std::int32_t>(i);
+        moved_mismatched = id_target != moved;
+      }
+    }
+    if (selected < 0) {
+      stats.unmatched_moved += 1;
+    } else if (moved_mismatched) {
+      stats.mismatched_moved += 1;
+    } else {
+      out.push_back(labelled(problem, k, std::move(nodes), selected));
+      stats.samples += 1;
+      stats.mismatched_nodes += mismatched;
+    }
   }
 }
 
 DatasetSplit load_split(const std::string& dir, double val_fraction, std::uint64_t seed,
-                        bool show_progress) {
+                        bool show_progress, const SampleOptions& options) {
   NERP_CHECK(val_fraction >= 0 && val_fraction < 1,
              "val_fraction must be in [0, 1), got " + std::to_string(val_fraction));
   sim::DatasetReader reader(dir);
@@ -87,7 +163,7 @@ DatasetSplit load_split(const std::string& dir, double val_fraction, std::uint64
       out.stats.failed_problems += 1;
     } else {
       const sim::Problem p = reader.load(i);
-      append_samples(p, val.count(i) ? out.val : out.train, out.stats);
+      append_samples(p, val.count(i) ? out.val : out.train, out.stats, options);
       if (val.count(i)) out.val_problems.push_back(p.index);
     }
     bar.tick();

@@ -24,5 +24,16 @@ train:
   checkpoint_every: 500
   keep_checkpoints: 3
 data:
-  alignment: oracle                    # object correspondence current<->target: oracle (instance ids)
-  val_fraction: 0.1
+  # Object correspondence current <-> target when building samples: oracle (the renderer's
+  # instance ids) or features (descriptor + Hungarian on the stored object clouds, as the
+  # planner's perception does; steps whose moved object is mispaired are skipped and counted).
+  alignment: oracle
+  features:                            # used by alignment: features (graph/alignment.h)
+    max_cost: 0.5                      # pairs with a larger descriptor distance stay unmatched
+  val_fraction: 0.1                    # of the problems: the split is by problem, not by step
+  # Extra goal-net rows per goal-move sample (DESIGN.md section 3): δ̄ + ε, ε ~ N(0, scale²) in
+  # x and y, labelled 1 if ||ε|| <= goal_positive_radius else 0, in eq. 8's mean. 0 = off, the
+  # paper's setup (storage moves are the only negatives).
+  goal_negatives: 0
+  goal_negative_scale: 0.03            # metres
+  goal_positive_radius: 0.01           # metres

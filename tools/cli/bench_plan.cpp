@@ -1,12 +1,177 @@
-// STUB: replaced by the real subcommand.
-#include "core/error.h"
+// nerp bench plan: planning time per NeRP decision (perception included) and its split, on
+// generated scenes (or a dataset's problems), with this machine's GEMM peak for scale.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/log.h"
+#include "core/progress.h"
+#include "core/runtime.h"
+#include "plan/nerp_planner.h"
+#include "plan/planner_config.h"
+#include "sim/dataset_reader.h"
+#include "sim/scene_sampler.h"
 #include "subcommands.h"
+#include "train/train_step_bench.h"
 
 namespace nerp::cli {
+namespace {
+
+struct Args {
+  std::string model, collision, config, data;
+  std::vector<int> objects{5, 8};
+  int decisions = 20;
+  long long seed = -1;
+  bool quiet = false;
+  std::vector<std::string> overrides;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+struct Row {
+  int objects = 0, episodes = 0;
+  std::vector<int> successes;  // per success threshold
+  double actions = 0;          // summed over episodes
+  std::vector<double> total, perception, encoder, proposals, collision, goal;
+  double net_pairs = 0;
+};
+
+void run_bench(const Args& a) {
+  Config resolved;
+  std::vector<std::string> ov = a.overrides;
+  if (a.seed >= 0) ov.push_back("seed=" + std::to_string(a.seed));
+  plan::PlanSettings st = plan::PlanSettings::load(a.config, ov, &resolved);
+  NERP_CHECK(a.decisions >= 1, "--decisions must be >= 1, got " + std::to_string(a.decisions));
+  if (st.planner.collision == plan::CollisionMode::kNet)
+    NERP_CHECK(
+        !a.collision.empty(),
+        "--collision RUN is required (a collision-net run folder), or planner.collision=none");
+  configure_runtime(st.planner.threads);
+  const double peak = train::measure_gemm_gflops(1600, 512, 512, 15);
+  const auto models = plan::ModelBundle::load(
+      a.model, st.planner.collision == plan::CollisionMode::kNet ? a.collision : "",
+      st.planner.collision_points);
+  plan::NerpPlanner planner(st.planner, models->planner_model(), models->collision_model());
+  plan::TeleportExecutor teleport(st.teleport);
+
+  std::unique_ptr<sim::DatasetReader> data;
+  std::vector<int> counts = a.objects;
+  if (!a.data.empty()) {
+    data = std::make_unique<sim::DatasetReader>(a.data);
+    NERP_CHECK(data->size() > 0, a.data + ": the dataset holds no problems");
+    counts = {data->manifest().num_objects};
+    st.episode.view.camera = data->manifest().camera;
+    st.episode.view.render_scale = 1.0;
+  }
+  std::printf("%s: bench plan, %s, %d thread(s), %d decisions per size, %s\n",
+              version_string().c_str(), planner.name().c_str(), runtime_threads(), a.decisions,
+              data ? ("problems of " + a.data).c_str() : "generated scenes");
+  std::printf("  %s\n  GEMM peak %.1f GFLOP/s (Eigen float 1600x512x512, same threads, median)\n",
+              st.planner.summary().c_str(), peak);
+
+  std::vector<Row> rows;
+  for (const int k : counts) {
+    NERP_CHECK(k >= 2 && k <= 8, "--objects: expected counts in 2..8, got " + std::to_string(k));
+    Row row;
+    row.objects = k;
+    sim::SceneSamplerParams sp;
+    sp.num_objects = k;
+    sim::SceneSampler sampler(sp);
+    const Rng root = Rng(st.seed).split("bench-plan").split(static_cast<std::uint64_t>(k));
+    ProgressBar bar("plan " + std::to_string(k) + " objects", a.decisions);
+    if (a.quiet) ProgressBar::set_quiet(true);
+    const std::int64_t pairs0 = planner.collision_stats().net_pairs;
+    int decisions = 0;
+    for (std::int64_t i = 0; decisions < a.decisions && i < 10 * a.decisions; ++i) {
+      Rng rng = root.split(static_cast<std::uint64_t>(i));
+      sim::SceneSpec scene;
+      Eigen::Isometry3d pose;
+      if (data) {
+        const sim::Problem p = data->load(i % data->size());
+        scene = p.scene;
+        pose = p.observations.at(0).camera_pose;
+      } else {
+        std::optional<sim::SceneSpec> s = sampler.sample(rng);
+        if (!s) continue;
+        scene = std::move(*s);
+        pose = sim::RayCastCamera::sample_pose(st.episode.poses, rng);
+      }
+      const plan::EpisodeResult r = plan::run_episode(
+          scene, pose, planner, teleport, st.episode, rng,
+          [&](const plan::EpisodeStep& s, const plan::Perceived*, const sim::World&) {
+            const plan::DecisionTiming& t = s.decision.timing;
+            row.total.push_back(t.total);
+            row.perception.push_back(t.perception);
+            row.encoder.push_back(t.encoder);
+            row.proposals.push_back(t.proposals);
+            row.collision.push_back(t.collision);
+            row.goal.push_back(t.goal);
+            ++decisions;
+            bar.tick();
+          });
+      row.episodes += 1;
+      row.successes.resize(r.success.size());
+      for (std::size_t t = 0; t < r.success.size(); ++t) row.successes[t] += r.success[t];
+      row.actions += r.actions;
+    }
+    bar.finish();
+    row.net_pairs = static_cast<double>(planner.collision_stats().net_pairs - pairs0) /
+                    std::max<std::size_t>(1, row.total.size());
+    rows.push_back(std::move(row));
+  }
+  std::string radii;
+  for (const double t : st.episode.thresholds)
+    radii += (radii.empty() ? "" : "/") + std::to_string(static_cast<int>(std::lround(1000 * t)));
+  std::printf(
+      "  objects  decisions  median total (p90)    perception  encoder  proposals  collision  "
+      "goal     net pairs/dec  episodes  actions/ep  success@%smm\n",
+      radii.c_str());
+  for (const Row& r : rows) {
+    std::string succ;
+    for (const int n : r.successes) succ += (succ.empty() ? "" : "/") + std::to_string(n);
+    std::printf(
+        "  %7d  %9zu  %7.3f s (%6.3f s)  %8.3f s  %6.3f s  %8.3f s  %8.3f s  %6.3f s  %13.0f  %8d  "
+        "%10.1f  %s of %d\n",
+        r.objects, r.total.size(), median(r.total), quantile(r.total, 0.9), median(r.perception),
+        median(r.encoder), median(r.proposals), median(r.collision), median(r.goal), r.net_pairs,
+        r.episodes, r.actions / std::max(1, r.episodes), succ.c_str(), r.episodes);
+  }
+}
+
+}  // namespace
 
 void register_bench_plan(CLI::App& bench) {
-  CLI::App* cmd = bench.add_subcommand("plan", "Planning time per decision (stub)");
-  cmd->callback([] { throw Error("nerp plan: not implemented yet"); });
+  auto a = std::make_shared<Args>();
+  CLI::App* c = bench.add_subcommand(
+      "plan",
+      "Planning time per NeRP decision (median, with perception) and its split into perception, "
+      "encoder, proposals, collision net and goal net, on generated scenes of each --objects "
+      "count (or the problems of --data), running whole episodes with the teleport executor. "
+      "Also prints this machine's GEMM peak.");
+  c->add_option("--model", a->model, "Core-model run folder")->required();
+  c->add_option("--collision", a->collision, "Collision-net run folder");
+  c->add_option("--objects", a->objects, "Object counts (2..8)")
+      ->delimiter(',')
+      ->capture_default_str();
+  c->add_option("--decisions", a->decisions, "Decisions timed per object count")
+      ->capture_default_str();
+  c->add_option("--data", a->data, "Use this dataset's problems instead of generated scenes");
+  c->add_option("--config", a->config, "Plan config (default: built-in defaults)");
+  c->add_option("--seed", a->seed, "Seed (overrides 'seed')");
+  c->add_flag("-q,--quiet", a->quiet, "No progress bar");
+  c->add_option("overrides", a->overrides, "Config overrides, e.g. planner.n_rollouts=8");
+  c->callback([a] { run_bench(*a); });
 }
 
 }  // namespace nerp::cli

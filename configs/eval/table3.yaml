@@ -1,0 +1,106 @@
+# Paper Table III (V-B): ablations of NeRP on the 5-object problems of Table I. w/o dropout:
+# the model trained without dropout (configs/train/nerp-no-dropout.yaml); without that run,
+# use the default model with deterministic proposals (planner_overrides: [proposals=
+# deterministic]). w/o object selector: a random node not at its goal. w/o goal net: a random
+# collision-free proposal.
+#   nerp eval --config configs/eval/table3.yaml --out runs/eval-table3 --jobs 2
+table: table3
+runs: runs                   # substituted for {runs} below: runs=/work/runs on the command line
+problems: 500                # the first N problems of every set; problems=50 for a quick run
+seeds: [1, 2, 3]             # evaluation seeds: episode = Rng(seed).split(problem)
+primary_threshold: 0.005     # steps and final error over the episodes successful at this radius
+only: []                     # method names to run (empty: all), e.g. only=[expert,heuristic]
+
+problem_sets:
+  objects-5:
+    data: "{runs}/eval/objects-5"
+    datagen: "nerp datagen --config configs/datagen-eval.yaml --out {runs}/eval/objects-5"
+
+methods:
+  nerp:
+    label: NeRP (ours)
+    policy: nerp
+    paper: nerp
+    model: "{runs}/nerp-default"            # core-model run folder (nerp train)
+    collision: "{runs}/collision-default"   # collision-net run folder | geometric | none
+  no_dropout:
+    label: w/o Dropout
+    policy: nerp
+    paper: no_dropout
+    model: "{runs}/nerp-no-dropout"         # or {runs}/nerp-default with the override below
+    collision: "{runs}/collision-default"
+    planner_overrides: [proposals=deterministic]
+  no_selector:
+    label: w/o OS h_Φ
+    policy: nerp
+    paper: no_selector
+    model: "{runs}/nerp-default"
+    collision: "{runs}/collision-default"
+    planner_overrides: [selector=random]
+  no_goal:
+    label: w/o GS r_Ψ
+    policy: nerp
+    paper: no_goal
+    model: "{runs}/nerp-default"
+    collision: "{runs}/collision-default"
+    planner_overrides: [goal=random]
+
+# --- shared by every method -------------------------------------------------------------
+# NeRP's planner (as configs/plan/nerp.yaml; NeRP methods change it with planner_overrides).
+# `threads` is ignored: with --jobs > 1 every worker runs its GEMMs on one thread.
+planner:
+  n_rollouts: 16
+  num_proposals: 16
+  stop_tolerance: 0.003
+  selector: model            # model | random
+  goal: model                # model | random
+  proposals: stochastic      # stochastic | deterministic
+  collision: net             # net | none
+  collision_check: best_first
+  collision_chunk: 2
+  collision_threshold: 0.15
+  collision_margin: 0.02
+  collision_points: 0
+  table_margin: 0.005
+  resample_tries: 3
+  placement_k: 8
+  placement_radius: 0.05
+  threads: 0
+
+# The simulated episode around every decision (plan/episode.h), as configs/plan/nerp.yaml.
+episode:
+  horizon: 2k                # 2k (simulation) | k+1 (the paper's real-robot budget)
+  max_failed_executions: 3
+  thresholds: [0.005, 0.01, 0.02]
+  new_pose_per_observation: false
+  render_scale: 0.5          # as the datasets were rendered (configs/datagen-eval.yaml)
+  perception:
+    segmentation:
+      method: pcl            # pcl | oracle
+      oracle_min_points: 1
+    alignment: features      # features | oracle
+    features:
+      max_cost: 0.5
+  camera:
+    width: 640
+    height: 480
+    fx: 600
+    fy: 600
+    cx: 319.5
+    cy: 239.5
+    distance: [0.7, 1.1]
+    elevation_deg: [40, 75]
+    azimuth_deg: [-180, 180]
+    look_at_jitter: 0.05
+    noise:
+      sigma_const: 0.0
+      sigma_quad: 0.0
+      dropout: 0.0
+
+# The executor, as configs/plan/nerp.yaml: released 2 mm above its resting height. Dropped from
+# 3 cm, objects bounce, walk and tip: the model-based expert then solved 50% instead of 100% of
+# 50 five-object problems at 5 mm (configs/eval/table1.yaml, only=[expert]).
+teleport:
+  drop_height: 0.002
+  max_time: 2.0
+  max_rest_height: 0.005

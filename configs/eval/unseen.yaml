@@ -1,0 +1,123 @@
+# Unseen objects: NeRP and the baselines on 5-object problems whose objects all come from the
+# held-out families (cone, bottle, irregular) that training never saw. The paper shows this
+# only on the real robot (V-C); there is no paper table to compare with.
+#   nerp datagen --config configs/datagen-eval-unseen.yaml --out runs/eval/unseen-5
+#   nerp eval --config configs/eval/unseen.yaml --out runs/eval-unseen --jobs 2
+table: unseen
+runs: runs                   # substituted for {runs} below: runs=/work/runs on the command line
+problems: 500                # the first N problems of every set; problems=50 for a quick run
+seeds: [1, 2, 3]             # evaluation seeds: episode = Rng(seed).split(problem)
+primary_threshold: 0.005     # steps and final error over the episodes successful at this radius
+only: []                     # method names to run (empty: all), e.g. only=[expert,heuristic]
+
+problem_sets:
+  unseen-5:
+    data: "{runs}/eval/unseen-5"
+    datagen: "nerp datagen --config configs/datagen-eval-unseen.yaml --out {runs}/eval/unseen-5"
+
+# Every method gets the same budget, h = 2|K| decisions (episode.horizon; the expert "with
+# the same step length limit as NeRP", paper V-A). The paper's step counts for the classical
+# baselines (13.6 and 42.8 on average) exceed 2|K| = 10, so it apparently did not cap them;
+# methods.<name>.episode_overrides changes one method's episode settings.
+methods:
+  expert:
+    label: Model-based expert
+    policy: expert
+    paper: expert
+    settings:                  # as configs/datagen.yaml's expert, plus its goal test
+      storage_gap: 0.01
+      edge_margin: 0.01
+      storage_attempts: 200
+      reselect_each_step: false
+      goal_tolerance: 0.001    # true base centre this close to the goal (metres): at the goal
+  nerp:
+    label: NeRP (ours)
+    policy: nerp
+    paper: nerp
+    model: "{runs}/nerp-default"            # core-model run folder (nerp train)
+    collision: "{runs}/collision-default"   # collision-net run folder | geometric | none
+  heuristic:
+    label: Classical (heuristic, parallelized)
+    policy: heuristic
+    paper: heuristic
+    collision: "{runs}/collision-default"   # a collision-net run folder | geometric | none
+    settings:
+      goal_tolerance: 0.003    # as the planner's stop_tolerance
+      storage_candidates: 32   # storage placements checked in one batched collision query
+      storage_rounds: 4
+      collision_threshold: 0.5
+      collision_margin: 0.02
+      table_margin: 0.005
+  random:
+    label: Classical (random, parallelized)
+    policy: random
+    paper: random
+    collision: "{runs}/collision-default"
+    settings:
+      n_rollouts: 4            # the planner uses 16 (configs/plan/nerp.yaml); measured with 4
+      goal_tolerance: 0.003
+      storage_candidates: 16
+      storage_rounds: 4
+      collision_threshold: 0.5
+      collision_margin: 0.02
+      table_margin: 0.005
+
+# --- shared by every method -------------------------------------------------------------
+# NeRP's planner (as configs/plan/nerp.yaml; NeRP methods change it with planner_overrides).
+# `threads` is ignored: with --jobs > 1 every worker runs its GEMMs on one thread.
+planner:
+  n_rollouts: 16
+  num_proposals: 16
+  stop_tolerance: 0.003
+  selector: model            # model | random
+  goal: model                # model | random
+  proposals: stochastic      # stochastic | deterministic
+  collision: net             # net | none
+  collision_check: best_first
+  collision_chunk: 2
+  collision_threshold: 0.15
+  collision_margin: 0.02
+  collision_points: 0
+  table_margin: 0.005
+  resample_tries: 3
+  placement_k: 8
+  placement_radius: 0.05
+  threads: 0
+
+# The simulated episode around every decision (plan/episode.h), as configs/plan/nerp.yaml.
+episode:
+  horizon: 2k                # 2k (simulation) | k+1 (the paper's real-robot budget)
+  max_failed_executions: 3
+  thresholds: [0.005, 0.01, 0.02]
+  new_pose_per_observation: false
+  render_scale: 0.5          # as the datasets were rendered (configs/datagen-eval.yaml)
+  perception:
+    segmentation:
+      method: pcl            # pcl | oracle
+      oracle_min_points: 1
+    alignment: features      # features | oracle
+    features:
+      max_cost: 0.5
+  camera:
+    width: 640
+    height: 480
+    fx: 600
+    fy: 600
+    cx: 319.5
+    cy: 239.5
+    distance: [0.7, 1.1]
+    elevation_deg: [40, 75]
+    azimuth_deg: [-180, 180]
+    look_at_jitter: 0.05
+    noise:
+      sigma_const: 0.0
+      sigma_quad: 0.0
+      dropout: 0.0
+
+# The executor, as configs/plan/nerp.yaml: released 2 mm above its resting height. Dropped from
+# 3 cm, objects bounce, walk and tip: the model-based expert then solved 50% instead of 100% of
+# 50 five-object problems at 5 mm (configs/eval/table1.yaml, only=[expert]).
+teleport:
+  drop_height: 0.002
+  max_time: 2.0
+  max_rest_height: 0.005

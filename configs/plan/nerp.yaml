@@ -1,0 +1,79 @@
+# NeRP planning (Algorithm 1, paper IV-C) and the simulated episode around it: used by
+# `nerp plan` and `nerp bench plan` (and the evaluation harness). Lengths in metres, angles in
+# degrees. Override any key on the command line: planner.n_rollouts=8 episode.horizon=k+1.
+seed: 0                      # the episode's random stream (rollouts, dropout masks, camera noise)
+
+# Defaults measured on the first 20 problems of the 5-object evaluation set (nerp eval, seed 1,
+# runs/nerp-default + runs/collision-default, pcl + features perception); time per decision from
+# `nerp bench plan` (one process, one thread, 5 objects):
+#   n_rollouts  B   eps   success 1 cm / 2 cm   failed executions   median time
+#    4          16  0.5    0% / 45%                 38               0.10 s
+#    8          16  0.5   15% / 65%                 35               0.15 s
+#   16          16  0.5   25% / 75%                 25               0.22 s
+#    8          32  0.5   10% / 65%                 40                 -
+#   16          16  0.3   15% / 60%                 13                 -
+#   16          16  0.15  25% / 90%                  1               0.17-0.19 s (8 objects: 0.45 s)
+# (5 mm: 0-5% everywhere; the core model's goal moves are off by ~5 cm before replanning, and
+# the 2k budget runs out in corrections.) collision_check all instead of best_first: the same
+# decisions, 206 instead of 126 net pairs per decision, +0.02 s.
+# More rollouts is what buys precision (the executed first step is the best of n_rollouts
+# imagined sequences); more proposals did not help.
+planner:
+  n_rollouts: 16             # imagined action sequences per decision
+  num_proposals: 16          # B: delta proposals per imagined step (replicas of z_i)
+  stop_tolerance: 0.003      # stop when every node's observed ||p_t - p_T|| is below this
+  # Ablations (Table III): selector random = a random node not yet at its goal; goal random =
+  # a random collision-free proposal; proposals deterministic = dropout off at planning time
+  # (all B proposals identical). collision none skips u_xi (tests only).
+  selector: model            # model | random
+  goal: model                # model | random
+  proposals: stochastic      # stochastic | deterministic
+  collision: net             # net | none
+  # Which proposals go to the collision net: all (Algorithm 1 as written) or best_first (the
+  # highest goal score first, collision_chunk per rollout per round, until one is free). Both
+  # choose the same delta (up to the net's random input subsample); best_first scores fewer.
+  collision_check: best_first
+  collision_chunk: 2
+  collision_threshold: 0.15  # epsilon: reject when u_xi's collision probability exceeds it; low
+                             # because clouds are partial (0.5 let placements hit unseen sides)
+  collision_margin: 0.02     # pairs whose cloud boxes are farther apart skip the net
+  collision_points: 0        # points per net input; 0 = the collision net's training value
+  table_margin: 0.005        # a moved cloud's footprint stays this far inside the table edge
+  resample_tries: 3          # draws of node and proposals when every proposal is rejected
+  placement_k: 8             # Algorithm 1 line 37: k nearest placements to p_best ...
+  placement_radius: 0.05     # ... within this ball
+  threads: 1                 # GEMM threads (0 = all): the GEMMs are small, a 2nd core barely helps
+
+episode:
+  horizon: 2k                # 2k (simulation) | k+1 (the paper's real-robot budget)
+  max_failed_executions: 3   # in a row (each gives the horizon back); then the episode ends
+  thresholds: [0.005, 0.01, 0.02]  # success radii: every object's true centroid within it
+  new_pose_per_observation: false  # false: one camera pose per problem (a fixed camera)
+  render_scale: 0.5          # views rendered at camera.width/height times this (as datagen)
+  perception:
+    segmentation:
+      method: pcl            # pcl (RANSAC table, Euclidean + colour clusters) | oracle (ids)
+      oracle_min_points: 1
+    alignment: features      # features (descriptors + Hungarian) | oracle (instance ids)
+    features:
+      max_cost: 0.5          # descriptor distance above which two segments never match
+  camera:                    # as configs/datagen.yaml (the views the model was trained on)
+    width: 640
+    height: 480
+    fx: 600
+    fy: 600
+    cx: 319.5
+    cy: 239.5
+    distance: [0.7, 1.1]     # random poses (--scene without a camera pose, new poses per view)
+    elevation_deg: [40, 75]
+    azimuth_deg: [-180, 180]
+    look_at_jitter: 0.05
+    noise:
+      sigma_const: 0.0
+      sigma_quad: 0.0
+      dropout: 0.0
+
+teleport:                    # the executor: move by delta, drop and settle (Bullet)
+  drop_height: 0.002        # released this far above its resting height (3 cm makes cylinders walk ~4 mm)
+  max_time: 2.0
+  max_rest_height: 0.005     # lowest point higher than this above the table: it rests on an object

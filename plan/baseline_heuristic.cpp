@@ -1,0 +1,194 @@
+#include "plan/baseline_heuristic.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "core/error.h"
+
+namespace nerp::plan {
+namespace {
+
+// Displacement that takes a node out of every collision query: the checker culls pairs whose
+// bounding boxes are apart, so a node this far away is never paired.
+constexpr float kFarAway = 1.0e4f;
+
+Vec3 current_centroid(const Mat& nodes, const Mat& offsets, int j) {
+  return nodes.row(j).head<3>().transpose() + offsets.row(j).transpose();
+}
+
+// (n, 3) offsets with every node but `keep` moved out of reach; `keep` at `keep_offset`.
+Mat only_node(const Mat& offsets, int keep, const Vec3& keep_offset) {
+  Mat o = Mat::Constant(offsets.rows(), 3, 0.0f);
+  o.col(0).setConstant(kFarAway);
+  o.row(keep) = keep_offset.transpose();
+  return o;
+}
+
+}  // namespace
+
+HeuristicParams HeuristicParams::from_config(const Config& c) {
+  HeuristicParams p;
+  p.goal_tolerance = c.get_double("goal_tolerance", p.goal_tolerance, 1e-5, 0.5);
+  p.storage_candidates = c.get_int("storage_candidates", p.storage_candidates, 1, 65536);
+  p.storage_rounds = c.get_int("storage_rounds", p.storage_rounds, 1, 1000);
+  p.collision_threshold = c.get_double("collision_threshold", p.collision_threshold, 0, 1);
+  p.collision_margin = c.get_double("collision_margin", p.collision_margin, 0, 1);
+  p.table_margin = c.get_double("table_margin", p.table_margin, -1, 1);
+  return p;
+}
+
+CloudGapPairModel::CloudGapPairModel(double gap, int points) : gap_(gap), points_(points) {
+  NERP_CHECK(gap >= 0 && points >= 1, "CloudGapPairModel: expected gap >= 0 and points >= 1");
+}
+
+std::vector<float> CloudGapPairModel::probabilities(const std::vector<CloudPair>& pairs,
+                                                    Rng&) const {
+  std::vector<float> out(pairs.size(), 0.0f);
+  const float gap2 = static_cast<float>(gap_ * gap_);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const Mat& a = pairs[k].moved;  // (P0, 3)
+    const Mat& b = pairs[k].other;  // (P1, 3)
+    bool hit = false;
+    for (Index r = 0; r < a.rows() && !hit; ++r) {
+      const auto d2 =
+          ((b.col(0).array() - a(r, 0)).square() + (b.col(1).array() - a(r, 1)).square());
+      hit = d2.minCoeff() < gap2;
+    }
+    out[k] = hit ? 1.0f : 0.0f;
+  }
+  return out;
+}
+
+double imagined_error(const Mat& nodes, const Mat& offsets) {
+  double e = 0;
+  for (Index j = 0; j < nodes.rows(); ++j)
+    e += (nodes.row(j).head<3>() + offsets.row(j) - nodes.row(j).tail<3>()).norm();
+  return e;
+}
+
+std::optional<HeuristicStep> heuristic_step(const Mat& nodes, const Mat& offsets, int i,
+                                            const CollisionChecker& checker,
+                                            const sim::TableSpec& table, const HeuristicParams& p,
+                                            Rng& rng, CollisionStats* stats) {
+  const int n = static_cast<int>(nodes.rows());
+  NERP_CHECK_SHAPE(
+      nodes.cols() == 6 && offsets.rows() == n && offsets.cols() == 3 && checker.num_nodes() == n,
+      "heuristic_step: nodes " + shape_str(nodes) + ", offsets " + shape_str(offsets) +
+          ", checker of " + std::to_string(checker.num_nodes()) +
+          " nodes; expected (n, 6), (n, 3), n");
+  NERP_CHECK(i >= 0 && i < n,
+             "heuristic_step: node " + std::to_string(i) + " of " + std::to_string(n));
+  Vec3 to_goal = nodes.row(i).tail<3>().transpose() - current_centroid(nodes, offsets, i);
+  to_goal.z() = 0;  // the executor settles the object on the table
+  const Vec3 goal_offset = offsets.row(i).transpose() + to_goal;
+
+  // Occupants of i's target: one query per other node, each alone in the scene.
+  std::vector<Mat> alone;
+  std::vector<int> others;
+  for (int j = 0; j < n; ++j)
+    if (j != i) {
+      others.push_back(j);
+      alone.push_back(only_node(offsets, j, offsets.row(j).transpose()));
+    }
+  std::vector<CollisionChecker::Query> queries;
+  for (std::size_t k = 0; k < others.size(); ++k) queries.push_back({i, goal_offset, &alone[k]});
+  const std::vector<std::uint8_t> hit = checker.collides(queries, rng, stats);
+  std::vector<int> occupants;
+  for (std::size_t k = 0; k < others.size(); ++k)
+    if (hit[k]) occupants.push_back(others[k]);
+  if (occupants.empty()) return HeuristicStep{i, to_goal, true};
+
+  // Storage for a random occupant j: clear of everything where it stands and of i at its
+  // target. Half the queries see the scene as it is, half only i at its target.
+  const int j = occupants[rng.below(occupants.size())];
+  const Mat i_at_goal = only_node(offsets, i, goal_offset);
+  const Vec3 from = current_centroid(nodes, offsets, j);
+  const double hx = table.half_x(), hy = table.half_y();
+  for (int round = 0; round < p.storage_rounds; ++round) {
+    std::vector<Vec3> deltas;
+    for (int b = 0; b < p.storage_candidates; ++b) {
+      const Vec3 spot(static_cast<float>(rng.uniform(-hx, hx)),
+                      static_cast<float>(rng.uniform(-hy, hy)), from.z());
+      const Vec3 d = spot - from;
+      if (checker.on_table(j, offsets.row(j).transpose() + d)) deltas.push_back(d);
+    }
+    if (deltas.empty()) continue;
+    std::vector<CollisionChecker::Query> q;
+    for (const Vec3& d : deltas) q.push_back({j, offsets.row(j).transpose() + d, &offsets});
+    for (const Vec3& d : deltas) q.push_back({j, offsets.row(j).transpose() + d, &i_at_goal});
+    const std::vector<std::uint8_t> c = checker.collides(q, rng, stats);
+    std::vector<std::size_t> free;
+    for (std::size_t b = 0; b < deltas.size(); ++b)
+      if (!c[b] && !c[b + deltas.size()]) free.push_back(b);
+    if (!free.empty()) return HeuristicStep{j, deltas[free[rng.below(free.size())]], false};
+  }
+  return std::nullopt;
+}
+
+HeuristicPolicy::HeuristicPolicy(const HeuristicParams& params, const PairCollisionModel* collision)
+    : params_(params),
+      checker_(collision, params.collision_threshold, params.collision_margin,
+               params.table_margin) {}
+
+Decision HeuristicPolicy::decide(const DecisionContext& ctx, Rng& rng) {
+  const auto t0 = std::chrono::steady_clock::now();
+  NERP_CHECK(ctx.perceived && ctx.table,
+             "heuristic policy: the decision context needs the perceived scene and the table");
+  const Perceived& per = *ctx.perceived;
+  const Mat& nodes = per.graph.nodes;  // (n, 6)
+  const int n = per.num_nodes();
+  if (ctx.step == 0) picked_target_.reset();
+  Decision d;
+  auto finish = [&](Decision out) {
+    out.timing.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  };
+  std::vector<int> pending;
+  for (int k = 0; k < n; ++k)
+    if ((nodes.row(k).head<3>() - nodes.row(k).tail<3>()).norm() > params_.goal_tolerance)
+      pending.push_back(k);
+  if (pending.empty()) {
+    d.stop = true;
+    d.reason = n == 0 ? "no object perceived" : "every object within goal_tolerance";
+    return finish(d);
+  }
+  checker_.set_scene(per.clouds, *ctx.table, rng);
+  const Mat offsets = Mat::Zero(n, 3);
+  CollisionStats stats;
+  // The remembered object is the pending node whose target centroid is nearest to it (the
+  // target view does not change, so its p_T does not either).
+  int i = -1;
+  if (picked_target_) {
+    float best = 0.02f;  // metres; farther means the object is no longer perceived
+    for (const int k : pending) {
+      const float dist = (nodes.row(k).tail<3>().transpose() - *picked_target_).norm();
+      if (dist < best) best = dist, i = k;
+    }
+  }
+  while (!pending.empty()) {
+    if (i < 0) i = pending[rng.below(pending.size())];
+    const std::optional<HeuristicStep> step =
+        heuristic_step(nodes, offsets, i, checker_, *ctx.table, params_, rng, &stats);
+    if (step) {
+      if (step->to_goal)
+        picked_target_.reset();
+      else
+        picked_target_ = nodes.row(i).tail<3>().transpose();
+      d.node = step->node;
+      d.delta = step->delta;
+      d.to_goal = step->to_goal;
+      d.timing.collision = stats.seconds;
+      return finish(d);
+    }
+    pending.erase(std::find(pending.begin(), pending.end(), i));
+    i = -1;
+  }
+  picked_target_.reset();
+  d.stop = true;
+  d.reason = "no storage placement survived for any occupant";
+  d.timing.collision = stats.seconds;
+  return finish(d);
+}
+
+}  // namespace nerp::plan

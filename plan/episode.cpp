@@ -1,0 +1,202 @@
+#include "plan/episode.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+
+namespace nerp::plan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+sim::Range get_range(const Config& c, const std::string& key, sim::Range def, double lo,
+                     double hi) {
+  const std::vector<double> v = c.get_double_list(key, {def.lo, def.hi}, lo, hi);
+  const std::string name = where(c.file(), c.path().empty() ? key : c.path() + "." + key);
+  NERP_CHECK(v.size() == 2 && v[0] <= v[1], name + ": expected [lo, hi] with lo <= hi, got " +
+                                                std::to_string(v.size()) + " values");
+  return {v[0], v[1]};
+}
+
+// A reference point of each object in its own frame (the mean of its rendering mesh's
+// vertices), so that position errors also see a tipped-over object.
+std::vector<Eigen::Vector3d> local_centres(const sim::SceneSpec& scene) {
+  std::vector<Eigen::Vector3d> out;
+  for (const sim::Shape& s : scene.shapes)
+    out.push_back(s.mesh.vertices.rows() > 0
+                      ? Eigen::Vector3d(s.mesh.vertices.cast<double>().colwise().mean().transpose())
+                      : Eigen::Vector3d(0, 0, s.height / 2));
+  return out;
+}
+
+}  // namespace
+
+EpisodeParams EpisodeParams::from_config(const Config& s) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  EpisodeParams p;
+  p.perception = PerceptionParams::from_config(s.section("perception"));
+  const Config cam = s.section("camera");
+  sim::CameraIntrinsics& c = p.view.camera;
+  c.width = cam.get_int("width", c.width, 1, 16384);
+  c.height = cam.get_int("height", c.height, 1, 16384);
+  c.fx = cam.get_double("fx", c.fx, 1e-6, kInf);
+  c.fy = cam.get_double("fy", c.fy, 1e-6, kInf);
+  c.cx = cam.get_double("cx", c.cx);
+  c.cy = cam.get_double("cy", c.cy);
+  p.poses.distance = get_range(cam, "distance", p.poses.distance, 1e-3, 100);
+  p.poses.elevation_deg = get_range(cam, "elevation_deg", p.poses.elevation_deg, 1e-3, 90);
+  p.poses.azimuth_deg = get_range(cam, "azimuth_deg", p.poses.azimuth_deg, -360, 360);
+  p.poses.look_at_jitter = cam.get_double("look_at_jitter", p.poses.look_at_jitter, 0, 10);
+  const Config noise = cam.section("noise");
+  p.view.render.noise.sigma_const = noise.get_double("sigma_const", 0, 0, 1);
+  p.view.render.noise.sigma_quad = noise.get_double("sigma_quad", 0, 0, 1);
+  p.view.render.noise.dropout = noise.get_double("dropout", 0, 0, 1);
+  p.view.render_scale = s.get_double("render_scale", p.view.render_scale, 0.01, 1.0);
+  p.new_pose_per_observation = s.get_bool("new_pose_per_observation", false);
+  p.horizon = s.get_string("horizon", "2k", {"2k", "k+1"}) == "2k" ? HorizonMode::kTwiceObjects
+                                                                   : HorizonMode::kObjectsPlusOne;
+  p.max_failed_executions = s.get_int("max_failed_executions", p.max_failed_executions, 1, 1000);
+  p.thresholds = s.get_double_list("thresholds", p.thresholds, 0.0, 10.0);
+  NERP_CHECK(!p.thresholds.empty(),
+             where(s.file(), s.path().empty() ? "thresholds" : s.path() + ".thresholds") +
+                 ": expected at least one radius");
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    throw Error(where(s.file(), cam.path()) + ": " + e.what());
+  }
+  return p;
+}
+
+EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& camera_pose,
+                          Policy& policy, Executor& executor, const EpisodeParams& params, Rng& rng,
+                          const StepObserver& observer) {
+  const int K = scene.size();
+  NERP_CHECK(K >= 1, "run_episode: the scene has no objects");
+  NERP_CHECK(
+      scene.initial.size() == scene.shapes.size() && scene.target.size() == scene.shapes.size(),
+      "run_episode: the scene needs an initial and a target pose for every object");
+  NERP_CHECK(!params.thresholds.empty(), "run_episode: no success thresholds");
+  sim::World world = sim::build_world(scene, scene.initial);
+  std::vector<int> world_ids(static_cast<std::size_t>(K));
+  for (int k = 0; k < K; ++k) world_ids[static_cast<std::size_t>(k)] = k + 1;
+  const std::vector<Eigen::Vector3d> centres = local_centres(scene);
+
+  // Separate streams for the camera noise and new poses, so that the policy's numbers do not
+  // depend on whether noise is on.
+  Rng noise_rng(rng.next_u64()), pose_rng(rng.next_u64());
+  Rng* noise = params.view.render.noise.enabled() ? &noise_rng : nullptr;
+  auto next_pose = [&] {
+    return params.new_pose_per_observation ? sim::RayCastCamera::sample_pose(params.poses, pose_rng)
+                                           : camera_pose;
+  };
+  PerceivedTarget target;  // the target view, rendered and segmented once
+  if (policy.uses_perception()) {
+    const sim::World target_world = sim::build_world(scene, scene.target);
+    target = perceive_target(train::render_view(target_world, next_pose(), params.view, noise),
+                             params.perception);
+  }
+  auto errors = [&] {  // (K) ||true centre - target centre||
+    std::vector<double> e(static_cast<std::size_t>(K));
+    for (int k = 0; k < K; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      e[kk] = (world.pose(world_ids[kk]) * centres[kk] - scene.target[kk].isometry() * centres[kk])
+                  .norm();
+    }
+    return e;
+  };
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+
+  EpisodeResult res;
+  int h = -1, fails_in_row = 0;
+  for (;;) {
+    const Eigen::Isometry3d pose = next_pose();
+    Perceived per;
+    double perception_s = 0;
+    if (policy.uses_perception()) {
+      const auto t0 = Clock::now();
+      per =
+          perceive(train::render_view(world, pose, params.view, noise), target, params.perception);
+      perception_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+    if (h < 0) {  // Algorithm 1 lines 2-3: the budget from the first segmentation
+      const int k = policy.uses_perception() ? static_cast<int>(per.current_segments.size()) : K;
+      h = params.horizon == HorizonMode::kTwiceObjects ? 2 * k : k + 1;
+      res.horizon = h;
+    }
+    if (policy.uses_perception() && per.num_nodes() == 0) {
+      res.end_reason = "no object perceived";
+      break;
+    }
+    if (h <= 0) {
+      res.out_of_budget = true;
+      res.end_reason = "out of budget";
+      break;
+    }
+    DecisionContext ctx;
+    ctx.perceived = policy.uses_perception() ? &per : nullptr;
+    ctx.world = &world;
+    ctx.scene = &scene;
+    ctx.world_ids = &world_ids;
+    ctx.table = &scene.table;
+    ctx.horizon_left = h;
+    ctx.step = res.actions;
+    EpisodeStep st;
+    st.decision = policy.decide(ctx, rng);
+    st.decision.timing.perception = perception_s;
+    st.decision.timing.total += perception_s;
+    st.horizon_left = h;
+    st.camera_pose = pose;
+    res.decision_seconds.push_back(st.decision.timing.total);
+    if (st.decision.stop) {
+      res.stopped_by_policy = true;
+      res.end_reason = "policy stop";
+      break;
+    }
+    const Decision& d = st.decision;
+    st.object = d.object >= 0 ? d.object
+                : d.node >= 0 && d.node < static_cast<int>(per.node_object.size())
+                    ? per.node_object[static_cast<std::size_t>(d.node)]
+                    : -1;
+    if (st.object < 0 || st.object >= K) {
+      // No action to carry out (every proposal rejected, or no object under the segment): a
+      // failed step that costs no budget.
+      st.object = -1;
+      st.execution.ok = false;
+      st.execution.failure = d.node < 0 ? (d.reason.empty() ? "no action" : d.reason)
+                                        : "no scene object under node " + std::to_string(d.node);
+    } else {
+      st.execution =
+          executor.execute(world, world_ids[static_cast<std::size_t>(st.object)], d.delta);
+      res.actions += 1;
+    }
+    if (st.execution.ok) {
+      h -= 1;
+      fails_in_row = 0;
+    } else {
+      res.failed_executions += 1;
+      fails_in_row += 1;  // the horizon is given back (paper IV-C)
+    }
+    st.true_error = mean(errors());
+    res.steps.push_back(st);
+    if (observer) observer(res.steps.back(), policy.uses_perception() ? &per : nullptr, world);
+    if (fails_in_row >= params.max_failed_executions) {
+      res.end_reason = "failed executions";
+      break;
+    }
+  }
+  const std::vector<double> e = errors();
+  res.final_error = mean(e);
+  res.max_error = *std::max_element(e.begin(), e.end());
+  for (const double tau : params.thresholds) res.success.push_back(res.max_error <= tau ? 1 : 0);
+  return res;
+}
+
+}  // namespace nerp::plan

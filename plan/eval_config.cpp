@@ -1,0 +1,188 @@
+#include "plan/eval_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+
+#include "core/error.h"
+
+namespace nerp::plan {
+namespace {
+
+// The keys of the map at `key`, in file order (Config reads values, not key lists).
+std::vector<std::string> map_keys(const Config& c, const std::string& key) {
+  if (!c.has(key)) return {};
+  const YAML::Node n = YAML::Load(c.section(key).dump());
+  std::vector<std::string> keys;
+  if (n.IsMap())
+    for (const auto& kv : n) keys.push_back(kv.first.as<std::string>());
+  return keys;
+}
+
+std::string substitute(std::string s, const std::string& runs) {
+  const std::string tag = "{runs}";
+  for (std::size_t at; (at = s.find(tag)) != std::string::npos;) s.replace(at, tag.size(), runs);
+  return s;
+}
+
+std::string default_title(const std::string& table) {
+  if (table == "table1") return "Comparison between NeRP and classical baselines (paper Table I)";
+  if (table == "table2") return "Generalization to different numbers of objects (paper Table II)";
+  if (table == "table3") return "Ablations of NeRP's components (paper Table III)";
+  if (table == "unseen") return "Unseen object families";
+  return "Evaluation";
+}
+
+// A shared section (planner, episode) with one method's overrides, read on a copy so that the
+// overrides cannot leak into other methods; messages keep the file and key names.
+template <typename Read>
+auto read_with_overrides(const Config& root, const std::string& section,
+                         const std::vector<std::string>& overrides, const std::string& what,
+                         Read read) {
+  Config copy = Config::parse(root.dump(), root.file());
+  Config sec = copy.section(section);
+  for (const std::string& o : overrides) {
+    try {
+      sec.apply_override(o);
+    } catch (const Error& e) {
+      throw Error(what + ": '" + o + "': " + e.what());
+    }
+  }
+  try {
+    auto out = read(sec);
+    sec.check_unknown_keys();
+    return out;
+  } catch (const Error& e) {
+    throw Error(what + ": " + e.what());
+  }
+}
+
+MethodSpec read_method(const Config& root, const std::string& name, const std::string& runs) {
+  const Config m = root.section("methods").section(name);
+  MethodSpec s;
+  s.name = name;
+  s.label = m.get_string("label", name);
+  const std::string kind = m.require_string("policy", {"expert", "nerp", "heuristic", "random"});
+  s.kind = kind == "expert"      ? PolicyKind::kExpert
+           : kind == "nerp"      ? PolicyKind::kNerp
+           : kind == "heuristic" ? PolicyKind::kHeuristic
+                                 : PolicyKind::kRandom;
+  s.paper = m.get_string("paper", "");
+  const std::string key = where(root.file(), "methods." + name);
+  s.episode_overrides = m.get_string_list("episode_overrides", {});
+  s.episode = read_with_overrides(root, "episode", s.episode_overrides, key + ".episode_overrides",
+                                  EpisodeParams::from_config);
+  switch (s.kind) {
+    case PolicyKind::kExpert:
+      s.expert = ExpertPolicyParams::from_config(m.section("settings"));
+      return s;
+    case PolicyKind::kHeuristic:
+      s.heuristic = HeuristicParams::from_config(m.section("settings"));
+      break;
+    case PolicyKind::kRandom:
+      s.random = RandomRolloutParams::from_config(m.section("settings"));
+      break;
+    case PolicyKind::kNerp:
+      s.model = substitute(m.require_string("model"), runs);
+      s.planner_overrides = m.get_string_list("planner_overrides", {});
+      s.planner = read_with_overrides(root, "planner", s.planner_overrides,
+                                      key + ".planner_overrides", PlannerConfig::from_config);
+      break;
+  }
+  s.collision = substitute(m.require_string("collision"), runs);
+  s.geometric_gap = m.get_double("geometric_gap", s.geometric_gap, 0, 0.1);
+  NERP_CHECK(!s.collision.empty(),
+             key + ".collision: expected a collision-net run folder, geometric or none");
+  if (s.kind == PolicyKind::kNerp && s.collision == "none")
+    s.planner.collision = CollisionMode::kNone;
+  return s;
+}
+
+}  // namespace
+
+std::string to_string(PolicyKind kind) {
+  switch (kind) {
+    case PolicyKind::kExpert:
+      return "expert";
+    case PolicyKind::kNerp:
+      return "nerp";
+    case PolicyKind::kHeuristic:
+      return "heuristic";
+    case PolicyKind::kRandom:
+      return "random";
+  }
+  return "?";
+}
+
+EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::string>& overrides) {
+  Config root = Config::load(path);
+  for (const std::string& o : overrides) root.apply_override(o);
+  EvalConfig c;
+  c.file = path;
+  c.table = root.get_string("table", c.table, {"table1", "table2", "table3", "unseen", "none"});
+  c.title = root.get_string("title", default_title(c.table));
+  c.runs = root.get_string("runs", c.runs);
+  c.problems = root.get_int64("problems", c.problems, 1, 10000000);
+  const std::vector<int> seeds = root.get_int_list("seeds", {1, 2, 3}, 0);
+  NERP_CHECK(!seeds.empty(), where(path, "seeds") + ": expected at least one seed");
+  c.seeds.assign(seeds.begin(), seeds.end());
+  for (std::size_t a = 0; a < seeds.size(); ++a)
+    for (std::size_t b = a + 1; b < seeds.size(); ++b)
+      NERP_CHECK(seeds[a] != seeds[b],
+                 where(path, "seeds") + ": seed " + std::to_string(seeds[a]) + " is repeated");
+
+  c.episode = EpisodeParams::from_config(root.section("episode"));
+  c.teleport = TeleportParams::from_config(root.section("teleport"));
+  const double primary = root.get_double("primary_threshold", c.episode.thresholds.front(), 0, 10);
+  const auto at = std::find(c.episode.thresholds.begin(), c.episode.thresholds.end(), primary);
+  NERP_CHECK(at != c.episode.thresholds.end(), where(path, "primary_threshold") + ": " +
+                                                   std::to_string(primary) +
+                                                   " is not one of episode.thresholds");
+  c.primary_threshold = static_cast<int>(at - c.episode.thresholds.begin());
+  // Read (and so validate) the shared planner section even when no method is NeRP.
+  (void)PlannerConfig::from_config(root.section("planner"));
+
+  for (const std::string& name : map_keys(root, "problem_sets")) {
+    const Config s = root.section("problem_sets").section(name);
+    ProblemSetSpec p;
+    p.name = name;
+    p.label = s.get_string("label", name);
+    p.data = substitute(s.require_string("data"), c.runs);
+    p.datagen = substitute(s.get_string("datagen", ""), c.runs);
+    p.paper = s.get_string("paper", "");
+    c.problem_sets.push_back(p);
+  }
+  NERP_CHECK(!c.problem_sets.empty(), where(path, "problem_sets") + ": expected at least one");
+
+  const std::vector<std::string> names = map_keys(root, "methods");
+  NERP_CHECK(!names.empty(), where(path, "methods") + ": expected at least one");
+  std::vector<MethodSpec> all;
+  for (const std::string& name : names) {
+    all.push_back(read_method(root, name, c.runs));
+    NERP_CHECK(all.back().episode.thresholds == c.episode.thresholds,
+               where(path, "methods." + name + ".episode_overrides") +
+                   ": thresholds are shared by every row; change episode.thresholds instead");
+  }
+  const std::vector<std::string> only = root.get_string_list("only", {});
+  for (const std::string& o : only) {
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    NERP_CHECK(std::find(names.begin(), names.end(), o) != names.end(),
+               where(path, "only") + ": no method '" + o + "' (methods: " + known + ")");
+  }
+  for (MethodSpec& m : all)
+    if (only.empty() || std::find(only.begin(), only.end(), m.name) != only.end())
+      c.methods.push_back(std::move(m));
+
+  root.check_unknown_keys();
+  c.resolved = root.dump();
+  YAML::Node fp = YAML::Load(c.resolved);
+  fp.remove("problems");
+  fp.remove("only");
+  YAML::Emitter e;
+  e << fp;
+  c.fingerprint = e.c_str();
+  return c;
+}
+
+}  // namespace nerp::plan

@@ -1,0 +1,95 @@
+#pragma once
+// An evaluation, as configs/eval/*.yaml describe it: which problem sets (dataset folders made
+// by `nerp datagen` with seeds disjoint from training), which methods (policy kind, run
+// folders, settings), how many problems, which evaluation seeds, and the episode around every
+// decision (perception, camera, horizon, success radii, executor).
+//
+//   runs: runs                      # substituted for "{runs}" in every path and command
+//   problems: 500                   # the first N problems of every set
+//   seeds: [1, 2, 3]
+//   table: table1                   # the paper's table printed beside ours (or none)
+//   only: []                        # method names to run (empty: all, in file order)
+//   problem_sets:
+//     objects-5: {data: "{runs}/eval/objects-5", datagen: "nerp datagen ... --out ..."}
+//   methods:
+//     expert: {label: Model-based expert, policy: expert, paper: expert}
+//     nerp:   {policy: nerp, model: "{runs}/nerp-default", collision: "{runs}/collision-default",
+//              planner_overrides: ["selector=random"]}
+//     heuristic: {policy: heuristic, collision: geometric, settings: {...},
+//                 episode_overrides: ["perception.segmentation.method=oracle"]}
+//   planner: {...}                  # configs/plan/nerp.yaml's planner section (NeRP methods)
+//   episode: {...}                  # plan/episode.h EpisodeParams
+//   teleport: {...}                 # plan/teleport_executor.h TeleportParams
+//
+// Sections are maps keyed by name (Config has no list indexing); their order in the file is
+// the order of the rows.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "plan/baseline_expert.h"
+#include "plan/baseline_heuristic.h"
+#include "plan/baseline_random.h"
+#include "plan/episode.h"
+#include "plan/planner_config.h"
+#include "plan/teleport_executor.h"
+
+namespace nerp::plan {
+
+enum class PolicyKind { kExpert, kNerp, kHeuristic, kRandom };
+std::string to_string(PolicyKind kind);
+
+struct ProblemSetSpec {
+  std::string name;     // key under problem_sets
+  std::string label;    // row label when the sets are the rows (default: name)
+  std::string data;     // dataset folder ({runs} substituted)
+  std::string datagen;  // the command that makes it (for the error when it is missing)
+  std::string paper;    // row key in the paper's table (Table II: the object count), or ""
+};
+
+struct MethodSpec {
+  std::string name;   // key under methods
+  std::string label;  // row label (default: name)
+  PolicyKind kind = PolicyKind::kExpert;
+  std::string paper;  // row key in the paper's table ("expert", "nerp", "no_dropout", ...)
+  std::string model;  // nerp: the core-model run folder
+  // nerp, heuristic, random: a collision-net run folder, or "geometric" (CloudGapPairModel) or
+  // "none" (no collision test). nerp with planner collision: none ignores it.
+  std::string collision = "none";
+  double geometric_gap = 0.005;  // collision: geometric
+  PlannerConfig planner;         // nerp: planner with this method's planner_overrides
+  std::vector<std::string> planner_overrides;
+  // The shared episode section with this method's episode_overrides (e.g. perception with
+  // oracle segmentation for one row); the success thresholds cannot differ between rows.
+  EpisodeParams episode;
+  std::vector<std::string> episode_overrides;
+  ExpertPolicyParams expert;   // expert: section `settings`
+  HeuristicParams heuristic;   // heuristic: section `settings`
+  RandomRolloutParams random;  // random: section `settings`
+};
+
+struct EvalConfig {
+  std::string file;            // the YAML it came from
+  std::string table = "none";  // table1 | table2 | table3 | unseen | none
+  std::string title;           // heading of results.md
+  std::string runs = "runs";
+  std::int64_t problems = 500;
+  std::vector<std::uint64_t> seeds{1, 2, 3};
+  std::vector<ProblemSetSpec> problem_sets;
+  std::vector<MethodSpec> methods;  // after `only`
+  EpisodeParams episode;
+  TeleportParams teleport;
+  int primary_threshold = 0;  // index into episode.thresholds for steps and final error
+  std::string resolved;       // Config::dump() of the whole file with overrides and defaults
+  // The resolved config without `problems` and `only`: episodes recorded under one
+  // fingerprint stay valid when more problems or other methods are asked for later.
+  std::string fingerprint;
+
+  // Reads the file, applies "key.sub=value" overrides, validates every key (unknown keys are
+  // errors naming the file and key). Does not touch the dataset or run folders.
+  //   throws: nerp::Error "<file>: <key>: <problem>".
+  static EvalConfig load(const std::string& path, const std::vector<std::string>& overrides);
+};
+
+}  // namespace nerp::plan

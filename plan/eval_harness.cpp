@@ -1,0 +1,398 @@
+#include "plan/eval_harness.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "core/runtime.h"
+#include "plan/model_bundle.h"
+#include "plan/nerp_planner.h"
+#include "sim/dataset_reader.h"
+
+namespace nerp::plan {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::vector<EvalProblem> load_problem_set(const ProblemSetSpec& set, std::int64_t count) {
+  const fs::path manifest = fs::path(set.data) / "manifest.json";
+  if (!fs::exists(manifest)) {
+    std::string msg = set.data + ": no dataset here (problem set '" + set.name + "'";
+    msg += fs::exists(fs::path(set.data) / "progress.json") ? ", datagen did not finish)" : ")";
+    if (!set.datagen.empty()) msg += "; make it with:\n  " + set.datagen;
+    throw Error(msg);
+  }
+  sim::DatasetReader reader(set.data);
+  NERP_CHECK(reader.size() >= count, set.data + ": holds " + std::to_string(reader.size()) +
+                                         " problems, the evaluation "
+                                         "asks for " +
+                                         std::to_string(count) + " (set problems=" +
+                                         std::to_string(reader.size()) + " or make a larger set)");
+  std::vector<EvalProblem> out;
+  out.reserve(static_cast<std::size_t>(count));
+  for (std::int64_t i = 0; i < count; ++i) {
+    sim::Problem p = reader.load(i);
+    NERP_CHECK(!p.observations.empty(),
+               set.data + ": problem " + std::to_string(p.index) + " has no observations");
+    EvalProblem e;
+    e.index = p.index;
+    e.scene = std::move(p.scene);
+    e.camera_pose = p.observations.front().camera_pose;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+namespace {
+
+class PolicyOnly : public MethodInstance {
+ public:
+  explicit PolicyOnly(std::unique_ptr<Policy> p) : policy_(std::move(p)) {}
+  Policy& policy() override { return *policy_; }
+
+ private:
+  std::unique_ptr<Policy> policy_;
+};
+
+// A policy with the networks it calls; members are destroyed after the policy.
+class PolicyWithNets : public MethodInstance {
+ public:
+  Policy& policy() override { return *owned; }
+
+  LoadedCollisionNet collision_net;
+  std::unique_ptr<PairCollisionModel> pair;
+  LoadedCoreModel core;
+  std::unique_ptr<NerpModelAdapter> adapter;
+  std::unique_ptr<Policy> owned;
+};
+
+// "none" -> null, "geometric" -> CloudGapPairModel, else a collision-net run folder.
+void make_pair_model(const MethodSpec& m, int points, PolicyWithNets& out) {
+  if (m.collision == "none") return;
+  if (m.collision == "geometric") {
+    out.pair = std::make_unique<CloudGapPairModel>(m.geometric_gap);
+    return;
+  }
+  out.collision_net = load_collision_net(m.collision);
+  out.pair = std::make_unique<CollisionNetPairModel>(
+      *out.collision_net.net, points > 0 ? points : out.collision_net.num_points);
+}
+
+}  // namespace
+
+std::unique_ptr<MethodInstance> instantiate(const MethodSpec& m) {
+  if (m.kind == PolicyKind::kExpert)
+    return std::make_unique<PolicyOnly>(std::make_unique<ExpertPolicy>(m.expert));
+  auto out = std::make_unique<PolicyWithNets>();
+  switch (m.kind) {
+    case PolicyKind::kHeuristic:
+      make_pair_model(m, 0, *out);
+      out->owned = std::make_unique<HeuristicPolicy>(m.heuristic, out->pair.get());
+      break;
+    case PolicyKind::kRandom:
+      make_pair_model(m, 0, *out);
+      out->owned = std::make_unique<RandomRolloutPolicy>(m.random, out->pair.get());
+      break;
+    case PolicyKind::kNerp:
+      if (m.planner.collision == CollisionMode::kNet)
+        make_pair_model(m, m.planner.collision_points, *out);
+      out->core = load_core_model(m.model);
+      out->adapter = std::make_unique<NerpModelAdapter>(*out->core.model);
+      out->owned = std::make_unique<NerpPlanner>(m.planner, *out->adapter, out->pair.get());
+      break;
+    case PolicyKind::kExpert:
+      break;
+  }
+  return out;
+}
+
+std::vector<RowSpec> row_specs(const EvalConfig& c) {
+  std::vector<RowSpec> rows;
+  for (const ProblemSetSpec& s : c.problem_sets)
+    for (const MethodSpec& m : c.methods) {
+      RowSpec r;
+      r.problem_set = s.name;
+      r.method = m.name;
+      r.label = c.problem_sets.size() == 1 ? m.label
+                : c.methods.size() == 1    ? s.label
+                                           : s.label + " / " + m.label;
+      r.paper_key = s.paper.empty() ? m.paper : s.paper;
+      rows.push_back(r);
+    }
+  return rows;
+}
+
+namespace {
+
+struct WorkItem {
+  std::size_t set, method, problem;
+  std::uint64_t seed;
+};
+
+// RUN/eval.json: the evaluation a folder holds. A resumed run must have the same fingerprint.
+// Reads only; claim_folder() writes it once the inputs are known to be good.
+void check_folder(const EvalConfig& c, const EvalOptions& o, std::size_t recorded) {
+  const fs::path meta = fs::path(o.out_dir) / "eval.json";
+  if (!fs::exists(meta)) {
+    NERP_CHECK(recorded == 0, o.out_dir + ": episodes.jsonl without eval.json; use another --out");
+    return;
+  }
+  const json had = json::parse(read_file(meta.string()), nullptr, false);
+  NERP_CHECK(!had.is_discarded() && had.contains("fingerprint"),
+             meta.string() + ": not an evaluation record (no fingerprint)");
+  if (!o.resume)
+    throw Error(o.out_dir + ": holds an evaluation already (" + std::to_string(recorded) +
+                " episodes recorded); pass --resume to continue it, or use another --out");
+  if (had["fingerprint"].get<std::string>() != c.fingerprint)
+    throw Error(meta.string() + ": this folder holds an evaluation of another configuration (" +
+                had.value("config_file", std::string("?")) +
+                "); only `problems` and `only` may change on --resume. Use another --out");
+}
+
+void claim_folder(const EvalConfig& c, const EvalOptions& o) {
+  const fs::path meta = fs::path(o.out_dir) / "eval.json";
+  if (fs::exists(meta)) return;
+  json j;
+  j["nerp_version"] = version_string();
+  j["config_file"] = c.file;
+  j["fingerprint"] = c.fingerprint;
+  atomic_write(meta.string(), j.dump(2) + "\n");
+}
+
+EpisodeRecord make_record(const ProblemSetSpec& set, const MethodSpec& m, std::uint64_t seed,
+                          const EvalProblem& p, const std::vector<double>& thresholds) {
+  EpisodeRecord r;
+  r.problem_set = set.name;
+  r.method = m.name;
+  r.seed = seed;
+  r.problem = p.index;
+  r.objects = p.scene.size();
+  r.thresholds = thresholds;
+  r.success.assign(thresholds.size(), 0);
+  return r;
+}
+
+void fill_record(const EpisodeResult& e, EpisodeRecord& r) {
+  r.success = e.success;
+  r.actions = e.actions;
+  r.failed_executions = e.failed_executions;
+  r.horizon = e.horizon;
+  r.out_of_budget = e.out_of_budget;
+  r.stopped = e.stopped_by_policy;
+  r.end_reason = e.end_reason;
+  r.final_error = e.final_error;
+  r.max_error = e.max_error;
+  r.decision_seconds = e.decision_seconds;
+}
+
+std::string mm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g mm", metres * 1000);
+  return buf;
+}
+
+std::string preamble(const EvalConfig& c, const EvalReport& rep,
+                     const std::vector<sim::DatasetManifest>& manifests) {
+  std::string seeds;
+  for (const std::uint64_t s : c.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+  std::string sets;
+  for (std::size_t k = 0; k < c.problem_sets.size(); ++k)
+    sets += (k ? "; " : "") + c.problem_sets[k].name + " (`" + c.problem_sets[k].data +
+            "`, datagen seed " + std::to_string(manifests[k].seed) + ", " +
+            std::to_string(manifests[k].num_objects) + " objects)";
+  const double primary = c.episode.thresholds[static_cast<std::size_t>(c.primary_threshold)];
+  std::string out = std::to_string(c.problems) + " problems per set x " +
+                    std::to_string(c.seeds.size()) + " evaluation seeds (" + seeds + "), `" +
+                    c.file + "`, " + version_string() + ". Problem sets: " + sets + ".\n\n";
+  out +=
+      "Success: every object's true centre within the radius of its target at the end of the "
+      "episode (teleport executor). Planning steps (actions attempted) and final error (mean "
+      "distance of the objects to their targets, metres) over the episodes successful at " +
+      mm(primary) +
+      "; ± is the standard deviation over the seeds (Steps sd (episodes): over the "
+      "successful episodes, as the paper's ± on steps appears to be). Time per decision "
+      "includes perception.\n";
+  if (rep.episodes_reused + rep.episodes_run < rep.episodes_total)
+    out += "\n**Incomplete:** " + std::to_string(rep.episodes_reused + rep.episodes_run) + " of " +
+           std::to_string(rep.episodes_total) +
+           " episodes recorded; rerun with --resume to finish.\n";
+  return out;
+}
+
+}  // namespace
+
+EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
+  NERP_CHECK(o.jobs >= 1, "--jobs: expected >= 1, got " + std::to_string(o.jobs));
+  NERP_CHECK(!o.out_dir.empty(), "run_evaluation: no output folder");
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string log_path = (fs::path(o.out_dir) / "episodes.jsonl").string();
+  const std::size_t recorded_before = fs::exists(log_path) ? EpisodeLog::read(log_path).size() : 0;
+  check_folder(c, o, recorded_before);
+
+  // Everything that can fail on bad input, before any work: datasets, then networks.
+  std::vector<std::vector<EvalProblem>> problems;
+  std::vector<sim::DatasetManifest> manifests;
+  for (const ProblemSetSpec& s : c.problem_sets) {
+    problems.push_back(load_problem_set(s, c.problems));
+    manifests.push_back(sim::DatasetReader(s.data).manifest());
+    const sim::CameraIntrinsics want = c.episode.view.camera.scaled(c.episode.view.render_scale);
+    const sim::CameraIntrinsics& had = manifests.back().camera;
+    if (had.width != want.width || had.height != want.height || had.fx != want.fx)
+      logging::warn(s.data, ": rendered at ", had.width, "x", had.height, " fx ", had.fx,
+                    ", the evaluation renders ", want.width, "x", want.height, " fx ", want.fx);
+  }
+  const int jobs = o.jobs;
+  configure_runtime(jobs > 1 ? 1 : 0);
+  std::vector<std::vector<std::unique_ptr<MethodInstance>>> workers(static_cast<std::size_t>(jobs));
+  for (auto& w : workers)
+    for (const MethodSpec& m : c.methods) w.push_back(instantiate(m));
+
+  fs::create_directories(o.out_dir);
+  claim_folder(c, o);
+  EpisodeLog log(log_path);
+  EvalReport rep;
+  rep.torn_lines = log.torn_lines();
+  if (rep.torn_lines)
+    logging::warn(log_path, ": dropped a torn last line (an episode interrupted mid-write)");
+  std::set<EpisodeRecord::Key> done;
+  for (const EpisodeRecord& r : log.records()) done.insert(r.key());
+  std::vector<WorkItem> todo;
+  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
+    for (const std::uint64_t seed : c.seeds)
+      for (std::size_t p = 0; p < problems[s].size(); ++p)
+        for (std::size_t m = 0; m < c.methods.size(); ++m) {
+          ++rep.episodes_total;
+          const EpisodeRecord::Key key{c.problem_sets[s].name, c.methods[m].name, seed,
+                                       problems[s][p].index};
+          if (done.count(key))
+            ++rep.episodes_reused;
+          else
+            todo.push_back({s, m, p, seed});
+        }
+  atomic_write((fs::path(o.out_dir) / "config.yaml").string(), c.resolved);
+  logging::info(version_string(), ": eval ", c.methods.size(), " methods x ", c.problem_sets.size(),
+                " sets x ", c.problems, " problems x ", c.seeds.size(),
+                " seeds = ", rep.episodes_total, " episodes (", rep.episodes_reused, " recorded, ",
+                todo.size(), " to run) on ", jobs, " workers -> ", o.out_dir);
+
+  std::mutex mu;  // guards first_error, the counters
+  std::exception_ptr first_error;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::int64_t solved = 0, run = 0;
+  if (!o.progress_bar) ProgressBar::set_quiet(true);
+  ProgressBar bar("eval", static_cast<std::int64_t>(todo.size()));
+  auto worker = [&](std::vector<std::unique_ptr<MethodInstance>>& policies) {
+#ifdef _OPENMP
+    if (jobs > 1) omp_set_num_threads(1);  // this thread's OpenMP regions (PCL), as its GEMMs
+#endif
+    TeleportExecutor executor(c.teleport);
+    try {
+      for (std::size_t t; !stop && (t = next.fetch_add(1)) < todo.size();) {
+        if (interrupted()) {
+          stop = true;
+          break;
+        }
+        const WorkItem& w = todo[t];
+        const ProblemSetSpec& set = c.problem_sets[w.set];
+        const MethodSpec& m = c.methods[w.method];
+        const EvalProblem& p = problems[w.set][w.problem];
+        EpisodeRecord r = make_record(set, m, w.seed, p, c.episode.thresholds);
+        const auto e0 = std::chrono::steady_clock::now();
+        try {
+          Rng rng = Rng(w.seed).split(static_cast<std::uint64_t>(p.index));
+          fill_record(run_episode(p.scene, p.camera_pose, policies[w.method]->policy(), executor,
+                                  m.episode, rng),
+                      r);
+        } catch (const Error& e) {
+          r.error = e.what();
+          r.end_reason = "error";
+          logging::warn(set.name, " ", m.name, " seed ", w.seed, " problem ", p.index, ": ",
+                        e.what());
+        }
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
+        log.append(r);
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          ++run;
+          solved += r.success[static_cast<std::size_t>(c.primary_threshold)] ? 1 : 0;
+          rep.episode_errors += r.error.empty() ? 0 : 1;
+          bar.set_postfix("solved " + std::to_string(solved) + "/" + std::to_string(run));
+        }
+        bar.tick();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!first_error) first_error = std::current_exception();
+      stop = true;
+    }
+  };
+  std::vector<std::thread> threads;
+  const std::size_t n_threads =
+      std::min<std::size_t>(workers.size(), std::max<std::size_t>(todo.size(), 1));
+  for (std::size_t k = 0; k < n_threads; ++k) threads.emplace_back(worker, std::ref(workers[k]));
+  for (auto& t : threads) t.join();
+  bar.finish();
+  if (!o.progress_bar) ProgressBar::set_quiet(false);
+  if (first_error) std::rethrow_exception(first_error);
+  rep.episodes_run = run;
+  rep.interrupted = rep.episodes_reused + rep.episodes_run < rep.episodes_total;
+
+  // Results over the episodes this configuration asks for (a log may hold more problems).
+  std::set<EpisodeRecord::Key> wanted;
+  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
+    for (const std::uint64_t seed : c.seeds)
+      for (const EvalProblem& p : problems[s])
+        for (const MethodSpec& m : c.methods)
+          wanted.insert({c.problem_sets[s].name, m.name, seed, p.index});
+  std::vector<EpisodeRecord> records;
+  for (const EpisodeRecord& r : log.records())
+    if (wanted.count(r.key())) records.push_back(r);
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.summary =
+      summarize(records, row_specs(c), c.episode.thresholds, c.primary_threshold, c.table, c.title);
+
+  json meta;
+  meta["nerp_version"] = version_string();
+  meta["config_file"] = c.file;
+  meta["config"] = c.resolved;
+  meta["seeds"] = c.seeds;
+  meta["problems"] = c.problems;
+  meta["jobs"] = jobs;
+  meta["episodes_total"] = rep.episodes_total;
+  meta["episodes_recorded"] = rep.episodes_reused + rep.episodes_run;
+  meta["complete"] = !rep.interrupted;
+  meta["seconds_this_run"] = rep.seconds;
+  meta["problem_sets"] = json::array();
+  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
+    meta["problem_sets"].push_back({{"name", c.problem_sets[s].name},
+                                    {"data", c.problem_sets[s].data},
+                                    {"datagen_seed", manifests[s].seed},
+                                    {"datagen_version", manifests[s].nerp_version},
+                                    {"num_objects", manifests[s].num_objects},
+                                    {"first_problem", problems[s].front().index},
+                                    {"last_problem", problems[s].back().index}});
+  const fs::path dir(o.out_dir);
+  atomic_write((dir / "results.json").string(), results_json(rep.summary, meta.dump()));
+  atomic_write((dir / "results.csv").string(), results_csv(rep.summary));
+  atomic_write((dir / "results.md").string(),
+               results_markdown(rep.summary, preamble(c, rep, manifests)));
+  return rep;
+}
+
+}  // namespace nerp::plan

@@ -1,0 +1,97 @@
+#include "plan/model_bundle.h"
+
+#include <filesystem>
+
+#include "autograd/ops.h"
+#include "core/error.h"
+#include "nn/graph_batch.h"
+#include "nn/state_dict.h"
+#include "train/collision_train_config.h"
+#include "train/core_train_config.h"
+
+namespace nerp::plan {
+namespace fs = std::filesystem;
+
+Mat NerpModelAdapter::encode(const Mat& nodes, int graphs) const {
+  NERP_CHECK_SHAPE(graphs >= 1 && nodes.rows() % graphs == 0 && nodes.cols() == 6,
+                   "encode: nodes " + shape_str(nodes) + " is not " + std::to_string(graphs) +
+                       " graphs of (n, 6)");
+  const int n = static_cast<int>(nodes.rows() / graphs);
+  const nn::GraphBatch batch = nn::GraphBatch::build(std::vector<int>(graphs, n));
+  const ag::NoGradGuard no_grad;
+  return model_.encode(batch, ag::Var<float>(nodes)).value();
+}
+
+Mat NerpModelAdapter::selector_logits(const Mat& z) const {
+  const ag::NoGradGuard no_grad;
+  return model_.selector_logits(ag::Var<float>(z)).value();
+}
+
+Mat NerpModelAdapter::propose(const Mat& z_rows, bool stochastic, Rng& rng) const {
+  const ag::NoGradGuard no_grad;
+  return model_.propose(ag::Var<float>(z_rows), stochastic, rng).value();
+}
+
+Mat NerpModelAdapter::goal_logits(const Mat& z_rows, const Mat& delta) const {
+  const ag::NoGradGuard no_grad;
+  return model_.goal_logits(ag::Var<float>(z_rows), ag::Var<float>(delta)).value();
+}
+
+namespace {
+
+// RUN/config.yaml and RUN/model.safetensors, or a clear error.
+std::pair<std::string, std::string> run_files(const std::string& run_dir, const char* what) {
+  const std::string config = (fs::path(run_dir) / "config.yaml").string();
+  const std::string weights = (fs::path(run_dir) / "model.safetensors").string();
+  NERP_CHECK(fs::is_directory(run_dir),
+             run_dir + ": no such folder (expected a " + what + " run folder)");
+  NERP_CHECK(fs::exists(config), run_dir + ": not a " + what + " run folder (no config.yaml)");
+  NERP_CHECK(fs::exists(weights),
+             run_dir + ": no model.safetensors (is the " + what + " training finished?)");
+  return {config, weights};
+}
+
+}  // namespace
+
+LoadedCoreModel load_core_model(const std::string& run_dir) {
+  const auto [config_path, weights] = run_files(run_dir, "core-model");
+  LoadedCoreModel out;
+  out.dir = run_dir;
+  // The run's own config was validated when it was written; only the model section matters.
+  out.config = train::CoreTrainConfig::from(Config::load(config_path)).model;
+  Rng init(0);  // overwritten by the weights
+  out.model = std::make_unique<nn::NerpModel<float>>(out.config, init);
+  nn::load_weights(*out.model, weights);
+  out.model->eval();
+  return out;
+}
+
+LoadedCollisionNet load_collision_net(const std::string& run_dir) {
+  const auto [config_path, weights] = run_files(run_dir, "collision-net");
+  const Config cfg = Config::load(config_path);
+  LoadedCollisionNet out;
+  out.dir = run_dir;
+  // The collision trainer's own reader of model.* (architecture and num_points).
+  out.config = train::collision_net_config(cfg, &out.num_points);
+  Rng init(0);
+  out.net = std::make_unique<nn::CollisionNet<float>>(out.config, init);
+  nn::load_weights(*out.net, weights);
+  out.net->eval();
+  return out;
+}
+
+std::unique_ptr<ModelBundle> ModelBundle::load(const std::string& core_dir,
+                                               const std::string& collision_dir,
+                                               int collision_points) {
+  auto b = std::make_unique<ModelBundle>();
+  b->core = load_core_model(core_dir);
+  b->model = std::make_unique<NerpModelAdapter>(*b->core.model);
+  if (!collision_dir.empty()) {
+    b->collision = load_collision_net(collision_dir);
+    b->pairs = std::make_unique<CollisionNetPairModel>(
+        *b->collision->net, collision_points > 0 ? collision_points : b->collision->num_points);
+  }
+  return b;
+}
+
+}  // namespace nerp::plan

@@ -1,0 +1,51 @@
+#pragma once
+// NeRP's planner, Algorithm 1 (paper IV-C), as a Policy: one decision per observation.
+//
+// Given the perceived scene graph and node clouds: n_rollouts imagined sequences of up to
+// ctx.horizon_left steps, each on its own copy of the nodes and clouds. A step encodes the graph
+// (f_Θ), samples a node from the normalised selector scores (h_Φ), draws B proposals from B
+// replicas of z_i through the δ-proposal net with dropout on (π_Ω), rejects those whose moved
+// cloud leaves the table or collides with another node's cloud or with a segment that has no
+// node (seen now, not matched in the target view) (u_ξ), scores the rest with the
+// goal net (r_Ψ), applies the best to V_i and the cloud, and records e = Σ_i ||p_t,i - p_T,i||.
+// A rollout ends early once every node is within stop_tolerance. The executed decision is the
+// first step of the rollout with the least final e (ties: the shorter one), with the placement
+// points and cost map of lines 34-38. The rollouts run in lockstep so that every network call
+// covers all of them at once.
+#include <string>
+
+#include "plan/collision_checker.h"
+#include "plan/model_bundle.h"
+#include "plan/planner_config.h"
+#include "plan/policy.h"
+
+namespace nerp::plan {
+
+class NerpPlanner : public Policy {
+ public:
+  // requires: model (and collision, when config.collision is net) outlive the planner;
+  //           collision non-null unless config.collision is none. Throws nerp::Error.
+  NerpPlanner(const PlannerConfig& config, const PlannerModel& model,
+              const PairCollisionModel* collision);
+
+  // "nerp", with the ablations: "nerp[selector=random,goal=random,proposals=deterministic]".
+  std::string name() const override;
+  // requires: ctx.perceived and ctx.table set; ctx.horizon_left >= 1 (0 is treated as 1).
+  // ensures: stop when every node's observed error is below stop_tolerance (or there is no
+  //          node); otherwise a move of a node, or node -1 with `reason` when every proposal
+  //          of every try was rejected. Deterministic given rng's state.
+  // throws: nerp::Error when the graph has more nodes than the model supports.
+  Decision decide(const DecisionContext& ctx, Rng& rng) override;
+
+  const PlannerConfig& config() const { return config_; }
+  // Collision-check counts over every decision so far.
+  const CollisionStats& collision_stats() const { return stats_; }
+
+ private:
+  PlannerConfig config_;
+  const PlannerModel& model_;
+  CollisionChecker checker_;
+  CollisionStats stats_;
+};
+
+}  // namespace nerp::plan

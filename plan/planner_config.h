@@ -1,0 +1,73 @@
+#pragma once
+// Settings of the NeRP planner (Algorithm 1) and its ablation switches, read from the `planner`
+// section of configs/plan/nerp.yaml. Every key has a type and a range; the caller runs
+// Config::check_unknown_keys() after all components have read theirs.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "plan/episode.h"
+#include "plan/teleport_executor.h"
+
+namespace nerp::plan {
+
+enum class SelectorMode { kModel, kRandom };              // h_Φ, or a random node not at its goal
+enum class GoalMode { kModel, kRandom };                  // r_Ψ, or a random collision-free δ
+enum class ProposalMode { kStochastic, kDeterministic };  // dropout on at planning time, or off
+enum class CollisionMode { kNet, kNone };                 // u_ξ, or no collision check (tests)
+// Which proposals go to the collision net: all of them (Algorithm 1 as written), or the best
+// by goal score first, in rounds of `collision_chunk`, until one is collision-free. Both pick
+// the same δ (the best collision-free one, up to the net's random input subsample of borderline
+// pairs); best_first checks far fewer pairs. The executed
+// step's proposals are always checked in full (for the placement points and the pictures).
+enum class CollisionCheck { kAll, kBestFirst };
+
+struct PlannerConfig {
+  int n_rollouts = 4;             // imagined action sequences per decision
+  int num_proposals = 16;         // B: δ proposals per step (replicas of z_i)
+  double stop_tolerance = 0.003;  // metres: stop when every node's observed error is below it
+  SelectorMode selector = SelectorMode::kModel;
+  GoalMode goal = GoalMode::kModel;
+  ProposalMode proposals = ProposalMode::kStochastic;
+  CollisionMode collision = CollisionMode::kNet;
+  CollisionCheck collision_check = CollisionCheck::kBestFirst;
+  int collision_chunk = 2;  // best_first: proposals per rollout per round
+  // ε: collision probability above which a δ is rejected. Low because the clouds are partial:
+  // at 0.5 the trained net let through placements against an object's unseen side.
+  double collision_threshold = 0.15;
+  // Pairs whose clouds' bounding boxes, grown by this, do not overlap cannot collide and skip
+  // the net. Observed clouds are partial (the far side is unseen), hence a margin.
+  double collision_margin = 0.02;
+  int collision_points = 0;        // points per collision-net input; 0 = the net's training value
+  double table_margin = 0.005;     // a moved cloud's footprint must stay this far inside the edge
+  int resample_tries = 3;          // when every proposal is rejected: draw node and δ again
+  int placement_k = 8;             // Algorithm 1 line 37: k nearest placements to p_best ...
+  double placement_radius = 0.05;  // ... within this ball (metres)
+  // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
+  // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
+  // (0.28 s vs 1.9 s per decision at load 7 on 2 cores).
+  int threads = 1;
+
+  // Keys as the fields (selector: model|random, goal: model|random, proposals:
+  // stochastic|deterministic, collision: net|none, collision_check: all|best_first).
+  // Throws nerp::Error naming the file and key.
+  static PlannerConfig from_config(const Config& section);
+  std::string summary() const;  // one line for logs
+};
+
+// A whole plan config (configs/plan/nerp.yaml): seed, planner, episode and teleport sections.
+struct PlanSettings {
+  std::uint64_t seed = 0;
+  PlannerConfig planner;
+  EpisodeParams episode;
+  TeleportParams teleport;
+
+  // path empty: built-in defaults. overrides "key.sub=value" are applied after the file; then
+  // every key is checked (unknown keys are errors). resolved: the config as read (for logs).
+  //   throws: nerp::Error naming the file and key of the first problem.
+  static PlanSettings load(const std::string& path, const std::vector<std::string>& overrides,
+                           Config* resolved = nullptr);
+};
+
+}  // namespace nerp::plan

@@ -1,0 +1,195 @@
+#include "plan/episode.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "plan/nerp_planner.h"
+#include "plan/teleport_executor.h"
+#include "plan_test_util.h"
+
+namespace nerp::plan {
+namespace {
+
+// Knows the truth (like the expert): moves the first object not at its goal straight there.
+class StraightToGoal : public Policy {
+ public:
+  std::string name() const override { return "straight"; }
+  bool uses_perception() const override { return false; }
+  Decision decide(const DecisionContext& ctx, Rng&) override {
+    horizons.push_back(ctx.horizon_left);
+    Decision d;
+    for (int k = 0; k < ctx.scene->size(); ++k) {
+      const Eigen::Vector3d at = ctx.world->pose((*ctx.world_ids)[k]).translation();
+      const sim::PlanarPose& goal = ctx.scene->target[static_cast<std::size_t>(k)];
+      const Vec3 delta(static_cast<float>(goal.x - at.x()), static_cast<float>(goal.y - at.y()), 0);
+      if (delta.norm() > 1e-3f) {
+        d.object = k;
+        d.delta = delta;
+        return d;
+      }
+    }
+    d.stop = true;
+    return d;
+  }
+  std::vector<int> horizons;
+};
+
+class AlwaysFails : public Executor {
+ public:
+  std::string name() const override { return "fails"; }
+  ExecutionResult execute(sim::World&, int, const Vec3&) override {
+    ++calls;
+    return {false, "dropped it"};
+  }
+  int calls = 0;
+};
+
+// Succeeds (without moving anything) on odd calls, fails on even ones.
+class Flaky : public Executor {
+ public:
+  std::string name() const override { return "flaky"; }
+  ExecutionResult execute(sim::World&, int, const Vec3&) override {
+    ++calls;
+    return calls % 2 == 1 ? ExecutionResult{true, ""} : ExecutionResult{false, "slipped"};
+  }
+  int calls = 0;
+};
+
+// Goals are free: two straight moves solve it.
+sim::SceneSpec free_goals() {
+  return test::make_scene({{-0.2, 0.0, 0.0}, {0.2, 0.0, 0.0}},
+                          {{-0.2, 0.15, 0.0}, {0.15, -0.15, 0.0}});
+}
+
+EpisodeParams quick_params() {
+  EpisodeParams p;
+  p.view = test::test_view();
+  p.perception.segmentation.method = graph::SegmentationMethod::kOracle;
+  p.perception.alignment = AlignmentMethod::kOracle;
+  return p;
+}
+
+TEST(Episode, GroundTruthMovesSucceed) {
+  StraightToGoal policy;
+  TeleportExecutor teleport;
+  Rng rng(0);
+  int observed = 0;
+  const EpisodeResult r =
+      run_episode(free_goals(), test::test_camera(), policy, teleport, quick_params(), rng,
+                  [&](const EpisodeStep& st, const Perceived* per, const sim::World& w) {
+                    ++observed;
+                    EXPECT_EQ(per, nullptr);  // the policy does not use perception
+                    EXPECT_TRUE(w.contains(st.object + 1));
+                  });
+  EXPECT_TRUE(r.stopped_by_policy);
+  EXPECT_EQ(r.end_reason, "policy stop");
+  EXPECT_EQ(r.actions, 2);
+  EXPECT_EQ(observed, 2);
+  EXPECT_EQ(r.horizon, 4);  // 2K
+  EXPECT_EQ(policy.horizons, (std::vector<int>{4, 3, 2}));
+  ASSERT_EQ(r.success.size(), 3u);
+  EXPECT_TRUE(r.success[0]) << "max error " << r.max_error;
+  EXPECT_LT(r.final_error, 2e-3);
+  EXPECT_EQ(r.decision_seconds.size(), 3u);
+  EXPECT_GT(r.steps[0].true_error, r.steps[1].true_error);
+}
+
+TEST(Episode, FailedExecutionsGiveTheHorizonBackAndEndTheEpisode) {
+  StraightToGoal policy;
+  AlwaysFails ex;
+  EpisodeParams p = quick_params();
+  p.max_failed_executions = 3;
+  Rng rng(0);
+  const EpisodeResult r = run_episode(free_goals(), test::test_camera(), policy, ex, p, rng);
+  EXPECT_EQ(ex.calls, 3);
+  EXPECT_EQ(r.actions, 3);
+  EXPECT_EQ(r.failed_executions, 3);
+  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_FALSE(r.out_of_budget);
+  EXPECT_EQ(policy.horizons, (std::vector<int>{4, 4, 4}));  // nothing spent
+  EXPECT_FALSE(r.success[2]);
+  for (const EpisodeStep& st : r.steps) EXPECT_EQ(st.execution.failure, "dropped it");
+}
+
+TEST(Episode, FlakyExecutorSpendsTheBudgetOnlyOnSuccesses) {
+  StraightToGoal policy;
+  Flaky ex;
+  EpisodeParams p = quick_params();
+  p.horizon = HorizonMode::kObjectsPlusOne;  // h = 3
+  Rng rng(0);
+  const EpisodeResult r = run_episode(free_goals(), test::test_camera(), policy, ex, p, rng);
+  EXPECT_EQ(r.horizon, 3);
+  EXPECT_TRUE(r.out_of_budget);
+  EXPECT_EQ(r.end_reason, "out of budget");
+  EXPECT_EQ(r.actions, 5);  // ok, fail, ok, fail, ok
+  EXPECT_EQ(r.failed_executions, 2);
+  EXPECT_EQ(policy.horizons, (std::vector<int>{3, 2, 2, 1, 1}));
+}
+
+TEST(Episode, PlannerWithPerceptionSolvesARenderedSwap) {
+  // Two objects that must trade places, seen by the camera, segmented and aligned; the planner
+  // with scripted heads and a geometric collision test; the teleport executor.
+  const sim::SceneSpec scene =
+      test::make_scene({{-0.1, 0.0, 0.0}, {0.1, 0.0, 0.0}}, {{0.1, 0.0, 0.0}, {-0.1, 0.0, 0.0}});
+  test::ScriptedModel model;
+  test::GeometricCollision collision(0.015f);
+  PlannerConfig cfg;
+  cfg.n_rollouts = 8;
+  cfg.num_proposals = 16;
+  // Partial views: a neighbour's move changes what is occluded, so the observed centroid of an
+  // object at its goal can move by several millimetres.
+  cfg.stop_tolerance = 0.01;
+  NerpPlanner planner(cfg, model, &collision);
+  TeleportExecutor teleport;
+  for (const auto seg : {graph::SegmentationMethod::kOracle, graph::SegmentationMethod::kPcl}) {
+    EpisodeParams p = quick_params();
+    p.perception.segmentation.method = seg;
+    p.perception.alignment = seg == graph::SegmentationMethod::kOracle ? AlignmentMethod::kOracle
+                                                                       : AlignmentMethod::kFeatures;
+    Rng rng(1);
+    std::vector<double> seen_errors;
+    const EpisodeResult r =
+        run_episode(scene, test::test_camera(), planner, teleport, p, rng,
+                    [&](const EpisodeStep& st, const Perceived* per, const sim::World&) {
+                      ASSERT_NE(per, nullptr);
+                      EXPECT_EQ(per->num_nodes(), 2);
+                      seen_errors.push_back(st.true_error);
+                    });
+    EXPECT_TRUE(r.stopped_by_policy) << r.end_reason;
+    EXPECT_TRUE(r.success[1]) << "max error " << r.max_error;  // 1 cm
+    EXPECT_GE(r.actions, 3);                                   // a swap needs a storage move
+    EXPECT_LE(r.actions, 4);
+    EXPECT_FALSE(r.steps.front().decision.to_goal);
+    EXPECT_EQ(r.horizon, 4);
+  }
+}
+
+TEST(Episode, ConfigKeys) {
+  Config c = Config::parse(
+      "horizon: k+1\nmax_failed_executions: 2\nthresholds: [0.01]\nrender_scale: 0.25\n"
+      "new_pose_per_observation: true\ncamera: {width: 320, height: 240, fx: 300, fy: 300, "
+      "cx: 159.5, cy: 119.5, distance: [0.8, 0.9]}\nperception: {alignment: oracle}\n",
+      "e.yaml");
+  const EpisodeParams p = EpisodeParams::from_config(c);
+  EXPECT_EQ(p.horizon, HorizonMode::kObjectsPlusOne);
+  EXPECT_EQ(p.max_failed_executions, 2);
+  EXPECT_EQ(p.thresholds, std::vector<double>{0.01});
+  EXPECT_DOUBLE_EQ(p.view.render_scale, 0.25);
+  EXPECT_TRUE(p.new_pose_per_observation);
+  EXPECT_EQ(p.view.camera.width, 320);
+  EXPECT_DOUBLE_EQ(p.poses.distance.lo, 0.8);
+  EXPECT_EQ(p.perception.alignment, AlignmentMethod::kOracle);
+  EXPECT_NO_THROW(c.check_unknown_keys());
+  for (const char* bad :
+       {"horizon: 3k\n", "camera: {distance: [1.0, 0.5]}\n", "thresholds: []\n"}) {
+    try {
+      EpisodeParams::from_config(Config::parse(bad, "e.yaml"));
+      FAIL() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("e.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace nerp::plan

@@ -1,0 +1,113 @@
+// configs/eval/*.yaml parse, and their switches mean what the tables need.
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "plan/eval_config.h"
+
+namespace nerp::plan {
+namespace {
+
+std::string config_file(const std::string& name) {
+  return std::string(NERP_SOURCE_DIR) + "/configs/eval/" + name + ".yaml";
+}
+
+const MethodSpec& method(const EvalConfig& c, const std::string& name) {
+  for (const MethodSpec& m : c.methods)
+    if (m.name == name) return m;
+  throw Error("no method " + name);
+}
+
+TEST(EvalConfig, EveryShippedConfigLoads) {
+  for (const char* name : {"table1", "table2", "table3", "unseen"}) {
+    const EvalConfig c = EvalConfig::load(config_file(name), {});
+    EXPECT_EQ(c.problems, 500) << name;
+    EXPECT_GE(c.seeds.size(), 3u) << name;
+    EXPECT_FALSE(c.methods.empty()) << name;
+    for (const ProblemSetSpec& s : c.problem_sets) {
+      EXPECT_NE(s.datagen.find("nerp datagen --config configs/datagen-eval"), std::string::npos)
+          << name << " " << s.name;
+      EXPECT_EQ(s.data.find("{runs}"), std::string::npos);
+    }
+  }
+}
+
+TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
+  const EvalConfig c = EvalConfig::load(config_file("table1"),
+                                        {"problems=50", "runs=/data/runs", "only=[expert,random]"});
+  EXPECT_EQ(c.problems, 50);
+  ASSERT_EQ(c.methods.size(), 2u);
+  EXPECT_EQ(c.methods[0].kind, PolicyKind::kExpert);
+  EXPECT_EQ(c.methods[1].kind, PolicyKind::kRandom);
+  EXPECT_EQ(c.methods[1].collision, "/data/runs/collision-default");
+  EXPECT_EQ(c.problem_sets[0].data, "/data/runs/eval/objects-5");
+  const EvalConfig all = EvalConfig::load(config_file("table1"), {});
+  EXPECT_EQ(all.methods.size(), 4u);
+  // problems and only do not change what an episode means.
+  EXPECT_EQ(c.fingerprint,
+            EvalConfig::load(config_file("table1"), {"runs=/data/runs"}).fingerprint);
+  EXPECT_NE(all.fingerprint,
+            EvalConfig::load(config_file("table1"), {"seeds=[4,5,6]"}).fingerprint);
+}
+
+TEST(EvalConfig, TableThreeAblationSwitches) {
+  const EvalConfig c = EvalConfig::load(config_file("table3"), {});
+  EXPECT_EQ(method(c, "nerp").planner.selector, SelectorMode::kModel);
+  EXPECT_EQ(method(c, "nerp").planner.proposals, ProposalMode::kStochastic);
+  EXPECT_EQ(method(c, "no_selector").planner.selector, SelectorMode::kRandom);
+  EXPECT_EQ(method(c, "no_selector").planner.goal, GoalMode::kModel);
+  EXPECT_EQ(method(c, "no_goal").planner.goal, GoalMode::kRandom);
+  EXPECT_EQ(method(c, "no_dropout").planner.proposals, ProposalMode::kDeterministic);
+  // A method's overrides stay its own; the shared section can still be changed for all.
+  const EvalConfig o = EvalConfig::load(config_file("table3"), {"planner.n_rollouts=9"});
+  EXPECT_EQ(method(o, "no_goal").planner.n_rollouts, 9);
+  EXPECT_EQ(method(o, "nerp").planner.goal, GoalMode::kModel);
+}
+
+TEST(EvalConfig, EpisodeOverridesChangeOneMethodOnly) {
+  const EvalConfig c = EvalConfig::load(
+      config_file("table1"),
+      {"methods.heuristic.episode_overrides=[perception.segmentation.method=oracle,"
+       "max_failed_executions=5]"});
+  EXPECT_EQ(method(c, "heuristic").episode.perception.segmentation.method,
+            graph::SegmentationMethod::kOracle);
+  EXPECT_EQ(method(c, "heuristic").episode.max_failed_executions, 5);
+  EXPECT_EQ(method(c, "random").episode.perception.segmentation.method,
+            graph::SegmentationMethod::kPcl);
+  EXPECT_EQ(method(c, "random").episode.max_failed_executions, 3);
+  EXPECT_THROW(EvalConfig::load(config_file("table1"),
+                                {"methods.random.episode_overrides=[thresholds=[0.01]]"}),
+               Error);
+  EXPECT_THROW(
+      EvalConfig::load(config_file("table1"), {"methods.random.episode_overrides=[horizon=3k]"}),
+      Error);
+}
+
+TEST(EvalConfig, TableTwoRowsAreTheObjectCounts) {
+  const EvalConfig c = EvalConfig::load(config_file("table2"), {});
+  std::vector<std::string> keys;
+  for (const ProblemSetSpec& s : c.problem_sets) keys.push_back(s.paper);
+  EXPECT_EQ(keys, (std::vector<std::string>{"2", "3", "4", "6", "7", "8"}));
+  EXPECT_NE(c.problem_sets[1].datagen.find("scene.num_objects=3"), std::string::npos);
+}
+
+TEST(EvalConfig, BadInputNamesTheKey) {
+  auto message = [](const std::vector<std::string>& ov) {
+    try {
+      EvalConfig::load(config_file("table1"), ov);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message({"methods.expert.settings.goal_tolerence=0.1"}).find("goal_tolerance"),
+            std::string::npos);
+  EXPECT_NE(message({"only=[nope]"}).find("no method 'nope'"), std::string::npos);
+  EXPECT_NE(message({"methods.nerp.policy=magic"}).find("methods.nerp.policy"), std::string::npos);
+  EXPECT_NE(message({"methods.nerp.planner_overrides=[selector=best]"}).find("planner.selector"),
+            std::string::npos);
+  EXPECT_NE(message({"primary_threshold=0.003"}).find("primary_threshold"), std::string::npos);
+  EXPECT_NE(message({"seeds=[1,1]"}).find("repeated"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace nerp::plan

@@ -1,0 +1,472 @@
+#include "plan/nerp_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "nn/state_dict.h"
+#include "plan/placement.h"
+#include "plan_test_util.h"
+
+namespace nerp::plan {
+namespace {
+
+using test::hand_made;
+using test::ScriptedModel;
+
+// Carries a decision out on the hand-made scene: the node's cloud and p_t move by δ.
+void apply(Perceived& p, const Decision& d) {
+  p.clouds[static_cast<std::size_t>(d.node)].rowwise() += d.delta.transpose();
+  p.graph.nodes.block<1, 3>(d.node, 0) += d.delta.transpose();
+}
+
+// Smallest distance between node `i`'s cloud moved by δ and any other node's cloud.
+float clearance(const Perceived& p, int i, const Vec3& delta) {
+  float best = 1e9f;
+  const Mat moved = p.clouds[static_cast<std::size_t>(i)].rowwise() + delta.transpose();
+  for (int j = 0; j < p.num_nodes(); ++j) {
+    if (j == i) continue;
+    for (Index k = 0; k < moved.rows(); ++k)
+      best = std::min(best, (p.clouds[static_cast<std::size_t>(j)].rowwise() - moved.row(k))
+                                .rowwise()
+                                .norm()
+                                .minCoeff());
+  }
+  return best;
+}
+
+PlannerConfig swap_config() {
+  PlannerConfig c;
+  c.n_rollouts = 8;
+  c.num_proposals = 16;
+  c.collision_margin = 0.02;
+  return c;
+}
+
+DecisionContext context(const Perceived& p, const sim::TableSpec& table, int horizon) {
+  DecisionContext ctx;
+  ctx.perceived = &p;
+  ctx.table = &table;
+  ctx.horizon_left = horizon;
+  return ctx;
+}
+
+TEST(NerpPlanner, SolvesATwoObjectSwap) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  for (const CollisionCheck mode : {CollisionCheck::kAll, CollisionCheck::kBestFirst}) {
+    Perceived p = hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}}, {{0.1f, 0, 0}, {-0.1f, 0, 0}});
+    const Perceived start = p;
+    ScriptedModel model;
+    test::GeometricCollision collision(0.01f);
+    PlannerConfig cfg = swap_config();
+    cfg.collision_check = mode;
+    NerpPlanner planner(cfg, model, &collision);
+    Rng rng(5);
+    std::vector<Decision> done;
+    int h = 4;
+    for (int guard = 0; guard < 6; ++guard) {
+      const Decision d = planner.decide(context(p, table, h), rng);
+      if (d.stop) break;
+      ASSERT_GE(d.node, 0) << d.reason;
+      // Never a colliding or off-table placement, whatever the scores said.
+      EXPECT_GE(clearance(p, d.node, d.delta), 0.01f) << "step " << done.size();
+      apply(p, d);
+      done.push_back(d);
+      h -= 1;
+    }
+    ASSERT_EQ(done.size(), 3u) << "expected storage, goal, goal";
+    EXPECT_FALSE(done[0].to_goal);  // both goals are blocked: the first move must be storage
+    EXPECT_TRUE(done[1].to_goal);
+    EXPECT_TRUE(done[2].to_goal);
+    EXPECT_NE(done[1].node, done[0].node);  // the other object goes to its (now free) goal
+    EXPECT_EQ(done[2].node, done[0].node);  // then the stored one
+    EXPECT_LT(p.error(), 1e-5);
+    // The executed first step came from a rollout that solved it in 3 steps.
+    EXPECT_EQ(done[0].rollout_steps, 3);
+    EXPECT_LT(done[0].rollout_error, 1e-5);
+    // At step 0 both goals were occupied: every accepted proposal is a collision-free storage
+    // spot (goal score < 0.5), every goal move was rejected.
+    int accepted = 0;
+    for (std::size_t b = 0; b < done[0].rejected.size(); ++b) {
+      if (done[0].rejected[b]) continue;
+      ++accepted;
+      EXPECT_LT(done[0].proposal_scores(static_cast<Index>(b)), 0.5f);
+      EXPECT_GE(
+          clearance(start, done[0].node, done[0].proposals.row(static_cast<Index>(b)).transpose()),
+          0.01f);
+    }
+    EXPECT_GT(accepted, 0);
+  }
+}
+
+TEST(NerpPlanner, CollidingProposalsAreNeverExecuted) {
+  // One object next to another; every proposal except a few lands on the neighbour and scores
+  // best. With the collision net the planner picks a free one; without it, a colliding one.
+  class Greedy : public ScriptedModel {
+   public:
+    Mat propose(const Mat& z, bool, Rng&) const override {
+      Mat d(z.rows(), 3);
+      for (Index b = 0; b < z.rows(); ++b)
+        d.row(b) << (b % 4 == 3 ? -0.15f : 0.1f + 0.002f * (b % 8)), 0.0f, 0.0f;  // +x: onto node 1
+      return d;
+    }
+    Mat goal_logits(const Mat& z, const Mat& delta) const override {
+      Mat out(z.rows(), 1);
+      for (Index b = 0; b < z.rows(); ++b) out(b, 0) = delta(b, 0) > 0 ? 5.0f : -5.0f;
+      return out;
+    }
+    Mat selector_logits(const Mat& z) const override {
+      Mat out(z.rows(), 1);
+      for (Index i = 0; i < z.rows(); ++i) out(i, 0) = i % 2 == 0 ? 20.0f : -20.0f;  // node 0
+      return out;
+    }
+  };
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p = hand_made({{-0.05f, 0, 0}, {0.05f, 0, 0}}, {{0.3f, 0.2f, 0}, {0.05f, 0, 0}});
+  Greedy model;
+  test::GeometricCollision collision(0.01f);
+  for (const CollisionCheck mode : {CollisionCheck::kAll, CollisionCheck::kBestFirst}) {
+    PlannerConfig cfg;
+    cfg.n_rollouts = 3;
+    cfg.num_proposals = 8;
+    cfg.collision_check = mode;
+    NerpPlanner planner(cfg, model, &collision);
+    Rng rng(1);
+    const Decision d = planner.decide(context(p, table, 1), rng);
+    ASSERT_EQ(d.node, 0);
+    EXPECT_GE(clearance(p, 0, d.delta), 0.01f);
+    EXPECT_FLOAT_EQ(d.delta.x(), -0.15f);
+    for (Index b = 0; b < d.proposals.rows(); ++b) {
+      const bool free = clearance(p, 0, d.proposals.row(b).transpose()) >= 0.01f;
+      EXPECT_EQ(d.rejected[static_cast<std::size_t>(b)], free ? 0 : 1) << "proposal " << b;
+      EXPECT_EQ(d.proposal_scores(b) < 0, !free);
+    }
+  }
+  PlannerConfig none;
+  none.n_rollouts = 3;
+  none.num_proposals = 8;
+  none.collision = CollisionMode::kNone;
+  NerpPlanner blind(none, model, nullptr);
+  Rng rng(1);
+  const Decision d = blind.decide(context(p, table, 1), rng);
+  EXPECT_GT(d.delta.x(), 0.0f);  // shows the test above can fail: it lands on node 1
+  EXPECT_LT(clearance(p, 0, d.delta), 0.01f);
+}
+
+TEST(NerpPlanner, UnmatchedSegmentsBlockPlacements) {
+  // Node 0's goal is taken by an object seen now but not in the target view (no node for it).
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  Perceived p = hand_made({{-0.1f, 0, 0}}, {{0.1f, 0, 0}});
+  graph::Segment hidden;
+  hidden.points = test::disc_cloud(0.1f, 0.0f);
+  p.current_segments.resize(2);
+  p.current_segments[1] = hidden;
+  p.alignment.unmatched_current = {1};
+  ScriptedModel model;
+  test::GeometricCollision collision(0.01f);
+  PlannerConfig cfg = swap_config();
+  NerpPlanner planner(cfg, model, &collision);
+  Rng rng(4);
+  const Decision d = planner.decide(context(p, table, 2), rng);
+  ASSERT_EQ(d.node, 0) << d.reason;
+  const Mat moved = p.clouds[0].rowwise() + d.delta.transpose();
+  float gap = 1e9f;
+  for (Index k = 0; k < moved.rows(); ++k)
+    gap = std::min(gap, (hidden.points.rowwise() - moved.row(k)).rowwise().norm().minCoeff());
+  EXPECT_GE(gap, 0.01f);
+  EXPECT_FALSE(d.to_goal);
+  // Without the obstacle the goal move is taken: the check above can fail.
+  p.alignment.unmatched_current.clear();
+  Rng rng2(4);
+  EXPECT_TRUE(planner.decide(context(p, table, 2), rng2).to_goal);
+}
+
+TEST(NerpPlanner, BestFirstScoresFewerPairsThanAll) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p = hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}, {0, 0.15f, 0}},
+                                {{0.1f, 0, 0}, {-0.1f, 0, 0}, {0, -0.15f, 0}});
+  ScriptedModel model;
+  std::vector<Decision> d;
+  std::vector<std::int64_t> pairs;
+  for (const CollisionCheck mode : {CollisionCheck::kAll, CollisionCheck::kBestFirst}) {
+    test::GeometricCollision collision(0.01f);
+    PlannerConfig cfg = swap_config();
+    cfg.collision_check = mode;
+    NerpPlanner planner(cfg, model, &collision);
+    Rng rng(11);
+    d.push_back(planner.decide(context(p, table, 6), rng));
+    pairs.push_back(planner.collision_stats().net_pairs);
+  }
+  // Same random draws, same choice; the rejected flags of the executed step agree too.
+  EXPECT_EQ(d[0].node, d[1].node);
+  EXPECT_TRUE(d[0].delta.isApprox(d[1].delta));
+  EXPECT_EQ(d[0].rejected, d[1].rejected);
+  EXPECT_LT(pairs[1], pairs[0]);
+}
+
+TEST(NerpPlanner, ExecutesTheFirstStepOfTheLeastErrorRollout) {
+  // One node and random proposals of equal score: with a one-step horizon each rollout's pick is
+  // the first proposal of its own B, and the executed one must be the closest to the goal.
+  class Random : public ScriptedModel {
+   public:
+    Mat propose(const Mat& z, bool, Rng& rng) const override {
+      Mat d(z.rows(), 3);
+      for (Index b = 0; b < z.rows(); ++b)
+        d.row(b) << static_cast<float>(rng.uniform(-0.2, 0.2)),
+            static_cast<float>(rng.uniform(-0.2, 0.2)), 0.0f;
+      last_proposals = d;
+      return d;
+    }
+    Mat goal_logits(const Mat& z, const Mat&) const override { return Mat::Zero(z.rows(), 1); }
+  };
+  const sim::TableSpec table{2.0, 2.0, 0.04};
+  const Perceived p = hand_made({{0, 0, 0}}, {{0.1f, 0.05f, 0}});
+  Random model;
+  PlannerConfig cfg;
+  cfg.n_rollouts = 6;
+  cfg.num_proposals = 4;
+  cfg.collision = CollisionMode::kNone;
+  NerpPlanner planner(cfg, model, nullptr);
+  Rng rng(3);
+  const Decision d = planner.decide(context(p, table, 1), rng);
+  const Vec3 now = p.graph.nodes.block<1, 3>(0, 0).transpose(),
+             goal = p.graph.nodes.block<1, 3>(0, 3).transpose();
+  double best = 1e9;
+  int best_r = -1;
+  for (int r = 0; r < cfg.n_rollouts; ++r) {
+    const Vec3 delta = model.last_proposals.row(r * cfg.num_proposals).transpose();
+    const double e = (now + delta - goal).norm();
+    if (e < best) best = e, best_r = r;
+  }
+  EXPECT_TRUE(d.delta.isApprox(model.last_proposals.row(best_r * cfg.num_proposals).transpose()));
+  EXPECT_NEAR(d.rollout_error, best, 1e-6);
+  EXPECT_EQ(d.rollouts, cfg.n_rollouts);
+  EXPECT_EQ(d.rollout_steps, 1);
+  EXPECT_TRUE(d.proposals.isApprox(
+      model.last_proposals.middleRows(best_r * cfg.num_proposals, cfg.num_proposals)));
+}
+
+TEST(NerpPlanner, StopsWhenEveryNodeIsWithinTolerance) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  ScriptedModel model;
+  PlannerConfig cfg;
+  cfg.collision = CollisionMode::kNone;
+  NerpPlanner planner(cfg, model, nullptr);
+  Rng rng(0);
+  const Perceived near = hand_made({{0, 0, 0}, {0.2f, 0, 0}}, {{0.002f, 0, 0}, {0.2f, 0.001f, 0}});
+  const Decision stop = planner.decide(context(near, table, 4), rng);
+  EXPECT_TRUE(stop.stop);
+  EXPECT_EQ(model.encode_calls, 0);  // no planning at all
+  const Perceived far = hand_made({{0, 0, 0}, {0.2f, 0, 0}}, {{0.004f, 0, 0}, {0.2f, 0, 0}});
+  const Decision go = planner.decide(context(far, table, 4), rng);
+  EXPECT_FALSE(go.stop);
+  EXPECT_EQ(go.node, 0);
+  EXPECT_EQ(planner.decide(context(Perceived{}, table, 4), rng).stop, true);
+}
+
+TEST(NerpPlanner, ReportsWhenEveryProposalIsRejected) {
+  // Every proposal leaves the table.
+  class OffTable : public ScriptedModel {
+   public:
+    Mat propose(const Mat& z, bool, Rng&) const override {
+      proposals_made += static_cast<int>(z.rows());
+      return Mat::Constant(z.rows(), 3, 2.0f);
+    }
+    mutable int proposals_made = 0;
+  };
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p = hand_made({{0, 0, 0}}, {{0.2f, 0, 0}});
+  OffTable model;
+  PlannerConfig cfg;
+  cfg.n_rollouts = 2;
+  cfg.num_proposals = 4;
+  cfg.resample_tries = 3;
+  cfg.collision = CollisionMode::kNone;
+  NerpPlanner planner(cfg, model, nullptr);
+  Rng rng(0);
+  const Decision d = planner.decide(context(p, table, 2), rng);
+  EXPECT_FALSE(d.stop);
+  EXPECT_EQ(d.node, -1);
+  EXPECT_NE(d.reason.find("rejected"), std::string::npos) << d.reason;
+  EXPECT_EQ(model.proposals_made, 2 * 4 * 3);  // every rollout, every try
+  for (auto r : d.rejected) EXPECT_EQ(r, 1);
+}
+
+TEST(NerpPlanner, TooManyNodesIsAClearError) {
+  const sim::TableSpec table{10, 10, 0.04};
+  std::vector<Vec3> now, goal;
+  for (int i = 0; i <= nn::GraphBatch::kMaxObjects; ++i) {
+    now.emplace_back(0.1f * (i % 9) - 0.4f, 0.1f * (i / 9) - 0.4f, 0.0f);
+    goal.emplace_back(now.back() + Vec3(0.01f, 0, 0));
+  }
+  ScriptedModel model;
+  PlannerConfig cfg;
+  cfg.collision = CollisionMode::kNone;
+  NerpPlanner planner(cfg, model, nullptr);
+  Rng rng(0);
+  try {
+    planner.decide(context(hand_made(now, goal), table, 2), rng);
+    FAIL() << "accepted " << now.size() << " nodes";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 64"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NerpPlanner, DeterministicGivenTheRng) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p = hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}}, {{0.1f, 0, 0}, {-0.1f, 0, 0}});
+  ScriptedModel model;
+  test::GeometricCollision collision;
+  NerpPlanner planner(swap_config(), model, &collision);
+  Rng a(9), b(9), c(10);
+  const Decision x = planner.decide(context(p, table, 4), a);
+  const Decision y = planner.decide(context(p, table, 4), b);
+  const Decision z = planner.decide(context(p, table, 4), c);
+  EXPECT_TRUE(x.proposals.isApprox(y.proposals));
+  EXPECT_TRUE(x.delta.isApprox(y.delta));
+  EXPECT_FALSE(x.proposals.isApprox(z.proposals));
+}
+
+TEST(NerpPlanner, PlacementPointsAreTheNearestAcceptedPlacements) {
+  Mat cand(5, 3);
+  cand << 0, 0, 0, 0.01f, 0, 0, 0.2f, 0, 0, 0, 0.03f, 0, 0.02f, 0.0f, 0;
+  const PlacementMap m = placement_map(Vec3(0.0f, 0, 0), cand, 3, 0.05);
+  ASSERT_EQ(m.points.rows(), 3);
+  EXPECT_FLOAT_EQ(m.cost(0), 0.0f);
+  EXPECT_FLOAT_EQ(m.cost(1), 0.01f);
+  EXPECT_FLOAT_EQ(m.cost(2), 0.02f);
+  EXPECT_EQ(placement_map(Vec3(0.0f, 0, 0), cand, 10, 0.05).points.rows(), 4);  // 0.2 is out
+  // The planner fills them from its accepted proposals: all within the radius of p_best.
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p = hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}}, {{0.1f, 0, 0}, {-0.1f, 0, 0}});
+  ScriptedModel model;
+  test::GeometricCollision collision;
+  PlannerConfig cfg = swap_config();
+  cfg.placement_radius = 0.5;
+  NerpPlanner planner(cfg, model, &collision);
+  Rng rng(2);
+  const Decision d = planner.decide(context(p, table, 4), rng);
+  ASSERT_GE(d.placement_points.rows(), 1);
+  const Vec3 best = p.graph.nodes.block<1, 3>(d.node, 0).transpose() + d.delta;
+  EXPECT_TRUE(d.placement_points.row(0).transpose().isApprox(best));
+  for (Index m2 = 0; m2 < d.placement_points.rows(); ++m2)
+    EXPECT_NEAR(d.placement_cost(m2), (d.placement_points.row(m2).transpose() - best).norm(), 1e-6);
+}
+
+TEST(NerpPlanner, RealNetworksRunEndToEnd) {
+  // A tiny randomly initialised NeRP and collision net: shapes, timing and the contract.
+  nn::NerpNetConfig nc;
+  nc.hidden = 16;
+  nc.selector_hidden = {16, 8};
+  nc.delta_hidden = {16, 16, 8, 8};
+  nc.goal_hidden = {16, 8};
+  Rng init(0);
+  nn::NerpModel<float> net(nc, init);
+  net.eval();
+  nn::CollisionNetConfig cc;
+  cc.sa1_hidden = {8, 8};
+  cc.sa2_hidden = {8};
+  cc.global_hidden = {16};
+  cc.head_hidden = {8};
+  nn::CollisionNet<float> cnet(cc, init);
+  NerpModelAdapter model(net);
+  CollisionNetPairModel collision(cnet, 64);
+  PlannerConfig cfg;
+  cfg.n_rollouts = 3;
+  cfg.num_proposals = 5;
+  cfg.collision_margin = 0.5;  // every pair reaches the net
+  NerpPlanner planner(cfg, model, &collision);
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p = hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}},
+                                {{0.1f, 0, 0}, {-0.1f, 0, 0}, {0, -0.1f, 0}});
+  Rng rng(4);
+  const Decision d = planner.decide(context(p, table, 6), rng);
+  EXPECT_EQ(d.proposals.rows(), 5);
+  EXPECT_EQ(d.rejected.size(), 5u);
+  EXPECT_EQ(d.proposal_scores.size(), 5);
+  EXPECT_GT(d.timing.total, 0);
+  EXPECT_GT(d.timing.encoder, 0);
+  EXPECT_GT(planner.collision_stats().net_pairs, 0);
+  // Dropout on: the B replicas of z_i give different proposals.
+  EXPECT_FALSE(d.proposals.row(0).isApprox(d.proposals.row(1)));
+  PlannerConfig det = cfg;
+  det.proposals = ProposalMode::kDeterministic;
+  NerpPlanner ablation(det, model, &collision);
+  const Decision e = ablation.decide(context(p, table, 6), rng);
+  for (Index b = 1; b < e.proposals.rows(); ++b)
+    EXPECT_TRUE(e.proposals.row(b).isApprox(e.proposals.row(0)));
+  EXPECT_EQ(ablation.name(), "nerp[proposals=deterministic]");
+}
+
+TEST(ModelBundle, LoadsRunFoldersF16TooAndNamesBadTensors) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("nerp_plan_bundle_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "f32");
+  fs::create_directories(dir / "f16");
+  fs::create_directories(dir / "wrong");
+  const std::string yaml =
+      "model:\n  hidden: 16\n  selector_hidden: [16, 8]\n  delta_hidden: [16, 16, 8, 8]\n"
+      "  goal_hidden: [16, 8]\n  delta_dropout: 0.5\ntrain: {seed: 0}\ndata: {path: x}\n";
+  nn::NerpNetConfig nc;
+  nc.hidden = 16;
+  nc.selector_hidden = {16, 8};
+  nc.delta_hidden = {16, 16, 8, 8};
+  nc.goal_hidden = {16, 8};
+  Rng init(7);
+  nn::NerpModel<float> net(nc, init);
+  for (const char* sub : {"f32", "f16", "wrong"})
+    atomic_write((dir / sub / "config.yaml").string(), yaml);
+  nn::save_weights(net, (dir / "f32" / "model.safetensors").string());
+  nn::save_weights(net, (dir / "f16" / "model.safetensors").string(), safetensors::DType::F16);
+  nc.hidden = 24;
+  nn::NerpModel<float> other(nc, init);
+  nn::save_weights(other, (dir / "wrong" / "model.safetensors").string());
+
+  const LoadedCoreModel a = load_core_model((dir / "f32").string());
+  const LoadedCoreModel b = load_core_model((dir / "f16").string());
+  EXPECT_FALSE(a.model->is_training());
+  const Mat nodes =
+      hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}}, {{0.1f, 0, 0}, {-0.1f, 0, 0}}).graph.nodes;
+  const Mat za = NerpModelAdapter(*a.model).encode(nodes, 1);
+  const Mat zb = NerpModelAdapter(*b.model).encode(nodes, 1);
+  EXPECT_TRUE(za.isApprox(NerpModelAdapter(net).encode(nodes, 1), 1e-6f));
+  EXPECT_LT((za - zb).cwiseAbs().maxCoeff(), 1e-2f * std::max(1.0f, za.cwiseAbs().maxCoeff()));
+  EXPECT_FALSE(za.isApprox(zb, 1e-7f));  // F16 really was narrower
+  try {
+    load_core_model((dir / "wrong").string());
+    FAIL() << "loaded weights of another architecture";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("model.safetensors"), std::string::npos) << m;
+    EXPECT_NE(m.find("encoder."), std::string::npos) << m;
+  }
+  try {
+    load_core_model((dir / "missing").string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
+  }
+  // A collision-net run folder: model section + num_points.
+  fs::create_directories(dir / "coll");
+  atomic_write((dir / "coll" / "config.yaml").string(),
+               "model:\n  sa1_hidden: [8, 8]\n  sa2_hidden: [8]\n  global_hidden: [16]\n"
+               "  head_hidden: [8]\n  num_points: 96\n");
+  nn::CollisionNetConfig cc;
+  cc.sa1_hidden = {8, 8};
+  cc.sa2_hidden = {8};
+  cc.global_hidden = {16};
+  cc.head_hidden = {8};
+  nn::CollisionNet<float> cnet(cc, init);
+  nn::save_weights(cnet, (dir / "coll" / "model.safetensors").string(), safetensors::DType::F16);
+  const LoadedCollisionNet c = load_collision_net((dir / "coll").string());
+  EXPECT_EQ(c.num_points, 96);
+  EXPECT_EQ(c.config.sa1_hidden, cc.sa1_hidden);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace nerp::plan

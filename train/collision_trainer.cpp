@@ -1,0 +1,301 @@
+#include "train/collision_trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "autograd/ops.h"
+#include "core/atomic_file.h"
+#include "core/interrupt.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "core/runtime.h"
+#include "nn/checkpoint.h"
+#include "nn/state_dict.h"
+#include "train/collision_batch.h"
+#include "train/collision_pairs_file.h"
+#include "train/curve_plot.h"
+#include "train/run_folder.h"
+
+namespace nerp::train {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const char* kCsvHeader =
+    "step,epoch,loss,accuracy,val_loss,val_accuracy,val_precision,val_recall,val_auc,"
+    "val_acc_near,val_acc_mid,val_acc_far,lr,pairs_per_s\n";
+
+// Everything the loop needs to continue exactly where it stopped.
+struct LoopState {
+  std::int64_t step = 0;
+  int epoch = 0;
+  std::size_t pos = 0;  // pairs of this epoch's permutation already consumed
+  double best_val = std::numeric_limits<double>::infinity();
+  double sum_loss = 0, sum_acc = 0;  // running train loss and accuracy since the last log row
+  std::int64_t sum_count = 0;
+  double train_seconds = 0;  // loop time of earlier invocations
+};
+
+nn::CheckpointMeta to_meta(const LoopState& s, int num_points, double seconds) {
+  nn::CheckpointMeta m;
+  m.step = s.step;
+  m.values["task"] = "collision";
+  m.values["model.num_points"] = std::to_string(num_points);
+  m.values["train.epoch"] = std::to_string(s.epoch);
+  m.values["train.pos"] = std::to_string(s.pos);
+  m.values["train.best_val"] = exact(s.best_val);
+  m.values["train.sum_loss"] = exact(s.sum_loss);
+  m.values["train.sum_acc"] = exact(s.sum_acc);
+  m.values["train.sum_count"] = std::to_string(s.sum_count);
+  m.values["train.seconds"] = exact(seconds);
+  return m;
+}
+
+LoopState from_meta(const nn::CheckpointMeta& m, int num_points, const std::string& path) {
+  const std::string& points = meta_value(m.values, "model.num_points", path);
+  NERP_CHECK(points == std::to_string(num_points),
+             path + ": the run was trained with model.num_points " + points + ", the config says " +
+                 std::to_string(num_points));
+  LoopState s;
+  s.step = m.step;
+  s.epoch = static_cast<int>(parse_exact(m.values, "train.epoch", path));
+  s.pos = static_cast<std::size_t>(parse_exact(m.values, "train.pos", path));
+  s.best_val = parse_exact(m.values, "train.best_val", path);
+  s.sum_loss = parse_exact(m.values, "train.sum_loss", path);
+  s.sum_acc = parse_exact(m.values, "train.sum_acc", path);
+  s.sum_count = static_cast<std::int64_t>(parse_exact(m.values, "train.sum_count", path));
+  s.train_seconds = parse_exact(m.values, "train.seconds", path);
+  return s;
+}
+
+void plot(const std::string& csv, const std::string& png) {
+  plot_curve_panels(
+      csv, png,
+      {{"BCE loss", {{"train", "loss", 0}, {"validation", "val_loss", 1}}},
+       {"accuracy at the threshold", {{"train", "accuracy", 0}, {"validation", "val_accuracy", 1}}},
+       {"validation accuracy by |distance| from contact",
+        {{"< 5 mm", "val_acc_near", 3},
+         {"5 mm - 2 cm", "val_acc_mid", 1},
+         {">= 2 cm", "val_acc_far", 2}}},
+       {"validation precision, recall, ROC AUC",
+        {{"precision", "val_precision", 0},
+         {"recall", "val_recall", 3},
+         {"ROC AUC", "val_auc", 2}}}});
+}
+
+nlohmann::json metrics_json(const CollisionMetrics& m) {
+  return {{"loss", m.loss},
+          {"accuracy", m.accuracy},
+          {"precision", m.precision},
+          {"recall", m.recall},
+          {"auc", m.auc},
+          {"acc_near_5mm", m.acc_near},
+          {"acc_mid", m.acc_mid},
+          {"acc_far_2cm", m.acc_far},
+          {"pairs", m.pairs},
+          {"colliding", m.colliding},
+          {"near_pairs", m.near},
+          {"mid_pairs", m.mid},
+          {"far_pairs", m.far}};
+}
+
+}  // namespace
+
+CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::string& config_yaml,
+                                   const CollisionData& data, const std::string& run_dir,
+                                   bool resume, bool show_progress) {
+  NERP_CHECK(!data.train.pairs.empty(), "train_collision: no training pairs");
+  const auto t_start = Clock::now();
+  configure_runtime(cfg.threads);
+  const fs::path dir(run_dir);
+  const std::string metrics_path = (dir / "metrics.csv").string();
+  if (!resume) refuse_existing_run(run_dir);
+  fs::create_directories(dir / "checkpoints");
+
+  Rng root(cfg.seed);
+  Rng init = root.split("init");
+  const Rng shuffle = root.split("shuffle");
+  const Rng input = root.split("input");
+  const Rng val_input = root.split("val_input");
+  nn::CollisionNet<float> net(cfg.model, init);
+  nn::Adagrad<float> optim(net.named_parameters(), cfg.optim);
+
+  LoopState st;
+  if (resume) {
+    const std::string ckpt = latest_checkpoint(run_dir);
+    NERP_CHECK(!ckpt.empty(), run_dir + ": --resume needs a checkpoint in " +
+                                  (dir / "checkpoints").string() + ", found none");
+    st = from_meta(nn::load_checkpoint(ckpt, net, optim), cfg.num_points, ckpt);
+    truncate_metrics(metrics_path, st.step, kCsvHeader);
+    logging::info("resuming ", run_dir, " from step ", st.step, " (epoch ", st.epoch, ")");
+  } else {
+    atomic_write((dir / "config.yaml").string(), config_yaml);
+    save_pairs((dir / "pairs.safetensors").string(), data);
+    atomic_write(metrics_path, std::string(kCsvHeader));
+  }
+
+  const std::size_t n = data.train.size();
+  const std::size_t n_val = cfg.max_val_pairs > 0
+                                ? std::min<std::size_t>(data.val.size(), cfg.max_val_pairs)
+                                : data.val.size();
+  const auto batch = static_cast<std::size_t>(cfg.batch);
+  const auto steps_per_epoch = static_cast<std::int64_t>((n + batch - 1) / batch);
+  CheckpointRing ring(run_dir, cfg.keep_checkpoints);
+  const auto loop_start = Clock::now();
+  auto loop_seconds = [&] {
+    return st.train_seconds + std::chrono::duration<double>(Clock::now() - loop_start).count();
+  };
+  auto save = [&](const std::string& path) {
+    nn::save_checkpoint(path, net, optim, to_meta(st, cfg.num_points, loop_seconds()));
+  };
+  auto save_step_checkpoint = [&] {
+    const std::string path = ring.path_for(st.step);
+    save(path);
+    ring.added(path);
+  };
+  CollisionMetrics last_val;
+  bool have_val = false, plot_pending = false;
+  auto validate = [&] {
+    if (n_val == 0) return;
+    const auto logits =
+        collision_logits(net, data.val, n_val, cfg.num_points, cfg.batch, val_input);
+    last_val = collision_metrics(logits, data.val, cfg.threshold);
+    have_val = plot_pending = true;
+    if (last_val.loss < st.best_val) {
+      st.best_val = last_val.loss;
+      save((dir / "best.safetensors").string());
+    }
+  };
+
+  ProgressBar bar("train", steps_per_epoch * cfg.epochs);
+  const bool was_quiet = ProgressBar::quiet();
+  if (!show_progress) ProgressBar::set_quiet(true);
+  bar.tick(st.step);
+  CollisionRunResult result;
+  auto window_start = Clock::now();
+  std::int64_t window_pairs = 0;
+  const double cut = std::log(cfg.threshold / (1 - cfg.threshold));  // sigmoid(x) > t <=> x > cut
+
+  while (st.epoch < cfg.epochs && !result.interrupted) {
+    // The epoch's order and inputs depend only on the seed, the epoch and the position.
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    Rng epoch_rng = shuffle.split(static_cast<std::uint64_t>(st.epoch));
+    epoch_rng.shuffle(order);
+    const Rng epoch_input = input.split(static_cast<std::uint64_t>(st.epoch));
+    while (st.pos < n) {
+      std::vector<std::size_t> idx;
+      std::vector<std::uint64_t> keys;
+      for (std::size_t i = st.pos; i < std::min(n, st.pos + batch); ++i) {
+        idx.push_back(order[i]);
+        keys.push_back(i);
+      }
+      const auto x =
+          collision_batch(data.train, idx, keys, cfg.num_points, epoch_input, cfg.augment_yaw);
+      const MatT<float> y = collision_labels(data.train, idx);  // (B, 1)
+      optim.zero_grad();
+      const ag::Var<float> logits = net.forward(x);  // (B, 1)
+      const ag::Var<float> loss = ag::bce_with_logits(logits, y);
+      const double l = loss.item();
+      NERP_CHECK(std::isfinite(l), "training diverged: loss is " + fmt(l) + " at step " +
+                                       std::to_string(st.step + 1));
+      std::int64_t right = 0;
+      for (Index k = 0; k < y.rows(); ++k)
+        right += (logits.value()(k, 0) > cut) == (y(k, 0) > 0.5f);
+      loss.backward();
+      optim.step();
+      st.pos += idx.size();
+      st.step += 1;
+      st.sum_loss += l;
+      st.sum_acc += static_cast<double>(right) / static_cast<double>(idx.size());
+      st.sum_count += 1;
+      window_pairs += static_cast<std::int64_t>(idx.size());
+      bar.tick();
+
+      const bool epoch_end = st.pos >= n;
+      const bool do_val = st.step % cfg.val_every == 0 || epoch_end;
+      if (do_val) validate();
+      if (st.step % cfg.log_every == 0 || do_val) {
+        const double secs = std::chrono::duration<double>(Clock::now() - window_start).count();
+        std::string row = std::to_string(st.step) + "," + std::to_string(st.epoch) + "," +
+                          fmt(st.sum_loss / st.sum_count) + "," + fmt(st.sum_acc / st.sum_count) +
+                          ",";
+        if (do_val && have_val)
+          for (double v : {last_val.loss, last_val.accuracy, last_val.precision, last_val.recall,
+                           last_val.auc, last_val.acc_near, last_val.acc_mid, last_val.acc_far})
+            row += fmt(v) + ",";
+        else
+          row += ",,,,,,,,";
+        row += fmt(cfg.optim.lr) + "," + fmt(window_pairs / std::max(secs, 1e-9)) + "\n";
+        append_line(metrics_path, row);
+        if (plot_pending) {
+          plot(metrics_path, (dir / "curves.png").string());
+          plot_pending = false;
+        }
+        bar.set_postfix(
+            "loss " + fmt(st.sum_loss / st.sum_count) +
+            (have_val ? " val " + fmt(last_val.loss) + " acc " + fmt(last_val.accuracy) : ""));
+        st.sum_loss = st.sum_acc = 0;
+        st.sum_count = 0;
+        window_pairs = 0;
+        window_start = Clock::now();
+      }
+      if (epoch_end) {
+        st.epoch += 1;
+        st.pos = 0;
+      }
+      if (st.step % cfg.checkpoint_every == 0 || epoch_end) save_step_checkpoint();
+      if (interrupted()) {
+        save_step_checkpoint();
+        result.interrupted = true;
+        break;
+      }
+      if (epoch_end) break;
+    }
+  }
+  bar.finish();
+  if (!show_progress) ProgressBar::set_quiet(was_quiet);
+  plot(metrics_path, (dir / "curves.png").string());
+  const std::string model_path = (dir / "model.safetensors").string();
+  // Every epoch ends with a checkpoint, so a finished run needs only the inference weights.
+  if (!result.interrupted) nn::save_weights(net, model_path);
+  if (!have_val) validate();
+  result.steps = st.step;
+  result.val = last_val;
+  result.train_seconds = loop_seconds();
+  result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+
+  nlohmann::json run;
+  run["task"] = "collision";
+  run["nerp_version"] = version_string();
+  run["seed"] = cfg.seed;
+  run["status"] = result.interrupted ? "interrupted" : "finished";
+  run["steps"] = st.step;
+  run["epochs"] = st.epoch;
+  run["train_pairs"] = data.train.size();
+  run["train_clouds"] = data.train.num_clouds();
+  run["val_pairs"] = data.val.size();
+  run["val_pairs_evaluated"] = n_val;
+  run["parameters"] = net.num_parameters();
+  run["num_points"] = cfg.num_points;
+  run["threshold"] = cfg.threshold;
+  run["threads"] = runtime_threads();
+  run["train_seconds"] = result.train_seconds;
+  run["dataset"] = data.dataset_dir;
+  run["dataset_fingerprint"] = data.dataset_fingerprint;
+  run["pairs"] = {{"generated", data.stats.pairs}, {"colliding", data.stats.colliding},
+                  {"near", data.stats.by_kind[0]}, {"far", data.stats.by_kind[1]},
+                  {"deep", data.stats.by_kind[2]}, {"unreachable_draws", data.stats.unreachable},
+                  {"views", data.stats.views},     {"problems", data.stats.problems}};
+  if (fs::exists(model_path)) run["model_bytes"] = fs::file_size(model_path);
+  run["final_val"] = metrics_json(last_val);
+  atomic_write((dir / "run.json").string(), run.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace nerp::train
