@@ -46,8 +46,8 @@ methods:
     label: NeRP (ours)
     policy: nerp
     paper: nerp
-    model: "{runs}/nerp-default"            # core-model run folder (nerp train)
-    collision: "{runs}/collision-default"   # collision-net run folder | geometric | none
+    model: models/default/core            # core-model folder: nerp train run or nerp export (the shipped one)
+    collision: models/default/collision   # collision-net run/export folder | geometric | none
 
 # --- shared by every method -------------------------------------------------------------
 # NeRP's planner (as configs/plan/nerp.yaml; NeRP methods change it with planner_overrides).

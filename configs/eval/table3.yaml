@@ -21,28 +21,28 @@ methods:
     label: NeRP (ours)
     policy: nerp
     paper: nerp
-    model: "{runs}/nerp-default"            # core-model run folder (nerp train)
-    collision: "{runs}/collision-default"   # collision-net run folder | geometric | none
+    model: models/default/core            # core-model folder: nerp train run or nerp export (the shipped one)
+    collision: models/default/collision   # collision-net run/export folder | geometric | none
   no_dropout:
     label: w/o Dropout
     policy: nerp
     paper: no_dropout
     model: "{runs}/nerp-no-dropout"         # or {runs}/nerp-default with the override below
-    collision: "{runs}/collision-default"
+    collision: models/default/collision
     planner_overrides: [proposals=deterministic]
   no_selector:
     label: w/o OS h_Φ
     policy: nerp
     paper: no_selector
-    model: "{runs}/nerp-default"
-    collision: "{runs}/collision-default"
+    model: models/default/core
+    collision: models/default/collision
     planner_overrides: [selector=random]
   no_goal:
     label: w/o GS r_Ψ
     policy: nerp
     paper: no_goal
-    model: "{runs}/nerp-default"
-    collision: "{runs}/collision-default"
+    model: models/default/core
+    collision: models/default/collision
     planner_overrides: [goal=random]
 
 # --- shared by every method -------------------------------------------------------------

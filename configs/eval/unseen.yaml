@@ -34,13 +34,13 @@ methods:
     label: NeRP (ours)
     policy: nerp
     paper: nerp
-    model: "{runs}/nerp-default"            # core-model run folder (nerp train)
-    collision: "{runs}/collision-default"   # collision-net run folder | geometric | none
+    model: models/default/core            # core-model folder: nerp train run or nerp export (the shipped one)
+    collision: models/default/collision   # collision-net run/export folder | geometric | none
   heuristic:
     label: Classical (heuristic, parallelized)
     policy: heuristic
     paper: heuristic
-    collision: "{runs}/collision-default"   # a collision-net run folder | geometric | none
+    collision: models/default/collision   # a collision-net run/export folder | geometric | none
     settings:
       goal_tolerance: 0.003    # as the planner's stop_tolerance
       storage_candidates: 32   # storage placements checked in one batched collision query
@@ -52,7 +52,7 @@ methods:
     label: Classical (random, parallelized)
     policy: random
     paper: random
-    collision: "{runs}/collision-default"
+    collision: models/default/collision
     settings:
       n_rollouts: 4            # the planner uses 16 (configs/plan/nerp.yaml); measured with 4
       goal_tolerance: 0.003
