@@ -38,7 +38,7 @@ TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
   ASSERT_EQ(c.methods.size(), 2u);
   EXPECT_EQ(c.methods[0].kind, PolicyKind::kExpert);
   EXPECT_EQ(c.methods[1].kind, PolicyKind::kRandom);
-  EXPECT_EQ(c.methods[1].collision, "/data/runs/collision-default");
+  EXPECT_EQ(c.methods[1].collision, "models/default/collision");  // the shipped model
   EXPECT_EQ(c.problem_sets[0].data, "/data/runs/eval/objects-5");
   const EvalConfig all = EvalConfig::load(config_file("table1"), {});
   EXPECT_EQ(all.methods.size(), 4u);
