@@ -369,6 +369,13 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
   d.to_goal = goal_net && d.goal_score > 0.5;
   d.rollout_error = chosen.error;
   d.rollout_steps = static_cast<int>(chosen.steps.size());
+  if (d.to_goal && config_.goal_snap_radius > 0) {
+    Vec3 to_target = (per.graph.nodes.block<1, 3>(first.node, 3) -
+                      per.graph.nodes.block<1, 3>(first.node, 0))
+                         .transpose();
+    to_target.z() = 0;
+    if ((to_target - d.delta).norm() <= config_.goal_snap_radius) d.delta = to_target;
+  }
 
   // Lines 34-38: placement points near p_best among every accepted placement, and their cost.
   const Vec3 p_now = per.graph.nodes.block<1, 3>(first.node, 0).transpose();

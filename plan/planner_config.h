@@ -44,6 +44,10 @@ struct PlannerConfig {
   int resample_tries = 3;          // when every proposal is rejected: draw node and δ again
   int placement_k = 8;             // Algorithm 1 line 37: k nearest placements to p_best ...
   double placement_radius = 0.05;  // ... within this ball (metres)
+  // Not in the paper: when the executed move is a goal move (goal net > 0.5) whose δ lands within
+  // this radius of the node's observed target (p_T - p_t), execute p_T - p_t instead (dz = 0).
+  // 0 = off (the paper's planner). An experiment on the δ-proposal's ~cm imprecision.
+  double goal_snap_radius = 0;
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
   // (0.28 s vs 1.9 s per decision at load 7 on 2 cores).

@@ -65,6 +65,7 @@ planner:
   resample_tries: 3
   placement_k: 8
   placement_radius: 0.05
+  goal_snap_radius: 0.05     # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
   threads: 0
 
 # The simulated episode around every decision (plan/episode.h), as configs/plan/nerp.yaml.

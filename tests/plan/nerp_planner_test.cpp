@@ -468,5 +468,47 @@ TEST(ModelBundle, LoadsRunFoldersF16TooAndNamesBadTensors) {
   fs::remove_all(dir);
 }
 
+// A δ-proposal 2 cm off the goal, judged a goal move: goal_snap_radius executes p_T - p_t
+// instead when the proposal is within the radius, and leaves it alone otherwise.
+TEST(NerpPlanner, GoalSnapExecutesTheObservedGoalTranslation) {
+  class OffByTwoCm : public ScriptedModel {
+   public:
+    Mat propose(const Mat& z, bool, Rng&) const override {
+      Mat d(z.rows(), 3);
+      for (Index b = 0; b < z.rows(); ++b)
+        d.row(b) = z.block<1, 3>(b, 3) - z.block<1, 3>(b, 0) + Vec3(0.02f, 0, 0).transpose();
+      return d;
+    }
+    Mat goal_logits(const Mat& z, const Mat& delta) const override {
+      Mat out(z.rows(), 1);
+      for (Index b = 0; b < z.rows(); ++b)
+        out(b, 0) = (z.block<1, 3>(b, 0) + delta.row(b) - z.block<1, 3>(b, 3)).norm() < 0.03f
+                        ? 10.0f
+                        : -10.0f;
+      return out;
+    }
+  };
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p =
+      hand_made({{-0.2f, 0, 0}, {0.2f, 0.1f, 0}}, {{-0.1f, -0.1f, 0}, {0.2f, 0.1f, 0}});
+  const Vec3 goal = (p.graph.nodes.block<1, 3>(0, 3) - p.graph.nodes.block<1, 3>(0, 0)).transpose();
+  OffByTwoCm model;
+  for (const double radius : {0.0, 0.01, 0.05}) {
+    PlannerConfig cfg;
+    cfg.collision = CollisionMode::kNone;
+    cfg.goal_snap_radius = radius;
+    NerpPlanner planner(cfg, model, nullptr);
+    Rng rng(1);
+    const Decision d = planner.decide(context(p, table, 4), rng);
+    ASSERT_EQ(d.node, 0) << radius;
+    ASSERT_TRUE(d.to_goal) << radius;
+    const double off = (d.delta - goal).head<2>().norm();
+    if (radius >= 0.02)
+      EXPECT_LT(off, 1e-6) << radius;
+    else
+      EXPECT_NEAR(off, 0.02, 1e-5) << radius;
+  }
+}
+
 }  // namespace
 }  // namespace nerp::plan
