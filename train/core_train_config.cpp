@@ -1,6 +1,6 @@
 #include "train/core_train_config.h"
 
-#include <limits>
+#include "train/train_config_common.h"
 
 namespace nerp::train {
 
@@ -15,24 +15,9 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   NERP_CHECK(!c.model.delta_hidden.empty(),
              cfg.file() + ": model.delta_hidden: expected at least one hidden layer");
 
-  const Config o = cfg.section("optim");
-  const double inf = std::numeric_limits<double>::infinity();
-  c.optim.lr = o.get_double("lr", c.optim.lr, 0.0, inf);
-  c.optim.lr_decay = o.get_double("lr_decay", c.optim.lr_decay, 0.0, inf);
-  c.optim.weight_decay = o.get_double("weight_decay", c.optim.weight_decay, 0.0, inf);
-  c.optim.initial_accumulator_value =
-      o.get_double("initial_accumulator_value", c.optim.initial_accumulator_value, 0.0, inf);
-  c.optim.eps = o.get_double("eps", c.optim.eps, 0.0, 1.0);
+  c.optim = read_adagrad_options(cfg.section("optim"), c.optim);
 
-  const Config t = cfg.section("train");
-  c.seed = static_cast<std::uint64_t>(t.get_int64("seed", 0, 0));
-  c.batch = t.get_int("batch", c.batch, 1, 4096);
-  c.epochs = t.get_int("epochs", c.epochs, 1, 100000);
-  c.threads = t.get_int("threads", c.threads, 0, 256);
-  c.log_every = t.get_int("log_every", c.log_every, 1);
-  c.val_every = t.get_int("val_every", c.val_every, 1);
-  c.checkpoint_every = t.get_int("checkpoint_every", c.checkpoint_every, 1);
-  c.keep_checkpoints = t.get_int("keep_checkpoints", c.keep_checkpoints, 1, 1000);
+  read_loop_settings(cfg.section("train"), c);
 
   const Config d = cfg.section("data");
   c.val_fraction = d.get_double("val_fraction", c.val_fraction, 0.0, 0.9);
