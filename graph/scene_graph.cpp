@@ -7,7 +7,8 @@
 namespace nerp::graph {
 
 SceneGraph build_scene_graph(const std::vector<Segment>& current,
-                             const std::vector<Segment>& target, const Alignment& alignment) {
+                             const std::vector<Segment>& target, const Alignment& alignment,
+                             const NodePosition& position) {
   SceneGraph g;
   const auto n = static_cast<Index>(alignment.matches.size());
   g.nodes.resize(n, 6);
@@ -21,8 +22,8 @@ SceneGraph build_scene_graph(const std::vector<Segment>& current,
                    std::to_string(target.size()) + " segments");
     NERP_CHECK(current[i].size() > 0 && target[j].size() > 0,
                what + ": expected non-empty segments");
-    g.nodes.block<1, 3>(k, 0) = current[i].centroid().transpose();
-    g.nodes.block<1, 3>(k, 3) = target[j].centroid().transpose();
+    g.nodes.block<1, 3>(k, 0) = position.of(current[i]).transpose();
+    g.nodes.block<1, 3>(k, 3) = position.of(target[j]).transpose();
     g.current_segment.push_back(i);
     g.target_segment.push_back(j);
   }

@@ -19,11 +19,22 @@ struct SceneGraph {
   int num_nodes() const { return static_cast<int>(nodes.rows()); }
 };
 
+// Where a node's p_t / p_T sits on its segment: the centroid (the paper's ComputeMean), or
+// Segment::top_centroid (xy from the top band; steadier under partial views).
+struct NodePosition {
+  enum class Kind { kCentroid, kTop } kind = Kind::kCentroid;
+  double top_band = 0.01;  // metres (kTop)
+  Vec3 of(const Segment& s) const {
+    return kind == Kind::kTop ? s.top_centroid(top_band) : s.centroid();
+  }
+};
+
 // Nodes in the order of alignment.matches (ascending current segment); unmatched segments get
 // no node.
 //   requires: every match's indices within the segment lists and those segments non-empty
 //             (throws nerp::Error naming the match otherwise).
 SceneGraph build_scene_graph(const std::vector<Segment>& current,
-                             const std::vector<Segment>& target, const Alignment& alignment);
+                             const std::vector<Segment>& target, const Alignment& alignment,
+                             const NodePosition& position = {});
 
 }  // namespace nerp::graph

@@ -12,6 +12,25 @@ Vec3 Segment::centroid() const {
   return points.colwise().mean().transpose();
 }
 
+Vec3 Segment::top_centroid(double band) const {
+  NERP_CHECK(points.rows() > 0, "Segment::top_centroid: expected a non-empty segment");
+  NERP_CHECK(band >= 0,
+             "Segment::top_centroid: band " + std::to_string(band) + " m: expected >= 0");
+  const float z_top = points.col(2).maxCoeff();
+  Vec3 c = centroid();
+  double sx = 0, sy = 0;
+  Index n = 0;
+  for (Index i = 0; i < points.rows(); ++i)
+    if (points(i, 2) >= z_top - band) {
+      sx += points(i, 0);
+      sy += points(i, 1);
+      ++n;
+    }
+  c.x() = static_cast<float>(sx / static_cast<double>(n));
+  c.y() = static_cast<float>(sy / static_cast<double>(n));
+  return c;
+}
+
 Segment make_segment(const ObservedCloud& cloud, std::vector<std::int32_t> indices,
                      std::int32_t instance_id) {
   std::sort(indices.begin(), indices.end());

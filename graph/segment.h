@@ -16,6 +16,11 @@ struct Segment {
 
   Index size() const { return points.rows(); }
   Vec3 centroid() const;  // requires: size() > 0
+  // x, y: the mean of the points within `band` metres of the highest one; z: centroid().z. The
+  // top of an object is seen from every camera above the table, so this moves far less with the
+  // viewpoint than the centroid of a partial view does (whose visible sides change as the object
+  // moves across the image). requires: size() > 0, band >= 0.
+  Vec3 top_centroid(double band) const;
 };
 
 // Gathers the rows `indices` of `cloud` into a Segment.

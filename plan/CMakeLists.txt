@@ -8,3 +8,8 @@ target_link_libraries(nerp_plan PUBLIC nerp_train nerp_graph nerp_nn nerp_sim ne
                                 PRIVATE ${OpenCV_LIBS})
 target_include_directories(nerp_plan PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(nerp_plan SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# SuiteSparse CHOLMOD factorises the MPPI noise's banded precision matrix (plan/smooth_noise).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(nerp_plan SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(nerp_plan PRIVATE ${CHOLMOD_LIBRARY})

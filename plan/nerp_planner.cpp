@@ -65,12 +65,17 @@ struct Rollout {
 };
 
 // i ~ Mult(ρ / Σρ) with ρ = sigmoid(logits); or uniform among nodes not yet at their goal.
+// skip_at_goal: ρ of nodes at their goal is set to 0 (unless every node is).
 int sample_node(const Mat* logits, Index row0, const std::vector<double>& errors, double tol,
-                Rng& rng) {
+                bool skip_at_goal, Rng& rng) {
   const auto n = static_cast<int>(errors.size());
   std::vector<double> w(errors.size());
   if (logits) {
     for (int i = 0; i < n; ++i) w[i] = 1.0 / (1.0 + std::exp(-double((*logits)(row0 + i, 0))));
+    if (skip_at_goal &&
+        std::any_of(errors.begin(), errors.end(), [&](double e) { return e > tol; }))
+      for (int i = 0; i < n; ++i)
+        if (errors[i] <= tol) w[i] = 0;
   } else {
     for (int i = 0; i < n; ++i) w[i] = errors[i] > tol ? 1.0 : 0.0;
   }
@@ -207,7 +212,7 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
         x.rollout = active[static_cast<std::size_t>(a)];
         const Rollout& rr = ro[static_cast<std::size_t>(x.rollout)];
         x.node = sample_node(config_.selector == SelectorMode::kModel ? &logits : nullptr, a * n,
-                             node_errors(rr.nodes), tol, r);
+                             node_errors(rr.nodes), tol, config_.skip_nodes_at_goal, r);
         zrows.middleRows(k * B, B) = z.row(a * n + x.node).replicate(B, 1);
       }
       t0 = Clock::now();
@@ -215,6 +220,16 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
       // Objects stay on the table (the executor settles them): a predicted dz would only make
       // the imagined cloud float or sink into the table. Expert moves have dz = 0.
       deltas.col(2).setZero();
+      if (config_.goal_snap_radius > 0)  // before every check, so the checked δ is executed
+        for (Index k = 0; k < P; ++k) {
+          const Attempt& x = at[static_cast<std::size_t>(k)];
+          const Mat& v = ro[static_cast<std::size_t>(x.rollout)].nodes;
+          RowVec to_target = v.block<1, 3>(x.node, 3) - v.block<1, 3>(x.node, 0);
+          to_target(2) = 0;
+          for (Index b = k * B; b < (k + 1) * B; ++b)
+            if ((deltas.row(b) - to_target).norm() <= config_.goal_snap_radius)
+              deltas.row(b) = to_target;
+        }
       tm.proposals += since(t0);
       Mat goal_logit;  // (P * B, 1)
       if (goal_net) {
@@ -369,13 +384,6 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
   d.to_goal = goal_net && d.goal_score > 0.5;
   d.rollout_error = chosen.error;
   d.rollout_steps = static_cast<int>(chosen.steps.size());
-  if (d.to_goal && config_.goal_snap_radius > 0) {
-    Vec3 to_target = (per.graph.nodes.block<1, 3>(first.node, 3) -
-                      per.graph.nodes.block<1, 3>(first.node, 0))
-                         .transpose();
-    to_target.z() = 0;
-    if ((to_target - d.delta).norm() <= config_.goal_snap_radius) d.delta = to_target;
-  }
 
   // Lines 34-38: placement points near p_best among every accepted placement, and their cost.
   const Vec3 p_now = per.graph.nodes.block<1, 3>(first.node, 0).transpose();

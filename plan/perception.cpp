@@ -64,6 +64,11 @@ PerceptionParams PerceptionParams::from_config(const Config& section) {
   p.alignment = section.get_string("alignment", "features", {"oracle", "features"}) == "oracle"
                     ? AlignmentMethod::kOracle
                     : AlignmentMethod::kFeatures;
+  p.node_position.kind =
+      section.get_string("node_position", "centroid", {"centroid", "top"}) == "top"
+          ? graph::NodePosition::Kind::kTop
+          : graph::NodePosition::Kind::kCentroid;
+  p.node_position.top_band = section.get_double("top_band", p.node_position.top_band, 0.0, 1.0);
   const Config f = section.section("features");
   graph::ObjectDescriptorParams& d = p.features.descriptor;
   p.features.max_cost = f.get_double("max_cost", p.features.max_cost, 1e-9, 1.0);
@@ -111,7 +116,8 @@ Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& t
   else
     out.alignment =
         graph::align_segments(out.current_segments, out.target_segments, params.features);
-  out.graph = graph::build_scene_graph(out.current_segments, out.target_segments, out.alignment);
+  out.graph = graph::build_scene_graph(out.current_segments, out.target_segments, out.alignment,
+                                       params.node_position);
   for (int i = 0; i < out.num_nodes(); ++i) {
     const auto cs =
         static_cast<std::size_t>(out.graph.current_segment[static_cast<std::size_t>(i)]);

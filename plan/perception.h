@@ -23,9 +23,11 @@ struct PerceptionParams {
   graph::SegmentationParams segmentation;                  // oracle | pcl
   AlignmentMethod alignment = AlignmentMethod::kFeatures;  // oracle: by instance id
   graph::AlignmentParams features;                         // the feature alignment's settings
+  graph::NodePosition node_position;                       // centroid (the paper's) | top
 
   // Keys: segmentation.{method, oracle_min_points, pcl.*}, alignment (oracle|features),
-  // features.{max_cost, ...}. Throws nerp::Error naming the file and key.
+  // features.{max_cost, ...}, node_position (centroid|top), top_band. Throws nerp::Error naming the
+  // file and key.
   static PerceptionParams from_config(const Config& section);
 };
 

@@ -32,6 +32,7 @@ PlannerConfig PlannerConfig::from_config(const Config& s) {
   c.placement_k = s.get_int("placement_k", c.placement_k, 1, 4096);
   c.placement_radius = s.get_double("placement_radius", c.placement_radius, 0.0, 10.0);
   c.goal_snap_radius = s.get_double("goal_snap_radius", c.goal_snap_radius, 0.0, 10.0);
+  c.skip_nodes_at_goal = s.get_bool("skip_nodes_at_goal", c.skip_nodes_at_goal);
   c.threads = s.get_int("threads", c.threads, 0, 256);
   return c;
 }

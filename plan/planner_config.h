@@ -44,10 +44,16 @@ struct PlannerConfig {
   int resample_tries = 3;          // when every proposal is rejected: draw node and δ again
   int placement_k = 8;             // Algorithm 1 line 37: k nearest placements to p_best ...
   double placement_radius = 0.05;  // ... within this ball (metres)
-  // Not in the paper: when the executed move is a goal move (goal net > 0.5) whose δ lands within
-  // this radius of the node's observed target (p_T - p_t), execute p_T - p_t instead (dz = 0).
-  // 0 = off (the paper's planner). An experiment on the δ-proposal's ~cm imprecision.
+  // Not in the paper: a proposed δ that lands within this radius of the node's (imagined) target
+  // p_T - p_t becomes p_T - p_t (dz = 0), in every rollout step and before the collision and goal
+  // checks, so the executed move is the one that was checked and the rollouts see that small
+  // corrections are exact. 0 = off (the paper's planner). Works around the δ-proposal's ~cm
+  // imprecision.
   double goal_snap_radius = 0;
+  // Not in the paper: the selector's multinomial leaves out nodes whose observed error is below
+  // stop_tolerance (the expert it imitates never moves an object that is at its goal, so its
+  // scores for such nodes are out of distribution). false = Mult(ρ) over every node.
+  bool skip_nodes_at_goal = false;
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
   // (0.28 s vs 1.9 s per decision at load 7 on 2 cores).

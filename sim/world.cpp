@@ -313,6 +313,30 @@ double min_part_distance(const Object& oa, const Object& ob, double max_distance
   return std::isfinite(best) ? best : std::max(far, max_distance + 1e-9);
 }
 
+// Minimum signed distance from an object's parts to one probe shape at `tp`, with the same
+// shortcuts as min_part_distance: the bounds gap, then the object's hull, then per-part bounds.
+double min_probe_distance(const Object& o, const btConvexShape& probe, const btTransform& tp,
+                          double max_distance) {
+  btVector3 plo, phi;
+  probe.getAabb(tp, plo, phi);
+  const double far = aabb_gap(o.lo, o.hi, plo, phi);
+  if (far > max_distance) return far;
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  if (o.parts.size() > 1) {
+    const double hull = gjk_distance(o.hull.get(), bt(o.pose), &probe, tp, simplex, epa);
+    if (hull > max_distance) return hull;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < o.parts.size(); ++i) {
+    const double gap = aabb_gap(o.part_aabb[i].first, o.part_aabb[i].second, plo, phi);
+    if (gap > max_distance || (gap > 0 && gap > best)) continue;
+    best =
+        std::min(best, gjk_distance(o.parts[i].get(), o.part_world[i], &probe, tp, simplex, epa));
+  }
+  return std::isfinite(best) ? best : std::max(far, max_distance + 1e-9);
+}
+
 }  // namespace
 
 double World::distance(int a, int b, double max_distance) const {
@@ -334,6 +358,32 @@ std::vector<int> World::colliding_with(int id, double clearance) const {
   for (const auto& [other, o] : impl_->objects)
     if (other != id && collides(id, other, clearance)) out.push_back(other);
   return out;
+}
+
+double World::capsule_distance(int id, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               double radius, double max_distance) const {
+  NERP_CHECK(radius > 0,
+             "World::capsule_distance: expected radius > 0, got " + std::to_string(radius));
+  const Object& o = impl_->get(id);
+  const Eigen::Vector3d axis = b - a;
+  const double length = axis.norm();
+  // Bullet's capsule lies along its local z, centred; its margin is its radius.
+  const btCapsuleShapeZ capsule(static_cast<btScalar>(radius), static_cast<btScalar>(length));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  if (length > 1e-12)
+    pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length)
+                        .toRotationMatrix();
+  pose.translation() = (a + b) / 2;
+  return min_probe_distance(o, capsule, bt(pose), max_distance);
+}
+
+double World::box_distance(int id, const Eigen::Isometry3d& box_pose, const Eigen::Vector3d& half,
+                           double max_distance) const {
+  NERP_CHECK((half.array() > 0).all(), "World::box_distance: expected positive half extents");
+  const Object& o = impl_->get(id);
+  btBoxShape box(bt(half));
+  box.setMargin(kMargin);
+  return min_probe_distance(o, box, bt(box_pose), max_distance);
 }
 
 bool World::on_table(int id, double inset) const {

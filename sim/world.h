@@ -58,6 +58,14 @@ class World {
   bool collides(int a, int b, double clearance = 0) const;
   // Ids of the other objects that collide with `id`, ascending.
   std::vector<int> colliding_with(int id, double clearance = 0) const;
+  // Signed distance between object `id` and a probe solid given in the table frame (the Panda's
+  // links and fingers): a capsule around the segment a-b, or a box (box frame -> table frame, half
+  // extents). Same contract as distance(): exact up to GJK/EPA's tolerance, and a value
+  // > max_distance without running GJK when the bounds are farther apart than that.
+  double capsule_distance(int id, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                          double max_distance = 0.05) const;
+  double box_distance(int id, const Eigen::Isometry3d& box_pose, const Eigen::Vector3d& half,
+                      double max_distance = 0.05) const;
   // Whether the object's footprint lies inside the table top shrunk by `inset` on every side
   // and nothing of it is below the top surface (beyond kContactTolerance). Exact: uses the
   // support points of the convex parts.

@@ -10,6 +10,9 @@ function(nerp_module_tests module)
   endif()
   add_executable(test_${module} ${sources})
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest_main)
+  # As for the nerp executable (tools/CMakeLists.txt): an Eigen function a test instantiates out
+  # of line (aligned_malloc under -march=native) must not be exported, or libpcl binds to it.
+  target_compile_options(test_${module} PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden)
   target_compile_definitions(test_${module} PRIVATE
     NERP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     NERP_BINARY_DIR="${CMAKE_BINARY_DIR}"

@@ -11,6 +11,7 @@ BUILD_PKGS=(
   libbullet-dev
   libpcl-dev libopencv-dev
   libhdf5-dev
+  libsuitesparse-dev
 )
 FIXTURE_PKGS=(python3 python3-numpy python3-torch libopenblas0-pthread)
 

@@ -82,6 +82,7 @@ planner:
   placement_k: 8
   placement_radius: 0.05
   goal_snap_radius: 0.05     # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
+  skip_nodes_at_goal: true   # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
   threads: 0
 
 # The simulated episode around every decision (plan/episode.h), as configs/plan/nerp.yaml.
@@ -96,6 +97,7 @@ episode:
       method: pcl            # pcl | oracle
       oracle_min_points: 1
     alignment: features      # features | oracle
+    node_position: top       # not in the paper (configs/plan/nerp.yaml); centroid = its ComputeMean
     features:
       max_cost: 0.5
   camera:

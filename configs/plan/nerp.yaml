@@ -42,9 +42,9 @@ planner:
   resample_tries: 3          # draws of node and proposals when every proposal is rejected
   placement_k: 8             # Algorithm 1 line 37: k nearest placements to p_best ...
   placement_radius: 0.05     # ... within this ball
-  goal_snap_radius: 0.05     # NOT in the paper (0 = the paper's planner): a goal move within this of
-                             # p_T - p_t executes p_T - p_t (first 30 eval problems, seed 1: 27% at 5 mm, 67% at 1 cm;
-                             # off, 50 problems x 3 seeds: 0.7% and 22%)
+  goal_snap_radius: 0.05     # NOT in the paper (0 = the paper's planner): a proposed delta within this of the
+                             # node's imagined p_T - p_t becomes p_T - p_t, in every rollout step, before the checks
+  skip_nodes_at_goal: true   # NOT in the paper: the selector's Mult(rho) leaves out nodes already within stop_tolerance
   threads: 1                 # GEMM threads (0 = all): the GEMMs are small, a 2nd core barely helps
 
 episode:
@@ -58,6 +58,10 @@ episode:
       method: pcl            # pcl (RANSAC table, Euclidean + colour clusters) | oracle (ids)
       oracle_min_points: 1
     alignment: features      # features (descriptors + Hungarian) | oracle (instance ids)
+    node_position: top       # NOT in the paper (centroid = its ComputeMean): node xy = mean of the points within
+                             # top_band of the highest; the top is seen from every camera, so p_T - p_t does not carry
+                             # the partial view's bias (30 eval problems: 5 mm success 70% -> 80%, steps 10.0 -> 7.9)
+    top_band: 0.01
     features:
       max_cost: 0.5          # descriptor distance above which two segments never match
   camera:                    # as configs/datagen.yaml (the views the model was trained on)

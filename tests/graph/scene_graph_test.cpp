@@ -39,6 +39,38 @@ TEST(SceneGraph, NodesAreCentroidPairsInMatchOrder) {
   EXPECT_EQ(build_scene_graph(now, goal, Alignment{}).num_nodes(), 0);
 }
 
+// A box 0.06 x 0.06 x 0.08 at (0.1, 0.2) seen from one side: its top face (fully visible) and
+// the +x side face only. The centroid leans towards the seen side; the top band does not.
+TEST(SceneGraph, TopPositionIgnoresWhichSidesAreSeen) {
+  Segment s;
+  std::vector<Vec3> pts;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j) {
+      const float u = -0.03f + 0.006f * i, v = -0.03f + 0.006f * j;
+      pts.emplace_back(0.1f + u, 0.2f + v, 0.08f);                            // top face
+      pts.emplace_back(0.13f, 0.2f + v, 0.08f * static_cast<float>(i) / 11);  // +x side
+    }
+  s.points.resize(static_cast<Index>(pts.size()), 3);
+  for (std::size_t k = 0; k < pts.size(); ++k) s.points.row(static_cast<Index>(k)) = pts[k];
+  s.rgb = Mat::Zero(s.points.rows(), 3);
+  EXPECT_GT(s.centroid().x() - 0.1f, 0.01f);  // biased by the side face
+  const Vec3 top = s.top_centroid(0.005);
+  EXPECT_NEAR(top.x(), 0.1f, 1e-4f);
+  EXPECT_NEAR(top.y(), 0.2f, 1e-4f);
+  EXPECT_FLOAT_EQ(top.z(), s.centroid().z());  // z stays the centroid's
+
+  Alignment al;
+  al.matches = {{0, 0}};
+  NodePosition pos;
+  pos.kind = NodePosition::Kind::kTop;
+  pos.top_band = 0.005;
+  const SceneGraph g = build_scene_graph({s}, {s}, al, pos);
+  EXPECT_NEAR(g.nodes(0, 0), 0.1f, 1e-4f);
+  EXPECT_NEAR(g.nodes(0, 3), 0.1f, 1e-4f);
+  EXPECT_NEAR(build_scene_graph({s}, {s}, al).nodes(0, 0), s.centroid().x(), 1e-6f);
+  EXPECT_NE(error_of([&] { s.top_centroid(-1); }).find("band"), std::string::npos);
+}
+
 TEST(SceneGraph, FromTwoPclObservations) {
   Rng rng = Rng(31).split("graph");
   const auto solids = test::five_objects();

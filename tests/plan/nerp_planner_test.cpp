@@ -510,5 +510,69 @@ TEST(NerpPlanner, GoalSnapExecutesTheObservedGoalTranslation) {
   }
 }
 
+// The snap happens before the checks: a snapped δ that lands the object on another one is
+// rejected by the collision model like any proposal (it used to be swapped in after them).
+TEST(NerpPlanner, SnappedProposalsAreCollisionChecked) {
+  class NearGoal : public ScriptedModel {  // every proposal 7 cm short of p_T - p_t
+   public:
+    Mat propose(const Mat& z, bool, Rng&) const override {
+      Mat d(z.rows(), 3);
+      for (Index b = 0; b < z.rows(); ++b)
+        d.row(b) = z.block<1, 3>(b, 3) - z.block<1, 3>(b, 0) - Vec3(0.07f, 0, 0).transpose();
+      return d;
+    }
+  };
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  // Node 0's goal is where node 1 stands (node 1 is at its goal): the exact goal move collides.
+  const Perceived p = hand_made({{-0.2f, 0, 0}, {0.1f, 0, 0}}, {{0.1f, 0, 0}, {0.1f, 0, 0}});
+  NearGoal model;
+  test::GeometricCollision coll(0.005f);
+  PlannerConfig cfg;
+  cfg.goal_snap_radius = 0.08;
+  cfg.n_rollouts = 2;
+  cfg.skip_nodes_at_goal = true;  // only node 0 is drawn
+  NerpPlanner planner(cfg, model, &coll);
+  Rng rng(1);
+  const Decision d = planner.decide(context(p, table, 2), rng);
+  EXPECT_EQ(d.node, -1) << d.delta.transpose();  // nothing executable: every δ snapped and hit
+  EXPECT_GT(coll.scored, 0);
+  cfg.goal_snap_radius = 0;  // unsnapped, 7 cm short leaves a 1 cm gap between the 3 cm clouds
+  NerpPlanner plain(cfg, model, &coll);
+  const Decision u = plain.decide(context(p, table, 2), rng);
+  EXPECT_EQ(u.node, 0);
+  EXPECT_NEAR(u.delta.x(), 0.3f - 0.07f, 1e-5f);
+}
+
+// skip_nodes_at_goal: a selector that prefers the node already at its goal is overruled.
+TEST(NerpPlanner, SkipNodesAtGoalLeavesThemOutOfTheDraw) {
+  class LovesNodeOne : public ScriptedModel {
+   public:
+    Mat selector_logits(const Mat& z) const override {
+      Mat out(z.rows(), 1);
+      const Index n = 2;
+      for (Index r = 0; r < z.rows(); ++r) out(r, 0) = r % n == 1 ? 8.0f : -8.0f;
+      return out;
+    }
+  };
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p =
+      hand_made({{-0.2f, 0, 0}, {0.2f, 0.1f, 0}}, {{-0.1f, -0.1f, 0}, {0.2f, 0.1f, 0}});
+  LovesNodeOne model;
+  int picked_one[2] = {0, 0};
+  for (const bool skip : {false, true}) {
+    PlannerConfig cfg;
+    cfg.collision = CollisionMode::kNone;
+    cfg.skip_nodes_at_goal = skip;
+    cfg.n_rollouts = 1;
+    NerpPlanner planner(cfg, model, nullptr);
+    for (int k = 0; k < 10; ++k) {
+      Rng rng(static_cast<std::uint64_t>(k));
+      picked_one[skip] += planner.decide(context(p, table, 1), rng).node == 1 ? 1 : 0;
+    }
+  }
+  EXPECT_GE(picked_one[0], 9);  // ρ ≈ 1 vs 3e-4: the model's choice
+  EXPECT_EQ(picked_one[1], 0);
+}
+
 }  // namespace
 }  // namespace nerp::plan

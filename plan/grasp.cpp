@@ -1,0 +1,391 @@
+#include "plan/grasp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+#include "core/error.h"
+
+namespace nerp::plan {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Wraps to (-pi/2, pi/2]: a closing axis and its reverse are the same grasp.
+double wrap_half(double yaw) {
+  double a = std::remainder(yaw, kPi);  // [-pi/2, pi/2]
+  if (a <= -kPi / 2) a += kPi;
+  return a;
+}
+
+std::string fmt(const char* format, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+void check_cloud(const Mat& cloud, const std::string& name, bool allow_empty) {
+  NERP_CHECK_SHAPE(cloud.cols() == 3 || (allow_empty && cloud.rows() == 0),
+                   "plan_grasps: " + name + " " + shape_str(cloud) + ", expected (N, 3)");
+  NERP_CHECK(allow_empty || cloud.rows() >= 1,
+             "plan_grasps: " + name + " is empty, expected at least one observed point");
+  for (Index i = 0; i < cloud.rows(); ++i)
+    NERP_CHECK(cloud.row(i).allFinite(), "plan_grasps: " + name + " point " + std::to_string(i) +
+                                             " is not finite, expected x, y, z in metres");
+}
+
+// Extent [lo, hi] of the cloud's xy projected on the unit direction u.
+// cloud (N, 3), N >= 1.
+std::pair<double, double> extent(const Mat& cloud, const Eigen::Vector2d& u) {
+  double lo = kInf, hi = -kInf;
+  for (Index i = 0; i < cloud.rows(); ++i) {
+    const double t = u.x() * cloud(i, 0) + u.y() * cloud(i, 1);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  return {lo, hi};
+}
+
+Eigen::Vector2d dir(double yaw) {
+  return {std::cos(yaw), std::sin(yaw)};
+}
+
+// The minor principal axis of the footprint: PCA of xy gives the direction, then a fine search
+// within +-15 degrees picks the direction of least extent, which a one-sided view (extra points
+// on the visible side faces) shifts far less than it shifts the covariance.
+// cloud (N, 3), N >= 1. Returns yaw in (-pi/2, pi/2].
+double minor_axis(const Mat& cloud) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (Index i = 0; i < cloud.rows(); ++i) mean += Eigen::Vector2d(cloud(i, 0), cloud(i, 1));
+  mean /= static_cast<double>(cloud.rows());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (Index i = 0; i < cloud.rows(); ++i) {
+    const Eigen::Vector2d d = Eigen::Vector2d(cloud(i, 0), cloud(i, 1)) - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d minor = eig.eigenvectors().col(0);  // eigenvalues ascending
+  const double yaw0 = std::atan2(minor.y(), minor.x());
+  double best_yaw = yaw0, best_width = kInf;
+  constexpr int kSteps = 60;  // 0.25 degree resolution
+  const double range = 15.0 * kPi / 180.0;
+  for (int k = -kSteps; k <= kSteps; ++k) {
+    const double yaw = yaw0 + range * k / kSteps;
+    const auto [lo, hi] = extent(cloud, dir(yaw));
+    // Strictly smaller: ties (a round footprint) keep the PCA direction.
+    if (hi - lo < best_width - 1e-12) {
+      best_width = hi - lo;
+      best_yaw = yaw;
+    }
+  }
+  return wrap_half(best_yaw);
+}
+
+// Minor axis, major axis, then the other evenly spaced yaws nearest the minor axis first.
+std::vector<double> candidate_yaws(double minor, int num_yaws) {
+  std::vector<double> out{minor, wrap_half(minor + kPi / 2)};
+  std::vector<double> between;
+  for (int k = 1; k < num_yaws; ++k) {
+    const double offset = kPi * k / num_yaws;
+    if (std::abs(offset - kPi / 2) < 1e-9) continue;  // the major axis, already in
+    between.push_back(offset);
+  }
+  std::stable_sort(between.begin(), between.end(),
+                   [](double a, double b) { return std::min(a, kPi - a) < std::min(b, kPi - b); });
+  for (const double o : between) out.push_back(wrap_half(minor + o));
+  return out;
+}
+
+// A finger's vertical sweep in the closing-axis frame: a in [a0, a1] along the axis, b in
+// [b0, b1] across, z from z0 up (the hand comes down from above).
+struct Sweep {
+  double a0, a1, b0, b1, z0;
+  double distance(double a, double b, double z) const {
+    const double da = std::max({a0 - a, 0.0, a - a1});
+    const double db = std::max({b0 - b, 0.0, b - b1});
+    const double dz = std::max(z0 - z, 0.0);
+    return std::sqrt(da * da + db * db + dz * dz);
+  }
+  bool strictly_inside(double a, double b, double z) const {
+    return a > a0 && a < a1 && b > b0 && b < b1 && z > z0;
+  }
+};
+
+}  // namespace
+
+void GraspParams::validate() const {
+  auto check = [](bool ok, const std::string& name, double v, const char* expected) {
+    if (ok) return;
+    std::ostringstream s;
+    s << "grasp." << name << ": expected " << expected << ", got " << v;
+    throw Error(s.str());
+  };
+  auto pos = [&](double v, const char* name) {
+    check(std::isfinite(v) && v > 0, name, v, "a positive length in metres");
+  };
+  auto nonneg = [&](double v, const char* name) {
+    check(std::isfinite(v) && v >= 0, name, v, "a length >= 0 in metres");
+  };
+  pos(max_opening, "max_opening");
+  pos(finger_width, "finger_width");
+  pos(finger_depth, "finger_depth");
+  pos(finger_length, "finger_length");
+  nonneg(margin, "margin");
+  nonneg(obstacle_margin, "obstacle_margin");
+  check(std::isfinite(depth_fraction) && depth_fraction > 0 && depth_fraction <= 1,
+        "depth_fraction", depth_fraction, "a fraction in (0, 1]");
+  nonneg(table_clearance, "table_clearance");
+  nonneg(min_grip_depth, "min_grip_depth");
+  check(num_yaws >= 2 && num_yaws <= 360, "num_yaws", num_yaws, "an integer in [2, 360]");
+  check(num_offsets >= 0 && num_offsets <= 50, "num_offsets", num_offsets, "an integer in [0, 50]");
+  pos(offset_step, "offset_step");
+  check(min_band_points >= 1, "min_band_points", min_band_points, "an integer >= 1");
+  nonneg(palm_width, "palm_width");
+  nonneg(palm_depth, "palm_depth");
+  nonneg(centre_weight, "centre_weight");
+  nonneg(clearance_weight, "clearance_weight");
+  nonneg(clearance_cap, "clearance_cap");
+}
+
+Vec3d GraspCandidate::axis() const {
+  return {std::cos(yaw), std::sin(yaw), 0};
+}
+
+Eigen::Isometry3d GraspCandidate::tcp_pose() const {
+  const Vec3d y = axis();
+  const Vec3d z(0, 0, -1);
+  Eigen::Matrix3d r;
+  r.col(0) = y.cross(z);
+  r.col(1) = y;
+  r.col(2) = z;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = r;
+  pose.translation() = tcp;
+  return pose;
+}
+
+std::string GraspResult::summary(int max_reasons) const {
+  std::ostringstream s;
+  if (!candidates.empty()) {
+    s << candidates.size() << " feasible grasp(s), best yaw "
+      << fmt("%.1f deg, opening %.3f m", candidates[0].yaw * 180 / kPi, candidates[0].opening);
+    return s.str();
+  }
+  s << "no grasp";
+  if (rejected.empty()) return s.str();
+  s << ":";
+  const int n = std::min(max_reasons, static_cast<int>(rejected.size()));
+  for (int i = 0; i < n; ++i) {
+    const GraspRejection& r = rejected[static_cast<std::size_t>(i)];
+    s << (i ? "; " : " ") << fmt("yaw %.1f deg", r.yaw * 180 / kPi);
+    if (r.offset != 0) s << fmt(" shifted %+.3f m", r.offset);
+    s << ": " << r.reason;
+  }
+  if (static_cast<int>(rejected.size()) > n) s << "; (" << rejected.size() - n << " more)";
+  return s.str();
+}
+
+std::array<Vec3d, 8> GripperBox::corners() const {
+  std::array<Vec3d, 8> out;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3d sign((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
+    out[static_cast<std::size_t>(k)] = centre + rotation * sign.cwiseProduct(half_extents);
+  }
+  return out;
+}
+
+bool GripperBox::contains(const Vec3d& p, double grow) const {
+  const Vec3d local = rotation.transpose() * (p - centre);
+  return (local.array().abs() <= half_extents.array() + grow).all();
+}
+
+std::array<GripperBox, 2> finger_boxes(const GraspCandidate& grasp, const GraspParams& params) {
+  Eigen::Matrix3d r;
+  r.col(0) = grasp.axis();
+  r.col(1) = Vec3d(-std::sin(grasp.yaw), std::cos(grasp.yaw), 0);
+  r.col(2) = Vec3d::UnitZ();
+  const Vec3d half(params.finger_width / 2, params.finger_depth / 2, params.finger_length / 2);
+  const double along = grasp.opening / 2 + params.finger_width / 2;
+  std::array<GripperBox, 2> out;
+  for (int side = 0; side < 2; ++side) {
+    GripperBox& f = out[static_cast<std::size_t>(side)];
+    f.rotation = r;
+    f.half_extents = half;
+    f.centre =
+        grasp.tcp + (side ? along : -along) * r.col(0) + Vec3d(0, 0, params.finger_length / 2);
+  }
+  return out;
+}
+
+GripperBox palm_box(const GraspCandidate& grasp, const GraspParams& params, double palm_height) {
+  GripperBox box;
+  box.rotation.col(0) = grasp.axis();
+  box.rotation.col(1) = Vec3d(-std::sin(grasp.yaw), std::cos(grasp.yaw), 0);
+  box.rotation.col(2) = Vec3d::UnitZ();
+  box.half_extents = Vec3d(params.palm_width / 2, params.palm_depth / 2, palm_height / 2);
+  box.centre = grasp.tcp + Vec3d(0, 0, params.finger_length + palm_height / 2);
+  return box;
+}
+
+namespace {
+
+// The object's cloud seen along one closing axis u (yaw) and its in-plane normal v.
+struct AxisView {
+  double yaw = 0;
+  Eigen::Vector2d u, v;
+  std::vector<double> a, b;  // (N) each point's coordinate along u and along v
+  double b_lo = kInf, b_hi = -kInf;
+
+  AxisView(const Mat& object, double yaw_) : yaw(yaw_), u(dir(yaw_)), v(dir(yaw_ + kPi / 2)) {
+    a.resize(static_cast<std::size_t>(object.rows()));
+    b.resize(a.size());
+    for (Index i = 0; i < object.rows(); ++i) {
+      const std::size_t s = static_cast<std::size_t>(i);
+      a[s] = u.x() * object(i, 0) + u.y() * object(i, 1);
+      b[s] = v.x() * object(i, 0) + v.y() * object(i, 1);
+      b_lo = std::min(b_lo, b[s]);
+      b_hi = std::max(b_hi, b[s]);
+    }
+  }
+};
+
+// One candidate: the axis, shifted sideways by `shift` from the middle of the object's extent
+// across it. Returns "" and fills *out when feasible, else the reason it is not.
+std::string evaluate(const AxisView& view, double shift, const Mat& object,
+                     const std::vector<Mat>& others, const GraspParams& params,
+                     const Eigen::Vector2d& footprint_centre, GraspCandidate* out) {
+  const double half_depth = params.finger_depth / 2;
+  const double b_c = (view.b_lo + view.b_hi) / 2 + shift;
+  // The object's points under the fingers' band (grown by the margin) fix the width: the
+  // fingers sweep down past all of them.
+  double a_lo = kInf, a_hi = -kInf, top = -kInf;
+  int band = 0;
+  for (Index i = 0; i < object.rows(); ++i) {
+    const std::size_t s = static_cast<std::size_t>(i);
+    if (std::abs(view.b[s] - b_c) > half_depth + params.margin) continue;
+    ++band;
+    a_lo = std::min(a_lo, view.a[s]);
+    a_hi = std::max(a_hi, view.a[s]);
+    top = std::max(top, static_cast<double>(object(i, 2)));
+  }
+  if (band < params.min_band_points)
+    return fmt("only %.0f observed points under the fingers, expected >= %.0f", band,
+               params.min_band_points);
+  const double width = a_hi - a_lo;
+  const double opening = width + 2 * params.margin;
+  if (opening > params.max_opening)
+    return fmt("opening %.3f m (width %.3f m + 2 x margin) exceeds the gripper's %.3f m", opening,
+               width, params.max_opening);
+  // The table top is z = 0 and objects stand on it, so the top is also the height.
+  const double depth = std::min(params.depth_fraction * top, params.finger_length);
+  const double tcp_z = std::max(top - depth, params.table_clearance);
+  const double grip = top - tcp_z;
+  // The tolerance absorbs float32 cloud coordinates (0.015f is 0.01499999966).
+  if (grip < params.min_grip_depth - 1e-6)
+    return fmt(
+        "object top %.3f m leaves a %.3f m grip above the table clearance, expected "
+        ">= %.3f m",
+        top, grip, params.min_grip_depth);
+  if (tcp_z < params.table_clearance)  // guards the max above against later edits
+    return fmt("fingertips at z %.3f m, below the table clearance %.3f m", tcp_z,
+               params.table_clearance);
+
+  const double a_c = (a_lo + a_hi) / 2;
+  std::vector<Sweep> sweeps{Sweep{a_c - opening / 2 - params.finger_width, a_c - opening / 2,
+                                  b_c - half_depth, b_c + half_depth, tcp_z},
+                            Sweep{a_c + opening / 2, a_c + opening / 2 + params.finger_width,
+                                  b_c - half_depth, b_c + half_depth, tcp_z}};
+  if (params.palm_width > 0 && params.palm_depth > 0)
+    sweeps.push_back(Sweep{a_c - params.palm_width / 2, a_c + params.palm_width / 2,
+                           b_c - params.palm_depth / 2, b_c + params.palm_depth / 2,
+                           tcp_z + params.finger_length});
+  // Guard: by construction no own point is under a finger (nor above the fingers, under the
+  // palm); if one is, closing would squeeze the object instead of gripping it.
+  int own_inside = 0;
+  for (Index i = 0; i < object.rows(); ++i) {
+    const std::size_t s = static_cast<std::size_t>(i);
+    for (const Sweep& sw : sweeps)
+      if (sw.strictly_inside(view.a[s], view.b[s], object(i, 2))) ++own_inside;
+  }
+  if (own_inside > 0)
+    return fmt("%.0f of the object's own points inside an open finger or the palm", own_inside);
+
+  double clearance = kInf;
+  for (std::size_t j = 0; j < others.size(); ++j) {
+    const Mat& o = others[j];
+    for (Index i = 0; i < o.rows(); ++i) {
+      const double pa = view.u.x() * o(i, 0) + view.u.y() * o(i, 1);
+      const double pb = view.v.x() * o(i, 0) + view.v.y() * o(i, 1);
+      for (const Sweep& sw : sweeps) clearance = std::min(clearance, sw.distance(pa, pb, o(i, 2)));
+      if (clearance <= params.obstacle_margin)
+        return fmt("the hand's sweep passes %.3f m from other cloud %.0f, expected > %.3f m",
+                   clearance, static_cast<double>(j), params.obstacle_margin);
+    }
+  }
+
+  const Eigen::Vector2d xy = a_c * view.u + b_c * view.v;
+  GraspCandidate& g = *out;
+  g.tcp = Vec3d(xy.x(), xy.y(), tcp_z);
+  g.yaw = view.yaw;
+  g.opening = opening;
+  g.object_width = width;
+  g.clearance = clearance;
+  g.centre_offset = (xy - footprint_centre).norm();
+  g.grip_depth = grip;
+  g.score = -width - params.centre_weight * g.centre_offset +
+            params.clearance_weight * std::min(clearance, params.clearance_cap);
+  return "";
+}
+
+}  // namespace
+
+GraspResult plan_grasps(const Mat& object, const std::vector<Mat>& others,
+                        const sim::TableSpec& table, const GraspParams& params) {
+  table.validate();
+  params.validate();
+  check_cloud(object, "object cloud", false);
+  for (std::size_t j = 0; j < others.size(); ++j)
+    check_cloud(others[j], "other cloud " + std::to_string(j), true);
+
+  GraspResult result;
+  const double minor = minor_axis(object);
+  result.minor_yaw = minor;
+  const auto [lo0, hi0] = extent(object, dir(minor));
+  const auto [lo1, hi1] = extent(object, dir(minor + kPi / 2));
+  const Eigen::Vector2d centre =
+      dir(minor) * (lo0 + hi0) / 2 + dir(minor + kPi / 2) * (lo1 + hi1) / 2;
+  result.footprint_centre = Vec3d(centre.x(), centre.y(), 0);
+
+  // Sideways shifts: centred first, then alternating sides, nearest first.
+  std::vector<double> offsets{0};
+  for (int k = 1; k <= params.num_offsets; ++k) {
+    offsets.push_back(-k * params.offset_step);
+    offsets.push_back(k * params.offset_step);
+  }
+  for (const double yaw : candidate_yaws(minor, params.num_yaws)) {
+    const AxisView view(object, yaw);
+    for (const double shift : offsets) {
+      // A shifted finger must still lie wholly on the object's face.
+      if (shift != 0 && std::abs(shift) + params.finger_depth / 2 > (view.b_hi - view.b_lo) / 2)
+        continue;
+      GraspCandidate g;
+      const std::string why = evaluate(view, shift, object, others, params, centre, &g);
+      if (why.empty())
+        result.candidates.push_back(g);
+      else
+        result.rejected.push_back({yaw, shift, why});
+    }
+  }
+  std::stable_sort(
+      result.candidates.begin(), result.candidates.end(),
+      [](const GraspCandidate& x, const GraspCandidate& y) { return x.score > y.score; });
+  return result;
+}
+
+}  // namespace nerp::plan

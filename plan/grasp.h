@@ -1,0 +1,128 @@
+#pragma once
+// Model-free top-down antipodal grasps (paper I, IV-C: the executor grasps from what the camera
+// saw, never from a mesh). The input is the chosen object's observed cloud in the table frame,
+// usually partial (its top and the sides facing the camera), plus the other objects' clouds.
+//
+// Method. The footprint's principal axes come from a 2-D PCA of the cloud's xy, refined to the
+// direction of least extent (a partial view biases the covariance, the extents much less). The
+// candidate closing axes are the minor axis, the major axis, then evenly spaced yaws in between;
+// each axis is also tried with the grasp shifted sideways (across the closing axis) in steps.
+// Widths and centres come from extents, not means: the midpoint of the points' extent is where
+// the object is, while the mean of a partial cloud leans towards the camera. The fingertips go
+// about half the object's height below its top (at most the finger length), never below the
+// table top plus a clearance. A candidate is rejected when the opening it needs exceeds the
+// gripper's stroke, when a finger's vertical sweep from above down to the grasp height comes
+// (or the palm's, from the top of the fingers up) within a margin of another object's points, or
+// when a finger at the open width would sit in
+// the object's own points.
+//
+// Conventions. The closing axis is a direction in the table plane, yaw radians from +x, wrapped
+// to (-pi/2, pi/2] (the gripper is symmetric, yaw and yaw + pi are the same grasp). "tcp" is the
+// point midway between the two fingertips (the bottom faces of the finger boxes).
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/tensor.h"
+#include "sim/table.h"
+
+namespace nerp::plan {
+
+struct GraspParams {
+  double max_opening = 0.08;    // metres: the Panda hand's stroke
+  double finger_width = 0.02;   // metres: finger box extent along the closing axis
+  double finger_depth = 0.02;   // metres: extent across the closing axis, in the table plane
+  double finger_length = 0.05;  // metres: vertical extent, fingertip up
+  // Gap left on each side between the object's extent and an open finger (opening = width + 2
+  // margin), and the distance a finger's sweep must keep from other objects' points.
+  double margin = 0.01;
+  double obstacle_margin = 0.005;
+  double depth_fraction = 0.5;     // fingertips this fraction of the object's height below its top
+  double table_clearance = 0.005;  // metres: lowest fingertip height above the table top
+  double min_grip_depth = 0.005;   // metres of object between the fingers, top to fingertip
+  int num_yaws = 8;                // closing axes spread over pi (incl. minor and major); >= 2
+  int num_offsets = 2;             // sideways shifts per side (0 = centred grasps only)
+  double offset_step = 0.01;       // metres between sideways shifts
+  // The hand body above the fingers (Franka hand, approximate): its footprint must also stay
+  // clear of other objects that reach above the fingers. palm_width 0 disables the test.
+  double palm_width = 0.2;    // metres along the closing axis
+  double palm_depth = 0.065;  // metres across it
+  int min_band_points = 3;    // object points under a finger's band needed to trust a width
+  // Score = -width - centre_weight * |centre - footprint centre|
+  //         + clearance_weight * min(clearance, clearance_cap).
+  double centre_weight = 1.0;
+  double clearance_weight = 0.5;
+  double clearance_cap = 0.03;
+
+  // Throws nerp::Error naming the field and value (e.g. "grasp.margin: expected ...").
+  void validate() const;
+};
+
+struct GraspCandidate {
+  Vec3d tcp = Vec3d::Zero();  // table frame, midway between the fingertips
+  double yaw = 0;             // closing axis direction, radians in (-pi/2, pi/2]
+  double opening = 0;         // metres, finger gap before closing = object_width + 2 margin
+  double object_width = 0;    // metres, the object's extent along the closing axis
+  double score = 0;           // higher is better
+  double clearance = 0;      // metres from the hand's sweeps to the nearest other point (inf: none)
+  double centre_offset = 0;  // metres from the footprint centre (xy)
+  double grip_depth = 0;     // metres of object between the fingers (object top - tcp z)
+
+  // Unit closing axis (cos yaw, sin yaw, 0) in the table frame.
+  Vec3d axis() const;
+  // The gripper pose for the Panda hand: origin at tcp, z pointing down (approach from above),
+  // y along the closing axis (the hand's finger axis), x = y cross z.
+  Eigen::Isometry3d tcp_pose() const;
+};
+
+struct GraspRejection {
+  double yaw = 0;     // the candidate's closing axis, radians in (-pi/2, pi/2]
+  double offset = 0;  // metres of sideways shift
+  std::string reason;
+};
+
+struct GraspResult {
+  std::vector<GraspCandidate> candidates;  // feasible grasps, best (highest score) first
+  std::vector<GraspRejection> rejected;    // in the order tried: minor axis first
+  Vec3d footprint_centre = Vec3d::Zero();  // midpoint of the principal-axis extents (z = 0)
+  double minor_yaw = 0;                    // refined minor principal axis, (-pi/2, pi/2]
+
+  bool empty() const { return candidates.empty(); }
+  // "no grasp: yaw 30.0 deg: opening 0.140 m (width 0.120 m + 2 x margin) exceeds the gripper's
+  // 0.080 m; ..." with at most max_reasons of the first rejections (the most promising axes),
+  // for the executor's failure message; "3 feasible grasp(s), best yaw ..." when not empty.
+  std::string summary(int max_reasons = 3) const;
+};
+
+// requires: object (N >= 1, 3) finite, table frame; each others[j] (M_j >= 0, 3) finite;
+//   params valid; table valid.
+// ensures: every candidate has opening <= max_opening, tcp z >= table_clearance, and no sweep of
+//   a finger or the palm within obstacle_margin of an other point; sorted by score descending
+//   (stable).
+// Throws nerp::Error naming the bad input.
+GraspResult plan_grasps(const Mat& object, const std::vector<Mat>& others,
+                        const sim::TableSpec& table, const GraspParams& params = {});
+
+// A finger or the palm as an oriented box in the table frame.
+struct GripperBox {
+  Vec3d centre = Vec3d::Zero();
+  Vec3d half_extents = Vec3d::Zero();                      // along the box's own axes below
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // columns: closing axis, across, up
+
+  // (8) corners; bit 0 of the index picks -/+ along the closing axis, bit 1 across, bit 2 up.
+  std::array<Vec3d, 8> corners() const;
+  // Whether a table-frame point lies inside (boundary included) the box grown by `grow`.
+  bool contains(const Vec3d& p, double grow = 0) const;
+};
+
+// The two fingers at the candidate's open width and grasp height: [0] on the -axis side, [1] on
+// the +axis side. Each spans z in [tcp z, tcp z + finger_length].
+std::array<GripperBox, 2> finger_boxes(const GraspCandidate& grasp, const GraspParams& params);
+// The palm's footprint from the top of the fingers up: centred over tcp, z in [tcp z +
+// finger_length, + palm_height] (palm_height only sizes the box for pictures).
+GripperBox palm_box(const GraspCandidate& grasp, const GraspParams& params,
+                    double palm_height = 0.06);
+
+}  // namespace nerp::plan

@@ -1,0 +1,328 @@
+#include "plan/grasp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/rng.h"
+
+namespace nerp::plan {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// An upright box standing on the table (z = 0) at (x, y) with yaw; size along its own axes.
+struct BoxShape {
+  double x = 0, y = 0, yaw = 0;
+  double sx = 0.05, sy = 0.12, sz = 0.08;
+};
+
+// Points sampled uniformly (by area) on the box's top and four side faces (a camera never sees
+// the bottom). With `view` non-zero, only faces whose outward normal has a positive dot product
+// with `view` (the direction towards the camera) are kept, plus the top: a one-sided view.
+// Returns (n', 3), table frame.
+Mat sample_box(const BoxShape& box, int n, Rng& rng, const Vec3d& view = Vec3d::Zero()) {
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(box.yaw, Vec3d::UnitZ()).toRotationMatrix();
+  // Faces: outward normal in the box frame and the two half extents spanning it.
+  struct Face {
+    Vec3d n, u, v;
+  };
+  const double hx = box.sx / 2, hy = box.sy / 2, hz = box.sz / 2;
+  const std::vector<Face> faces{{{0, 0, 1}, {hx, 0, 0}, {0, hy, 0}},
+                                {{1, 0, 0}, {0, hy, 0}, {0, 0, hz}},
+                                {{-1, 0, 0}, {0, hy, 0}, {0, 0, hz}},
+                                {{0, 1, 0}, {hx, 0, 0}, {0, 0, hz}},
+                                {{0, -1, 0}, {hx, 0, 0}, {0, 0, hz}}};
+  std::vector<double> area;
+  double total = 0;
+  for (const Face& f : faces) {
+    const bool seen = view.isZero() || f.n.z() > 0 || (r * f.n).dot(view) > 0;
+    area.push_back(seen ? f.u.norm() * f.v.norm() : 0);
+    total += area.back();
+  }
+  std::vector<Vec3d> pts;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const int count = static_cast<int>(std::lround(n * area[k] / total));
+    const Face& f = faces[k];
+    const Vec3d c(f.n.x() * hx, f.n.y() * hy, f.n.z() * hz);
+    for (int i = 0; i < count; ++i) {
+      const Vec3d local = c + rng.uniform(-1, 1) * f.u + rng.uniform(-1, 1) * f.v;
+      pts.push_back(r * local + Vec3d(box.x, box.y, hz));
+    }
+  }
+  Mat out(static_cast<Index>(pts.size()), 3);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    out.row(static_cast<Index>(i)) = pts[i].cast<float>().transpose();
+  return out;
+}
+
+// Points on an upright cylinder's top disc and side. (n', 3), table frame.
+Mat sample_cylinder(double x, double y, double radius, double height, int n, Rng& rng) {
+  const double top = kPi * radius * radius, side = 2 * kPi * radius * height;
+  const int n_top = static_cast<int>(std::lround(n * top / (top + side)));
+  Mat out(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double t = rng.uniform(0, 2 * kPi);
+    if (i < n_top) {
+      const double rr = radius * std::sqrt(rng.uniform());
+      out.row(i) << static_cast<float>(x + rr * std::cos(t)),
+          static_cast<float>(y + rr * std::sin(t)), static_cast<float>(height);
+    } else {
+      out.row(i) << static_cast<float>(x + radius * std::cos(t)),
+          static_cast<float>(y + radius * std::sin(t)), static_cast<float>(rng.uniform(0, height));
+    }
+  }
+  return out;
+}
+
+// Angle between two closing axes (undirected), radians in [0, pi/2].
+double axis_angle(double a, double b) {
+  return std::abs(sim::wrap_angle(2 * (a - b))) / 2;
+}
+
+double deg(double d) {
+  return d * kPi / 180;
+}
+
+// Whether any of `points` (M, 3) lies inside a finger box extended upward to z = 10 m (the
+// vertical sweep of the approach from above), grown by `grow`.
+bool sweep_hits(const GraspCandidate& g, const GraspParams& p, const Mat& points, double grow) {
+  for (GripperBox box : finger_boxes(g, p)) {
+    const double top = 10;
+    const double bottom = box.centre.z() - box.half_extents.z();
+    box.centre.z() = (top + bottom) / 2;
+    box.half_extents.z() = (top - bottom) / 2;
+    for (Index i = 0; i < points.rows(); ++i)
+      if (box.contains(points.row(i).transpose().cast<double>(), grow)) return true;
+  }
+  return false;
+}
+
+const sim::TableSpec kTable;
+
+TEST(Grasp, BoxClosesAlongItsShortSide) {
+  Rng rng(1);
+  const BoxShape box{0.1, -0.05, deg(30)};
+  const Mat cloud = sample_box(box, 3000, rng);
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  const GraspCandidate& best = r.candidates[0];
+  EXPECT_LT(axis_angle(best.yaw, box.yaw), deg(2)) << best.yaw;
+  EXPECT_NEAR(best.object_width, box.sx, 0.002);
+  EXPECT_NEAR(best.opening, best.object_width + 2 * params.margin, 1e-9);
+  EXPECT_LT((best.tcp.head<2>() - Eigen::Vector2d(box.x, box.y)).norm(), 0.005);
+  // Fingertips half the height below the top (half of 8 cm is under the finger length).
+  EXPECT_NEAR(best.tcp.z(), box.sz - params.depth_fraction * box.sz, 0.002);
+  EXPECT_LT(axis_angle(r.minor_yaw, box.yaw), deg(2));
+  EXPECT_LT((r.footprint_centre.head<2>() - Eigen::Vector2d(box.x, box.y)).norm(), 0.003);
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    EXPECT_LE(r.candidates[i].opening, params.max_opening);
+    if (i > 0) {
+      EXPECT_GE(r.candidates[i - 1].score, r.candidates[i].score);
+    }
+  }
+  // The long axis (12 cm) can never fit the 8 cm gripper.
+  bool major_rejected = false;
+  for (const GraspRejection& j : r.rejected)
+    if (axis_angle(j.yaw, box.yaw + kPi / 2) < deg(1) &&
+        j.reason.find("exceeds") != std::string::npos)
+      major_rejected = true;
+  EXPECT_TRUE(major_rejected);
+}
+
+TEST(Grasp, CylinderWidthIsItsDiameter) {
+  Rng rng(2);
+  const Mat cloud = sample_cylinder(-0.15, 0.1, 0.03, 0.12, 3000, rng);
+  const GraspResult r = plan_grasps(cloud, {}, kTable);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  EXPECT_NEAR(r.candidates[0].object_width, 0.06, 0.002);
+  EXPECT_LT((r.candidates[0].tcp.head<2>() - Eigen::Vector2d(-0.15, 0.1)).norm(), 0.005);
+  // 12 cm tall: half the height is more than the finger length, so the depth is capped.
+  EXPECT_NEAR(r.candidates[0].tcp.z(), 0.12 - GraspParams{}.finger_length, 0.002);
+}
+
+TEST(Grasp, BoxWiderThanTheGripperHasNoGrasp) {
+  Rng rng(3);
+  const Mat cloud = sample_box({0, 0, deg(10), 0.09, 0.11, 0.05}, 3000, rng);
+  const GraspResult r = plan_grasps(cloud, {}, kTable);
+  EXPECT_TRUE(r.empty());
+  ASSERT_FALSE(r.rejected.empty());
+  EXPECT_NE(r.summary().find("no grasp"), std::string::npos) << r.summary();
+  EXPECT_NE(r.summary().find("exceeds"), std::string::npos) << r.summary();
+}
+
+TEST(Grasp, NeighbourAtTheLongFaceBlocksTheShortAxis) {
+  Rng rng(4);
+  const BoxShape box{0, 0, deg(30)};
+  // A twin box 2 mm beside the long face, i.e. along the box's short (x) axis: no room there
+  // for a 2 cm finger plus margins.
+  const double gap = 0.002, offset = box.sx + gap;
+  const BoxShape twin{offset * std::cos(box.yaw), offset * std::sin(box.yaw), box.yaw};
+  const Mat cloud = sample_box(box, 3000, rng);
+  const Mat neighbour = sample_box(twin, 3000, rng);
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {neighbour}, kTable, params);
+  for (const GraspCandidate& g : r.candidates) {
+    EXPECT_GT(axis_angle(g.yaw, box.yaw), deg(5)) << "the blocked axis was chosen";
+    EXPECT_FALSE(sweep_hits(g, params, neighbour, 0)) << "yaw " << g.yaw;
+  }
+  ASSERT_FALSE(r.rejected.empty());
+  EXPECT_LT(axis_angle(r.rejected[0].yaw, box.yaw), deg(2));
+  EXPECT_NE(r.rejected[0].reason.find("other cloud 0"), std::string::npos) << r.rejected[0].reason;
+  // The same box alone is grasped along that axis: the neighbour is what blocks it.
+  const GraspResult alone = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(alone.empty());
+  EXPECT_LT(axis_angle(alone.candidates[0].yaw, box.yaw), deg(2));
+}
+
+TEST(Grasp, ShiftsSidewaysPastASmallNeighbour) {
+  Rng rng(5);
+  const BoxShape box{0, 0, 0};
+  // A 3 x 3 x 6 cm box (taller than the 4 cm fingertip height) against the long face (+x side, 3 mm
+  // gap), off the middle towards +y: it blocks the centred finger on that side but not one shifted
+  // towards -y.
+  const BoxShape cube{box.sx / 2 + 0.003 + 0.015, 0.025, 0, 0.03, 0.03, 0.06};
+  const Mat cloud = sample_box(box, 3000, rng);
+  const Mat neighbour = sample_box(cube, 1500, rng);
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {neighbour}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  const GraspCandidate& best = r.candidates[0];
+  EXPECT_LT(axis_angle(best.yaw, box.yaw), deg(2));
+  EXPECT_LT(best.tcp.y(), -0.005);  // shifted away from the cube
+  EXPECT_GT(best.centre_offset, 0.005);
+  EXPECT_NEAR(best.object_width, box.sx, 0.002);
+  for (const GraspCandidate& g : r.candidates)
+    EXPECT_FALSE(sweep_hits(g, params, neighbour, params.obstacle_margin * 0.99));
+  // Without the cube the centred grasp wins.
+  const GraspResult free = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(free.empty());
+  EXPECT_LT(free.candidates[0].centre_offset, 0.003);
+}
+
+TEST(Grasp, PalmClearsTallNeighbours) {
+  Rng rng(10);
+  const BoxShape box{0, 0, 0};
+  // A 15 cm tall post 1 cm beyond where the +x finger ends: the fingers pass it, the 20 cm
+  // wide hand above them would not.
+  const BoxShape post{box.sx / 2 + 0.01 + 0.02 + 0.01 + 0.01, 0, 0, 0.02, 0.04, 0.15};
+  const Mat cloud = sample_box(box, 3000, rng);
+  const Mat neighbour = sample_box(post, 1500, rng);
+  GraspParams params;
+  const GraspResult blocked = plan_grasps(cloud, {neighbour}, kTable, params);
+  EXPECT_TRUE(blocked.empty()) << blocked.summary();
+  EXPECT_NE(blocked.summary().find("hand's sweep"), std::string::npos) << blocked.summary();
+  params.palm_width = 0;  // fingers only
+  const GraspResult fingers_only = plan_grasps(cloud, {neighbour}, kTable, params);
+  ASSERT_FALSE(fingers_only.empty()) << fingers_only.summary();
+  EXPECT_LT(axis_angle(fingers_only.candidates[0].yaw, box.yaw), deg(2));
+  EXPECT_NEAR(fingers_only.candidates[0].clearance, 0.01, 0.002);
+}
+
+TEST(Grasp, PartialViewStillFindsTheCentre) {
+  Rng rng(6);
+  const BoxShape box{0.05, 0.08, deg(30)};
+  // Seen from -x, -y and above: the top and two side faces only.
+  const Mat cloud = sample_box(box, 3000, rng, Vec3d(-1, -0.6, 0.8));
+  // The partial cloud's mean is pulled towards the visible sides...
+  const Eigen::Vector2d mean = cloud.leftCols(2).colwise().mean().transpose().cast<double>();
+  EXPECT_GT((mean - Eigen::Vector2d(box.x, box.y)).norm(), 0.005);
+  // ...the grasp, placed by extents, is not.
+  const GraspResult r = plan_grasps(cloud, {}, kTable);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  EXPECT_LT((r.candidates[0].tcp.head<2>() - Eigen::Vector2d(box.x, box.y)).norm(), 0.01);
+  EXPECT_LT(axis_angle(r.candidates[0].yaw, box.yaw), deg(5));
+  EXPECT_NEAR(r.candidates[0].object_width, box.sx, 0.003);
+}
+
+TEST(Grasp, LowObjectKeepsTheTableClearance) {
+  Rng rng(7);
+  const Mat cloud = sample_box({0, 0, deg(-20), 0.04, 0.06, 0.015}, 2000, rng);
+  GraspParams params;
+  params.table_clearance = 0.009;  // above top - depth = 0.0075: the clearance decides
+  const GraspResult r = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  for (const GraspCandidate& g : r.candidates) {
+    EXPECT_NEAR(g.tcp.z(), params.table_clearance, 1e-9);
+    for (const GripperBox& f : finger_boxes(g, params))
+      for (const Vec3d& c : f.corners()) EXPECT_GE(c.z(), params.table_clearance - 1e-9);
+  }
+  // An 8 mm tall object leaves 3 mm between the clearance and its top: under min_grip_depth.
+  params.table_clearance = 0.005;
+  const Mat flat = sample_box({0, 0, 0, 0.04, 0.06, 0.008}, 2000, rng);
+  const GraspResult none = plan_grasps(flat, {}, kTable, params);
+  EXPECT_TRUE(none.empty());
+  EXPECT_NE(none.summary().find("grip"), std::string::npos) << none.summary();
+}
+
+TEST(Grasp, GripperBoxesSitAtTheOpenWidth) {
+  Rng rng(8);
+  const Mat cloud = sample_box({0.02, 0.03, deg(75)}, 3000, rng);
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(r.empty());
+  const GraspCandidate& g = r.candidates[0];
+  const auto boxes = finger_boxes(g, params);
+  // Along the closing axis: finger 0 ends opening/2 before the tcp, finger 1 starts after it.
+  double inner0 = -1e9, inner1 = 1e9, zmin = 1e9, zmax = -1e9;
+  for (const Vec3d& c : boxes[0].corners()) inner0 = std::max(inner0, (c - g.tcp).dot(g.axis()));
+  for (const Vec3d& c : boxes[1].corners()) {
+    inner1 = std::min(inner1, (c - g.tcp).dot(g.axis()));
+    zmin = std::min(zmin, c.z());
+    zmax = std::max(zmax, c.z());
+  }
+  EXPECT_NEAR(inner1 - inner0, g.opening, 1e-9);
+  EXPECT_NEAR(inner0, -g.opening / 2, 1e-9);
+  EXPECT_NEAR(zmin, g.tcp.z(), 1e-9);
+  EXPECT_NEAR(zmax, g.tcp.z() + params.finger_length, 1e-9);
+  EXPECT_TRUE(boxes[1].contains(boxes[1].centre));
+  EXPECT_FALSE(boxes[1].contains(g.tcp));
+  EXPECT_FALSE(sweep_hits(g, params, cloud, 0)) << "an open finger overlaps the object";
+  // The gripper approaches from above with its finger axis along the closing axis.
+  const Eigen::Isometry3d pose = g.tcp_pose();
+  EXPECT_NEAR(pose.linear().col(2).z(), -1, 1e-12);
+  EXPECT_NEAR(pose.linear().col(1).dot(g.axis()), 1, 1e-12);
+  EXPECT_NEAR(pose.linear().determinant(), 1, 1e-12);
+}
+
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Grasp, BadInputIsAnError) {
+  Rng rng(9);
+  const Mat cloud = sample_box({}, 500, rng);
+  EXPECT_NE(error_of([&] { plan_grasps(Mat(0, 3), {}, kTable); }).find("empty"), std::string::npos);
+  Mat nan_cloud = cloud;
+  nan_cloud(7, 1) = std::numeric_limits<float>::quiet_NaN();
+  const std::string nan_msg = error_of([&] { plan_grasps(nan_cloud, {}, kTable); });
+  EXPECT_NE(nan_msg.find("point 7 is not finite"), std::string::npos) << nan_msg;
+  const std::string other_msg = error_of([&] {
+    plan_grasps(cloud, {Mat(0, 3), nan_cloud}, kTable);
+  });
+  EXPECT_NE(other_msg.find("other cloud 1"), std::string::npos) << other_msg;
+  EXPECT_THROW(plan_grasps(Mat::Zero(5, 2), {}, kTable), ShapeError);
+  GraspParams bad;
+  bad.max_opening = -0.08;
+  const std::string param_msg = error_of([&] { plan_grasps(cloud, {}, kTable, bad); });
+  EXPECT_NE(param_msg.find("grasp.max_opening"), std::string::npos) << param_msg;
+  bad = GraspParams{};
+  bad.num_yaws = 1;
+  EXPECT_NE(error_of([&] { plan_grasps(cloud, {}, kTable, bad); }).find("grasp.num_yaws"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace nerp::plan
