@@ -173,8 +173,15 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       st.execution.failure = d.node < 0 ? (d.reason.empty() ? "no action" : d.reason)
                                         : "no scene object under node " + std::to_string(d.node);
     } else {
-      st.execution =
-          executor.execute(world, world_ids[static_cast<std::size_t>(st.object)], d.delta);
+      ExecutionRequest req;
+      req.world_id = world_ids[static_cast<std::size_t>(st.object)];
+      req.delta = d.delta;
+      req.decision = &st.decision;
+      req.perceived = policy.uses_perception() ? &per : nullptr;
+      req.node = d.node;
+      st.execution = executor.execute(world, req);
+      if (!st.execution.ok)
+        res.failure_modes[st.execution.mode.empty() ? "other" : st.execution.mode] += 1;
       res.actions += 1;
     }
     if (st.execution.ok) {

@@ -6,6 +6,7 @@
 // poses at the end.
 #include <Eigen/Geometry>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,7 @@ struct EpisodeResult {
   std::vector<EpisodeStep> steps;
   int actions = 0;  // actions attempted (executed or failed): "planning steps"
   int failed_executions = 0;
+  std::map<std::string, int> failure_modes;  // failed executions by ExecutionResult::mode
   bool stopped_by_policy = false;  // the policy said stop (else: out of budget or failures)
   bool out_of_budget = false;
   std::vector<std::uint8_t> success;  // per thresholds[k]: every object within it of its goal

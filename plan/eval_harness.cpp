@@ -191,6 +191,7 @@ void fill_record(const EpisodeResult& e, EpisodeRecord& r) {
   r.success = e.success;
   r.actions = e.actions;
   r.failed_executions = e.failed_executions;
+  r.failure_modes = e.failure_modes;
   r.horizon = e.horizon;
   r.out_of_budget = e.out_of_budget;
   r.stopped = e.stopped_by_policy;

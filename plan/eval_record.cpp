@@ -57,6 +57,7 @@ std::string EpisodeRecord::to_json_line() const {
   j["success"] = success;
   j["actions"] = actions;
   j["failed_executions"] = failed_executions;
+  if (!failure_modes.empty()) j["failure_modes"] = failure_modes;
   j["horizon"] = horizon;
   j["out_of_budget"] = out_of_budget;
   j["stopped"] = stopped;
@@ -82,6 +83,8 @@ EpisodeRecord EpisodeRecord::from_json_line(const std::string& line, const std::
     r.success = j.at("success").get<std::vector<std::uint8_t>>();
     r.actions = j.at("actions").get<int>();
     r.failed_executions = j.at("failed_executions").get<int>();
+    if (j.contains("failure_modes"))
+      r.failure_modes = j.at("failure_modes").get<std::map<std::string, int>>();
     r.horizon = j.at("horizon").get<int>();
     r.out_of_budget = j.at("out_of_budget").get<bool>();
     r.stopped = j.at("stopped").get<bool>();

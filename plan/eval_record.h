@@ -7,6 +7,7 @@
 // line (truncating the file to the last newline) and returns the recorded episodes, which the
 // harness then skips.
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <string>
 #include <tuple>
@@ -23,6 +24,7 @@ struct EpisodeRecord {
   std::vector<std::uint8_t> success;  // per threshold
   int actions = 0;                    // planning steps (actions attempted)
   int failed_executions = 0;
+  std::map<std::string, int> failure_modes;  // failed executions by mode (older logs: empty)
   int horizon = 0;
   bool out_of_budget = false;
   bool stopped = false;  // the policy said stop

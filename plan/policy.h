@@ -66,18 +66,33 @@ class Policy {
   virtual Decision decide(const DecisionContext& ctx, Rng& rng) = 0;
 };
 
+// What to carry out: the object and its planned translation, and what the planner saw and chose
+// (a robot executor grasps from the observed cloud and places at the lowest-cost feasible
+// placement point of Algorithm 1 lines 34-38; the teleport executor needs only the first two).
+struct ExecutionRequest {
+  int world_id = 0;                      // the true object (World id)
+  Vec3 delta = Vec3::Zero();             // planned translation, table frame, metres
+  const Decision* decision = nullptr;    // placement points and cost map; null for none
+  const Perceived* perceived = nullptr;  // this decision's view; null for the model-based expert
+  int node = -1;                         // perceived node of the object, -1 when unknown
+};
+
 struct ExecutionResult {
   bool ok = false;      // false: failed execution; the runner gives the horizon back
   std::string failure;  // why, when !ok (e.g. "interpenetrates object 3", "off the table")
+  // The failure's category for the evaluation's breakdown ("" when ok): teleport "placement";
+  // panda "no grasp", "no ik", "collision", "drop", "timeout", "placement".
+  std::string mode;
 };
 
 class Executor {
  public:
   virtual ~Executor() = default;
   virtual std::string name() const = 0;
-  // Moves World object `world_id` by `delta` (table frame). On failure the world is left as it
-  // was before the call.
-  virtual ExecutionResult execute(sim::World& world, int world_id, const Vec3& delta) = 0;
+  // Moves World object `request.world_id` by about `request.delta` (table frame). On failure
+  // the world is left in a valid state: as before the call, or with the object dropped where
+  // the failure left it (a robot's drop), never interpenetrating.
+  virtual ExecutionResult execute(sim::World& world, const ExecutionRequest& request) = 0;
 };
 
 }  // namespace nerp::plan

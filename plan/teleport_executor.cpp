@@ -14,7 +14,9 @@ TeleportParams TeleportParams::from_config(const Config& s) {
   return p;
 }
 
-ExecutionResult TeleportExecutor::execute(sim::World& world, int id, const Vec3& delta) {
+ExecutionResult TeleportExecutor::execute(sim::World& world, const ExecutionRequest& request) {
+  const int id = request.world_id;
+  const Vec3& delta = request.delta;
   NERP_CHECK(world.contains(id), "teleport: no object with World id " + std::to_string(id));
   const Eigen::Isometry3d before = world.pose(id);
   ExecutionResult r;
@@ -22,6 +24,7 @@ ExecutionResult TeleportExecutor::execute(sim::World& world, int id, const Vec3&
     world.set_pose(id, before);
     r.ok = false;
     r.failure = why;
+    r.mode = "placement";
     return r;
   };
   Eigen::Isometry3d placed = before;

@@ -25,7 +25,7 @@ class TeleportExecutor : public Executor {
   std::string name() const override { return "teleport"; }
   // Failures: "interpenetrates object k" (scene object index k = World id - 1, at the placed
   // pose or after settling), "rests on object k" / "rests above the table", "off the table".
-  ExecutionResult execute(sim::World& world, int world_id, const Vec3& delta) override;
+  ExecutionResult execute(sim::World& world, const ExecutionRequest& request) override;
 
  private:
   TeleportParams params_;

@@ -37,9 +37,9 @@ class StraightToGoal : public Policy {
 class AlwaysFails : public Executor {
  public:
   std::string name() const override { return "fails"; }
-  ExecutionResult execute(sim::World&, int, const Vec3&) override {
+  ExecutionResult execute(sim::World&, const ExecutionRequest&) override {
     ++calls;
-    return {false, "dropped it"};
+    return {false, "dropped it", "drop"};
   }
   int calls = 0;
 };
@@ -48,9 +48,9 @@ class AlwaysFails : public Executor {
 class Flaky : public Executor {
  public:
   std::string name() const override { return "flaky"; }
-  ExecutionResult execute(sim::World&, int, const Vec3&) override {
+  ExecutionResult execute(sim::World&, const ExecutionRequest&) override {
     ++calls;
-    return calls % 2 == 1 ? ExecutionResult{true, ""} : ExecutionResult{false, "slipped"};
+    return calls % 2 == 1 ? ExecutionResult{true, ""} : ExecutionResult{false, "slipped", "drop"};
   }
   int calls = 0;
 };
@@ -104,6 +104,7 @@ TEST(Episode, FailedExecutionsGiveTheHorizonBackAndEndTheEpisode) {
   EXPECT_EQ(ex.calls, 3);
   EXPECT_EQ(r.actions, 3);
   EXPECT_EQ(r.failed_executions, 3);
+  EXPECT_EQ(r.failure_modes.at("drop"), 3);
   EXPECT_EQ(r.end_reason, "failed executions");
   EXPECT_FALSE(r.out_of_budget);
   EXPECT_EQ(policy.horizons, (std::vector<int>{4, 4, 4}));  // nothing spent

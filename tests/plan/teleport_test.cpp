@@ -17,7 +17,7 @@ struct TwoBoxes {
 TEST(Teleport, MovesSettlesAndKeepsYaw) {
   TwoBoxes s;
   TeleportExecutor ex;
-  const ExecutionResult r = ex.execute(s.world, 1, Vec3(0.05f, 0.12f, 0.03f));
+  const ExecutionResult r = ex.execute(s.world, {1, Vec3(0.05f, 0.12f, 0.03f)});
   ASSERT_TRUE(r.ok) << r.failure;
   const sim::PlanarPose now = sim::PlanarPose::from_isometry(s.world.pose(1));
   EXPECT_NEAR(now.x, -0.05, 1e-3);
@@ -31,7 +31,7 @@ TEST(Teleport, IntoAnotherObjectFailsAndRestores) {
   TwoBoxes s;
   TeleportExecutor ex;
   const Eigen::Isometry3d before = s.world.pose(1);
-  const ExecutionResult r = ex.execute(s.world, 1, Vec3(0.19f, 0.0f, 0.0f));
+  const ExecutionResult r = ex.execute(s.world, {1, Vec3(0.19f, 0.0f, 0.0f)});
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.failure, "interpenetrates object 1");
   EXPECT_TRUE(s.world.pose(1).isApprox(before));
@@ -41,11 +41,12 @@ TEST(Teleport, OffTheTableFailsAndRestores) {
   TwoBoxes s;
   TeleportExecutor ex;
   const Eigen::Isometry3d before = s.world.pose(1);
-  const ExecutionResult r = ex.execute(s.world, 1, Vec3(-0.3f, 0.0f, 0.0f));  // x = -0.4: the edge
+  const ExecutionResult r =
+      ex.execute(s.world, {1, Vec3(-0.3f, 0.0f, 0.0f)});  // x = -0.4: the edge
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.failure, "off the table");
   EXPECT_TRUE(s.world.pose(1).isApprox(before));
-  EXPECT_THROW(ex.execute(s.world, 9, Vec3::Zero()), Error);
+  EXPECT_THROW(ex.execute(s.world, {9, Vec3::Zero()}), Error);
 }
 
 TEST(Teleport, ConfigKeys) {
@@ -73,7 +74,7 @@ TEST(Teleport, SettlingBarelyMovesUprightObjects) {
       sim::World w(sim::TableSpec{0.8, 0.6, 0.04});
       const int id = w.add(sim::sample_shape(f, rng), sim::PlanarPose{0, 0, rng.uniform(-3, 3)});
       TeleportExecutor ex;
-      const ExecutionResult r = ex.execute(w, id, Vec3(0.1f, -0.05f, 0.0f));
+      const ExecutionResult r = ex.execute(w, {id, Vec3(0.1f, -0.05f, 0.0f)});
       ASSERT_TRUE(r.ok) << sim::family_name(f) << ": " << r.failure;
       const Eigen::Vector3d t = w.pose(id).translation();
       std::printf("[ settle ] %-9s drift %.2f mm\n", std::string(sim::family_name(f)).c_str(),
