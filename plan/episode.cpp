@@ -179,6 +179,8 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       req.decision = &st.decision;
       req.perceived = policy.uses_perception() ? &per : nullptr;
       req.node = d.node;
+      Rng exec_rng = rng.split("execute").split(static_cast<std::uint64_t>(res.actions));
+      req.rng = &exec_rng;
       st.execution = executor.execute(world, req);
       if (!st.execution.ok)
         res.failure_modes[st.execution.mode.empty() ? "other" : st.execution.mode] += 1;

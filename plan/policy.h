@@ -75,6 +75,9 @@ struct ExecutionRequest {
   const Decision* decision = nullptr;    // placement points and cost map; null for none
   const Perceived* perceived = nullptr;  // this decision's view; null for the model-based expert
   int node = -1;                         // perceived node of the object, -1 when unknown
+  // The executor's random stream (grasp restarts, MPPI noise): the episode's, split per action,
+  // so results do not depend on which worker ran the episode. null: the executor's own.
+  Rng* rng = nullptr;
 };
 
 struct ExecutionResult {

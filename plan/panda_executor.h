@@ -1,0 +1,86 @@
+#pragma once
+// The `panda` executor (paper I, IV-C): a simulated Franka Panda carries out each planned move.
+// From the perceived view only (no mesh): a top-down antipodal grasp of the object's observed
+// cloud (plan/grasp.h); IK (sim/panda_ik.h) for the pre-grasp, grasp, pre-place and place
+// poses; MPPI (plan/mppi.h) in joint space between them, with costs for reaching the waypoint,
+// arm-vs-scene collision (sim/panda_body.h, Bullet), and held-object-vs-other-objects
+// collision by the collision net u_ξ on their clouds (bounding spheres first, the net batched
+// over the overlapping pairs), plus MPPI's own joint-limit and smoothness terms. The object is
+// held rigidly once the fingers close. Placement: among the planner's placement points
+// (Decision::placement_points, cost Decision::placement_cost; Algorithm 1 lines 34-38; the
+// planned delta alone when there are none) the lowest-cost one with a reachable, collision-free
+// path; lower, release (physics settles the object), open, retreat.
+//
+// Failure modes (ExecutionResult::mode): "no grasp" (no feasible grasp of the cloud), "no ik"
+// (no pre-grasp/grasp or no placement reachable), "collision" (the arm touched the scene or the
+// held object hit another object), "drop" (the object fell or slipped out), "timeout" (MPPI did
+// not reach a waypoint in max_control_steps), "placement" (it came to rest interpenetrating, on
+// another object or off the table). The runner gives the horizon back on every failure.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "plan/collision_checker.h"
+#include "plan/grasp.h"
+#include "plan/mppi.h"
+#include "plan/policy.h"
+#include "sim/panda_ik.h"
+#include "sim/panda_kinematics.h"
+
+namespace nerp::plan {
+
+struct PandaExecutorParams {
+  sim::PandaConfig robot;  // base pose in the table frame (set beside the table by from_config)
+  sim::IkOptions ik;
+  GraspParams grasp;
+  MppiParams mppi;               // D = 7
+  double approach_height = 0.1;  // pre-grasp / pre-place TCP this far above the grasp / place
+  double lift_height = 0.15;     // carry the object with its bottom this high above the table
+  double waypoint_tolerance = 0.005;  // metres: MPPI reached a waypoint (TCP position)
+  int max_control_steps = 400;        // per motion segment; more = "timeout"
+  double arm_clearance = 0.01;        // arm closer than this to the scene costs / fails
+  double collision_threshold = 0.5;   // u_ξ probability above which the held object collides
+  double collision_margin = 0.02;     // bounding spheres farther apart skip the net
+  int max_placements = 8;             // placement points tried, lowest cost first
+  bool record_frames = false;         // keep the joint trajectory of every execute (pictures)
+
+  // Keys as the fields plus robot.{base_x, base_y, base_yaw_deg}, ik.*, grasp.*, mppi.*.
+  // Throws nerp::Error naming the file and key.
+  static PandaExecutorParams from_config(const Config& section);
+};
+
+// One recorded instant of an execution (for frame sequences).
+struct PandaFrame {
+  sim::PandaJoints q = sim::PandaJoints::Zero();  // (7) radians
+  double opening = 0.08;                          // metres
+  int held_world_id = 0;                          // 0 = nothing held
+  Eigen::Isometry3d held_pose = Eigen::Isometry3d::Identity();  // table frame
+};
+
+struct PandaStats {  // summed over the executor's life
+  std::int64_t control_steps = 0;
+  std::int64_t net_pairs = 0;  // u_ξ pairs scored
+  double mppi_seconds = 0;     // inside Mppi::step, costs included
+};
+
+class PandaExecutor : public Executor {
+ public:
+  // collision: u_ξ for the held object vs the others' clouds; null = arm/scene checks only.
+  // requires: collision (when given) outlives the executor.
+  PandaExecutor(const PandaExecutorParams& params, const PairCollisionModel* collision);
+  ~PandaExecutor() override;
+  std::string name() const override { return "panda"; }
+  // requires: request.perceived and request.node (the grasp needs the observed cloud).
+  ExecutionResult execute(sim::World& world, const ExecutionRequest& request) override;
+
+  const sim::PandaJoints& joints() const;         // current arm state (home at construction)
+  const std::vector<PandaFrame>& frames() const;  // the last execute's, when record_frames
+  const PandaStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nerp::plan
