@@ -45,11 +45,6 @@ if(NERP_OPENMP)
 endif()
 
 set(NERP_VERSION_STRING "${PROJECT_VERSION}")
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE NERP_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT NERP_GIT_REV)
-  set(NERP_GIT_REV "unknown")
-endif()
 
 # Each module is one library; its CMakeLists lists what it may depend on (DESIGN.md section 2).
 foreach(module core autograd nn graph sim train plan)

@@ -8,6 +8,16 @@ if(NERP_OPENMP)
   target_link_libraries(nerp_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
 # Only log.cpp sees the version and revision: a PUBLIC definition would recompile every file of
-# every module whenever the git revision changes (each commit).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/log.cpp PROPERTIES COMPILE_DEFINITIONS
-                            "NERP_VERSION=\"${NERP_VERSION_STRING}\";NERP_GIT_REV=\"${NERP_GIT_REV}\"")
+# every module whenever the git revision changes (each commit). The revision is read at build
+# time (cmake/git_rev.cmake writes generated/nerp_git_rev.h only when it changed).
+set(NERP_GIT_REV_HEADER ${CMAKE_BINARY_DIR}/generated/nerp_git_rev.h)
+add_custom_target(nerp_git_rev
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${NERP_GIT_REV_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_rev.cmake
+  BYPRODUCTS ${NERP_GIT_REV_HEADER}
+  COMMENT "git revision for nerp's version string")
+add_dependencies(nerp_core nerp_git_rev)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/log.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "NERP_VERSION=\"${NERP_VERSION_STRING}\""
+                            OBJECT_DEPENDS ${NERP_GIT_REV_HEADER})
+target_include_directories(nerp_core PRIVATE ${CMAKE_BINARY_DIR}/generated)

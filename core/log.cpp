@@ -6,6 +6,8 @@
 #include <ctime>
 #include <mutex>
 
+#include "nerp_git_rev.h"  // generated at build time: NERP_GIT_REV
+
 namespace nerp {
 
 std::string version_string() {
