@@ -3,7 +3,7 @@
 # evaluation harness. Depends on nn, graph, sim, train (model loading), core.
 file(GLOB NERP_PLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_plan STATIC ${NERP_PLAN_SOURCES})
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 target_link_libraries(nerp_plan PUBLIC nerp_train nerp_graph nerp_nn nerp_sim nerp_core
                                 PRIVATE ${OpenCV_LIBS})
 target_include_directories(nerp_plan PUBLIC ${CMAKE_SOURCE_DIR})
@@ -13,3 +13,5 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 target_include_directories(nerp_plan SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(nerp_plan PRIVATE ${CHOLMOD_LIBRARY})
+# plan/panda_pictures.cpp writes the Panda's frames as an MJPG video too (OpenCV videoio).
+target_compile_definitions(nerp_plan PRIVATE NERP_WITH_VIDEOIO)

@@ -68,12 +68,19 @@ MethodSpec read_method(const Config& root, const std::string& name, const std::s
            : kind == "heuristic" ? PolicyKind::kHeuristic
                                  : PolicyKind::kRandom;
   s.paper = m.get_string("paper", "");
+  // Read only when given, so that configs without it keep their resolved dump and fingerprint
+  // (recorded episodes stay valid).
+  if (m.has("executor")) s.executor = m.get_string("executor", s.executor, {"teleport", "panda"});
   const std::string key = where(root.file(), "methods." + name);
   s.episode_overrides = m.get_string_list("episode_overrides", {});
   s.episode = read_with_overrides(root, "episode", s.episode_overrides, key + ".episode_overrides",
                                   EpisodeParams::from_config);
   switch (s.kind) {
     case PolicyKind::kExpert:
+      // The Panda grasps from the observed cloud, which the model-based expert does not look at.
+      NERP_CHECK(s.executor != "panda", key +
+                                            ".executor: panda needs a perception policy "
+                                            "(nerp, heuristic, random), not expert");
       s.expert = ExpertPolicyParams::from_config(m.section("settings"));
       return s;
     case PolicyKind::kHeuristic:
@@ -157,12 +164,16 @@ EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::stri
   const std::vector<std::string> names = map_keys(root, "methods");
   NERP_CHECK(!names.empty(), where(path, "methods") + ": expected at least one");
   std::vector<MethodSpec> all;
+  bool panda = root.has("panda");
   for (const std::string& name : names) {
     all.push_back(read_method(root, name, c.runs));
+    panda = panda || all.back().executor == "panda";
     NERP_CHECK(all.back().episode.thresholds == c.episode.thresholds,
                where(path, "methods." + name + ".episode_overrides") +
                    ": thresholds are shared by every row; change episode.thresholds instead");
   }
+  // Like `executor`: only read when used or given, so older configs' fingerprints hold.
+  if (panda) c.panda = PandaExecutorParams::from_config(root.section("panda"));
   const std::vector<std::string> only = root.get_string_list("only", {});
   for (const std::string& o : only) {
     std::string known;

@@ -17,9 +17,11 @@
 //              planner_overrides: ["selector=random"]}
 //     heuristic: {policy: heuristic, collision: geometric, settings: {...},
 //                 episode_overrides: ["perception.segmentation.method=oracle"]}
+//     nerp_panda: {policy: nerp, ..., executor: panda}   # teleport (default) | panda
 //   planner: {...}                  # configs/plan/nerp.yaml's planner section (NeRP methods)
 //   episode: {...}                  # plan/episode.h EpisodeParams
 //   teleport: {...}                 # plan/teleport_executor.h TeleportParams
+//   panda: {...}                    # plan/panda_executor.h PandaExecutorParams (panda methods)
 //
 // Sections are maps keyed by name (Config has no list indexing); their order in the file is
 // the order of the rows.
@@ -32,6 +34,7 @@
 #include "plan/baseline_heuristic.h"
 #include "plan/baseline_random.h"
 #include "plan/episode.h"
+#include "plan/panda_executor.h"
 #include "plan/planner_config.h"
 #include "plan/teleport_executor.h"
 
@@ -67,6 +70,9 @@ struct MethodSpec {
   ExpertPolicyParams expert;   // expert: section `settings`
   HeuristicParams heuristic;   // heuristic: section `settings`
   RandomRolloutParams random;  // random: section `settings`
+  // Who carries the decisions out: "teleport" or "panda" (the Panda with grasps and MPPI; it
+  // checks the held object with this method's collision model, `collision`).
+  std::string executor = "teleport";
 };
 
 struct EvalConfig {
@@ -80,6 +86,7 @@ struct EvalConfig {
   std::vector<MethodSpec> methods;  // after `only`
   EpisodeParams episode;
   TeleportParams teleport;
+  PandaExecutorParams panda;  // section `panda`, read when present or when a method uses it
   int primary_threshold = 0;  // index into episode.thresholds for steps and final error
   std::string resolved;       // Config::dump() of the whole file with overrides and defaults
   // The resolved config without `problems` and `only`: episodes recorded under one

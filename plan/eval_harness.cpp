@@ -23,6 +23,8 @@
 #include "core/runtime.h"
 #include "plan/model_bundle.h"
 #include "plan/nerp_planner.h"
+#include "plan/panda_executor.h"
+#include "plan/teleport_executor.h"
 #include "sim/dataset_reader.h"
 
 namespace nerp::plan {
@@ -73,6 +75,7 @@ class PolicyOnly : public MethodInstance {
 class PolicyWithNets : public MethodInstance {
  public:
   Policy& policy() override { return *owned; }
+  const PairCollisionModel* collision() const override { return pair.get(); }
 
   LoadedCollisionNet collision_net;
   std::unique_ptr<PairCollisionModel> pair;
@@ -119,6 +122,14 @@ std::unique_ptr<MethodInstance> instantiate(const MethodSpec& m) {
       break;
   }
   return out;
+}
+
+std::unique_ptr<Executor> make_executor(const EvalConfig& c, const MethodSpec& m,
+                                        const MethodInstance& instance) {
+  if (m.executor == "panda") return std::make_unique<PandaExecutor>(c.panda, instance.collision());
+  NERP_CHECK(m.executor == "teleport",
+             c.file + ": methods." + m.name + ".executor: unknown executor '" + m.executor + "'");
+  return std::make_unique<TeleportExecutor>(c.teleport);
 }
 
 std::vector<RowSpec> row_specs(const EvalConfig& c) {
@@ -207,6 +218,14 @@ std::string mm(double metres) {
   return buf;
 }
 
+// "teleport", or e.g. "teleport; panda for NeRP (Panda)".
+std::string executors_used(const EvalConfig& c) {
+  std::string panda;
+  for (const MethodSpec& m : c.methods)
+    if (m.executor == "panda") panda += (panda.empty() ? "" : ", ") + m.label;
+  return panda.empty() ? "teleport" : "teleport; panda for " + panda;
+}
+
 std::string preamble(const EvalConfig& c, const EvalReport& rep,
                      const std::vector<sim::DatasetManifest>& manifests) {
   std::string seeds;
@@ -222,7 +241,9 @@ std::string preamble(const EvalConfig& c, const EvalReport& rep,
                     c.file + "`, " + version_string() + ". Problem sets: " + sets + ".\n\n";
   out +=
       "Success: every object's true centre within the radius of its target at the end of the "
-      "episode (teleport executor). Planning steps (actions attempted) and final error (mean "
+      "episode (executor: " +
+      executors_used(c) +
+      "). Planning steps (actions attempted) and final error (mean "
       "distance of the objects to their targets, metres) over the episodes successful at " +
       mm(primary) +
       "; ± is the standard deviation over the seeds (Steps sd (episodes): over the "
@@ -302,7 +323,6 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
 #ifdef _OPENMP
     if (jobs > 1) omp_set_num_threads(1);  // this thread's OpenMP regions (PCL), as its GEMMs
 #endif
-    TeleportExecutor executor(c.teleport);
     try {
       for (std::size_t t; !stop && (t = next.fetch_add(1)) < todo.size();) {
         if (interrupted()) {
@@ -317,7 +337,10 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
         const auto e0 = std::chrono::steady_clock::now();
         try {
           Rng rng = Rng(w.seed).split(static_cast<std::uint64_t>(p.index));
-          fill_record(run_episode(p.scene, p.camera_pose, policies[w.method]->policy(), executor,
+          // A new executor per episode: the Panda keeps its arm where the last move left it,
+          // which must not carry over from whatever episode this worker ran before.
+          const std::unique_ptr<Executor> executor = make_executor(c, m, *policies[w.method]);
+          fill_record(run_episode(p.scene, p.camera_pose, policies[w.method]->policy(), *executor,
                                   m.episode, rng),
                       r);
         } catch (const Error& e) {

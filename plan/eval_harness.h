@@ -12,10 +12,11 @@
 //
 // Episode (set, method, seed, problem) runs with Rng(seed).split(problem's generator index)
 // for the policy and the camera noise, so its result does not depend on --jobs, on the order
-// of work or on the other methods. Resume: recorded episodes are skipped (a torn last line is
-// dropped); Ctrl-C stops after the episodes in flight, with every finished one recorded.
-// Workers (--jobs) each own a World per episode, one policy per method and their networks;
-// GEMMs then run on one thread each.
+// of work or on the other methods. Each method's decisions are carried out by its executor
+// (teleport, or the Panda with that method's collision model), made anew for every episode. Resume:
+// recorded episodes are skipped (a torn last line is dropped); Ctrl-C stops after the episodes in
+// flight, with every finished one recorded. Workers (--jobs) each own a World per episode, one
+// policy per method and their networks; GEMMs then run on one thread each.
 #include <Eigen/Geometry>
 
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "plan/collision_checker.h"
 #include "plan/eval_config.h"
 #include "plan/eval_record.h"
 #include "plan/eval_tables.h"
@@ -47,7 +49,14 @@ class MethodInstance {
  public:
   virtual ~MethodInstance() = default;
   virtual Policy& policy() = 0;
+  // The pair collision model the policy uses (u_ξ or geometric), null for none; a Panda
+  // executor of this method checks the held object with it.
+  virtual const PairCollisionModel* collision() const { return nullptr; }
 };
+// The executor of `method` (config.teleport or config.panda), using `instance`'s collision model.
+//   requires: instance outlives the executor.
+std::unique_ptr<Executor> make_executor(const EvalConfig& config, const MethodSpec& method,
+                                        const MethodInstance& instance);
 //   throws: nerp::Error naming the run folder when a model cannot be loaded.
 std::unique_ptr<MethodInstance> instantiate(const MethodSpec& method);
 

@@ -15,6 +15,8 @@ namespace {
 
 using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Failed executions recorded without a mode (logs from before the modes existed).
+const char* const kUnrecorded = "unrecorded";
 
 double mean_of(const std::vector<double>& v) {
   const MeanStd m = mean_std(v);
@@ -137,6 +139,7 @@ EvalSummary summarize(const std::vector<EpisodeRecord>& records, const std::vect
         m.errors += e->error.empty() ? 0 : 1;
         row.out_of_budget += e->out_of_budget ? 1 : 0;
         row.failed_executions += e->failed_executions;
+        for (const auto& [mode, n] : e->failure_modes) row.failure_modes[mode] += n;
         for (std::size_t k = 0; k < T; ++k) wins[k] += e->success[k] ? 1 : 0;
         times.insert(times.end(), e->decision_seconds.begin(), e->decision_seconds.end());
         if (!e->success[static_cast<std::size_t>(primary)]) continue;
@@ -189,6 +192,10 @@ std::string results_json(const EvalSummary& s, const std::string& meta_json) {
     row["errors"] = r.errors;
     row["out_of_budget"] = r.out_of_budget;
     row["failed_executions"] = r.failed_executions;
+    row["failure_modes"] = json::object();
+    for (const auto& [mode, n] : r.failure_modes) row["failure_modes"][mode] = n;
+    if (const int rest = failure_count(r, kUnrecorded); rest > 0)
+      row["failure_modes"][kUnrecorded] = rest;
     row["success_rate"] = json::array();
     for (std::size_t k = 0; k < s.thresholds.size(); ++k) {
       json x = ms_json(r.success_rate[k]);
@@ -227,7 +234,7 @@ std::string results_csv(const EvalSummary& s) {
     o << ",success_" << num(t) << "_mean,success_" << num(t) << "_std";
   o << ",steps_mean,steps_std,steps_episode_std,final_error_mean,final_error_std,"
        "final_error_episode_std,decision_seconds_mean,decision_seconds_std,out_of_budget,"
-       "failed_executions,paper_success,paper_steps,paper_final_error\n";
+       "failed_executions,failure_modes,paper_success,paper_steps,paper_final_error\n";
   for (const ResultRow& r : s.rows) {
     o << csv_field(r.spec.problem_set) << ',' << csv_field(r.spec.method) << ','
       << csv_field(r.spec.label) << ',' << r.episodes << ',' << r.errors << ',' << r.seeds.size();
@@ -240,7 +247,12 @@ std::string results_csv(const EvalSummary& s) {
     ms(r.final_error);
     o << ',' << (r.error_spread.n ? num(r.error_spread.std) : "");
     ms(r.decision_seconds);
-    o << ',' << r.out_of_budget << ',' << r.failed_executions;
+    o << ',' << r.out_of_budget << ',' << r.failed_executions << ',';
+    std::string modes;
+    for (const std::string& m : failure_mode_columns(s))
+      if (const int n = failure_count(r, m); n > 0)
+        modes += (modes.empty() ? "" : ";") + m + ":" + std::to_string(n);
+    o << csv_field(modes);
     if (r.paper)
       o << ',' << num(r.paper->success_mean) << ',' << num(r.paper->steps_mean) << ','
         << num(r.paper->error_mean);
@@ -290,7 +302,43 @@ std::string results_markdown(const EvalSummary& s, const std::string& preamble) 
     }
     o << '\n';
   }
+  const std::vector<std::string> modes = failure_mode_columns(s);
+  if (!modes.empty()) {
+    o << "\nExecution failures (each gave the horizon back), summed over the seeds:\n\n"
+      << "| Method | Episodes | Failed executions |";
+    for (const std::string& m : modes) o << ' ' << m << " |";
+    o << "\n|---|---:|---:|";
+    for (std::size_t k = 0; k < modes.size(); ++k) o << "---:|";
+    o << '\n';
+    for (const ResultRow& r : s.rows) {
+      o << "| " << r.spec.label << " | " << r.episodes << " | " << r.failed_executions << " |";
+      for (const std::string& m : modes) o << ' ' << failure_count(r, m) << " |";
+      o << '\n';
+    }
+  }
   return o.str();
+}
+
+std::vector<std::string> failure_mode_columns(const EvalSummary& s) {
+  std::vector<std::string> out;
+  bool unrecorded = false;
+  for (const ResultRow& r : s.rows) {
+    for (const auto& [mode, n] : r.failure_modes)
+      if (n > 0 && mode != kUnrecorded && std::find(out.begin(), out.end(), mode) == out.end())
+        out.push_back(mode);
+    unrecorded = unrecorded || failure_count(r, kUnrecorded) > 0;
+  }
+  std::sort(out.begin(), out.end());
+  if (unrecorded) out.push_back(kUnrecorded);
+  return out;
+}
+
+int failure_count(const ResultRow& r, const std::string& mode) {
+  int recorded = 0;
+  for (const auto& [m, n] : r.failure_modes) recorded += n;
+  if (mode == kUnrecorded) return std::max(0, r.failed_executions - recorded);
+  const auto it = r.failure_modes.find(mode);
+  return it == r.failure_modes.end() ? 0 : it->second;
 }
 
 }  // namespace nerp::plan

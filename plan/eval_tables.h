@@ -9,6 +9,7 @@
 // too, since the paper's "±" on steps looks like that spread. Episodes that threw count as
 // failures and are reported.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,9 @@ struct RowSpec {  // which rows, in which order, and what to print beside them
 struct ResultRow {
   RowSpec spec;
   int episodes = 0, errors = 0, out_of_budget = 0, failed_executions = 0;
+  // Failed executions by ExecutionResult::mode, summed over the row's episodes. Records from
+  // logs older than the modes have none: failed_executions minus this map's total.
+  std::map<std::string, int> failure_modes;
   std::vector<SeedMetrics> seeds;                // ascending seed
   std::vector<MeanStd> success_rate;             // per threshold, over seeds, in [0, 1]
   MeanStd steps, final_error, decision_seconds;  // over seeds
@@ -76,7 +80,16 @@ EvalSummary summarize(const std::vector<EpisodeRecord>& records, const std::vect
 std::string results_json(const EvalSummary& s, const std::string& meta_json);
 std::string results_csv(const EvalSummary& s);
 // A Markdown table shaped like the paper's (success at the primary radius, steps, final error),
-// the other radii and the time per decision beside it, and the paper's numbers where defined.
+// the other radii and the time per decision beside it, and the paper's numbers where defined;
+// then, when any row had failed executions, an "Execution failures" table: per row the failed
+// executions and their count per mode (one column per mode seen, "unrecorded" for old logs).
+// results_json carries the modes per row ("failure_modes"), results_csv as one field
+// "mode:count;...".
 std::string results_markdown(const EvalSummary& s, const std::string& preamble);
+// The failure modes seen in any row, sorted; "unrecorded" last when some row has failures
+// without a mode (older logs).
+std::vector<std::string> failure_mode_columns(const EvalSummary& s);
+// A row's count for one of failure_mode_columns (the "unrecorded" rest included).
+int failure_count(const ResultRow& r, const std::string& mode);
 
 }  // namespace nerp::plan

@@ -65,6 +65,7 @@ nlohmann::json episode_to_json(const EpisodeResult& r, const std::vector<double>
     j["horizon_left"] = st.horizon_left;
     j["executed"] = st.execution.ok;
     j["failure"] = st.execution.failure;
+    j["failure_mode"] = st.execution.mode;
     j["true_error_m"] = st.true_error;
     steps.push_back(j);
   }
@@ -77,6 +78,7 @@ nlohmann::json episode_to_json(const EpisodeResult& r, const std::vector<double>
             {"thresholds_m", thresholds},
             {"actions", r.actions},
             {"failed_executions", r.failed_executions},
+            {"failure_modes", r.failure_modes},
             {"stopped_by_policy", r.stopped_by_policy},
             {"out_of_budget", r.out_of_budget},
             {"end_reason", r.end_reason},

@@ -61,6 +61,8 @@ PlanSettings PlanSettings::load(const std::string& path, const std::vector<std::
   s.planner = PlannerConfig::from_config(cfg.section("planner"));
   s.episode = EpisodeParams::from_config(cfg.section("episode"));
   s.teleport = TeleportParams::from_config(cfg.section("teleport"));
+  s.executor = cfg.get_string("executor", s.executor, {"teleport", "panda"});
+  s.panda = PandaExecutorParams::from_config(cfg.section("panda"));
   cfg.check_unknown_keys();
   if (resolved) *resolved = cfg;
   return s;

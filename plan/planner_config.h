@@ -8,6 +8,7 @@
 
 #include "core/config.h"
 #include "plan/episode.h"
+#include "plan/panda_executor.h"
 #include "plan/teleport_executor.h"
 
 namespace nerp::plan {
@@ -72,6 +73,8 @@ struct PlanSettings {
   PlannerConfig planner;
   EpisodeParams episode;
   TeleportParams teleport;
+  std::string executor = "teleport";  // teleport | panda
+  PandaExecutorParams panda;
 
   // path empty: built-in defaults. overrides "key.sub=value" are applied after the file; then
   // every key is checked (unknown keys are errors). resolved: the config as read (for logs).

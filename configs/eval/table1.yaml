@@ -35,6 +35,13 @@ methods:
     paper: nerp
     model: models/default/core            # core-model folder: nerp train run or nerp export (the shipped one)
     collision: models/default/collision   # collision-net run/export folder | geometric | none
+  nerp_panda:                # the same planner, every move carried out by the simulated Panda
+    label: NeRP (ours), Panda executor
+    policy: nerp
+    paper: nerp
+    executor: panda          # teleport (default) | panda: grasp, MPPI, place (section panda)
+    model: models/default/core
+    collision: models/default/collision   # the planner's u_xi, also the Panda's held-object check
   heuristic:
     label: Classical (heuristic, parallelized)
     policy: heuristic
@@ -123,3 +130,24 @@ teleport:
   drop_height: 0.002
   max_time: 2.0
   max_rest_height: 0.005
+
+# The Panda executor of the methods with executor: panda (plan/panda_executor.h), as
+# configs/plan/nerp.yaml. Failures (no grasp, no ik, collision, drop, timeout, placement) give
+# the horizon back; results.md counts them per method ("Execution failures").
+panda:
+  robot:                     # base_x, base_y, base_yaw_deg fix the base (table frame); without
+    base_offset: 0.2         # them it stands this far outside the middle of a long table edge
+                           # (80 random moves: 0.05 m 34 ok / 27 no ik, 0.2 m 59 ok / 4 no ik)
+  grasp:                     # plan/grasp.h GraspParams
+    margin: 0.005            # opening = object width + 2 margin <= 0.08 (0.01: most objects too wide)
+  approach_height: 0.1       # pre-grasp / pre-place this far above
+  lift_height: 0.15          # carry the object with its bottom this high above the table
+  waypoint_tolerance: 0.005  # MPPI reached a waypoint (TCP position, metres)
+  max_control_steps: 400     # per motion segment; more is a timeout
+  arm_clearance: 0.01        # the arm closer than this to the scene costs / fails
+  collision_threshold: 0.5   # u_xi probability above which the held object collides
+  collision_margin: 0.02     # bounding spheres farther apart skip the net
+  max_placements: 8          # placement points (Algorithm 1 lines 34-38) tried, cheapest first
+  mppi:
+    samples: 64              # K
+    horizon: 16              # T

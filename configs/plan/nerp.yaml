@@ -2,6 +2,7 @@
 # `nerp plan` and `nerp bench plan` (and the evaluation harness). Lengths in metres, angles in
 # degrees. Override any key on the command line: planner.n_rollouts=8 episode.horizon=k+1.
 seed: 0                      # the episode's random stream (rollouts, dropout masks, camera noise)
+executor: teleport           # teleport (section teleport) | panda (section panda); --executor
 
 # Defaults measured on the first 20 problems of the 5-object evaluation set (nerp eval, seed 1,
 # runs/nerp-default + runs/collision-default, pcl + features perception); time per decision from
@@ -84,3 +85,21 @@ teleport:                    # the executor: move by delta, drop and settle (Bul
   drop_height: 0.002        # released this far above its resting height (3 cm makes cylinders walk ~4 mm)
   max_time: 2.0
   max_rest_height: 0.005     # lowest point higher than this above the table: it rests on an object
+
+panda:                       # the executor `panda` (plan/panda_executor.h): grasp, MPPI, place
+  robot:                     # base_x, base_y, base_yaw_deg fix the base (table frame); without
+    base_offset: 0.2         # them it stands this far outside the middle of a long table edge
+                           # (80 random moves: 0.05 m 34 ok / 27 no ik, 0.2 m 59 ok / 4 no ik)
+  grasp:                     # plan/grasp.h GraspParams
+    margin: 0.005            # opening = object width + 2 margin <= 0.08 (0.01: most objects too wide)
+  approach_height: 0.1       # pre-grasp / pre-place this far above
+  lift_height: 0.15          # carry the object with its bottom this high above the table
+  waypoint_tolerance: 0.005  # MPPI reached a waypoint (TCP position, metres)
+  max_control_steps: 400     # per motion segment; more is a timeout
+  arm_clearance: 0.01        # the arm closer than this to the scene costs / fails
+  collision_threshold: 0.5   # u_xi probability above which the held object collides
+  collision_margin: 0.02     # bounding spheres farther apart skip the net
+  max_placements: 8          # placement points (Algorithm 1 lines 34-38) tried, cheapest first
+  mppi:                      # plan/mppi.h; `nerp bench mppi` times a control step at these
+    samples: 64              # K
+    horizon: 16              # T

@@ -51,8 +51,10 @@ TEST(Log, LevelsFilterAndLinesAreFormatted) {
 
 TEST(Log, VersionStringNamesVersionAndRevision) {
   const std::string v = version_string();
-  // "nerp X.Y.Z (rev)": rev is the short git hash, or "unknown" outside a git checkout.
-  EXPECT_TRUE(std::regex_match(v, std::regex(R"(nerp \d+\.\d+\.\d+ \(([0-9a-f]{7,}|unknown)\))")))
+  // "nerp X.Y.Z (rev)": rev is the short git hash (with -dirty for uncommitted changes), or
+  // "unknown" outside a git checkout.
+  EXPECT_TRUE(
+      std::regex_match(v, std::regex(R"(nerp \d+\.\d+\.\d+ \(([0-9a-f]{7,}(-dirty)?|unknown)\))")))
       << v;
   EXPECT_EQ(v.rfind("nerp 0.", 0), 0u) << v;
   EXPECT_EQ(v.back(), ')');

@@ -50,7 +50,8 @@ class Flaky : public Executor {
   std::string name() const override { return "flaky"; }
   ExecutionResult execute(sim::World&, const ExecutionRequest&) override {
     ++calls;
-    return calls % 2 == 1 ? ExecutionResult{true, ""} : ExecutionResult{false, "slipped", "drop"};
+    return calls % 2 == 1 ? ExecutionResult{true, "", ""}
+                          : ExecutionResult{false, "slipped", "drop"};
   }
   int calls = 0;
 };

@@ -41,7 +41,7 @@ TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
   EXPECT_EQ(c.methods[1].collision, "models/default/collision");  // the shipped model
   EXPECT_EQ(c.problem_sets[0].data, "/data/runs/eval/objects-5");
   const EvalConfig all = EvalConfig::load(config_file("table1"), {});
-  EXPECT_EQ(all.methods.size(), 4u);
+  EXPECT_EQ(all.methods.size(), 5u);  // and NeRP once more with the Panda executor
   // problems and only do not change what an episode means.
   EXPECT_EQ(c.fingerprint,
             EvalConfig::load(config_file("table1"), {"runs=/data/runs"}).fingerprint);
@@ -88,6 +88,49 @@ TEST(EvalConfig, TableTwoRowsAreTheObjectCounts) {
   for (const ProblemSetSpec& s : c.problem_sets) keys.push_back(s.paper);
   EXPECT_EQ(keys, (std::vector<std::string>{"2", "3", "4", "6", "7", "8"}));
   EXPECT_NE(c.problem_sets[1].datagen.find("scene.num_objects=3"), std::string::npos);
+}
+
+TEST(EvalConfig, TableOneRunsNerpWithBothExecutors) {
+  const EvalConfig c = EvalConfig::load(config_file("table1"), {"panda.mppi.samples=32"});
+  EXPECT_EQ(method(c, "nerp").executor, "teleport");
+  EXPECT_EQ(method(c, "expert").executor, "teleport");
+  const MethodSpec& panda = method(c, "nerp_panda");
+  EXPECT_EQ(panda.executor, "panda");
+  EXPECT_EQ(panda.kind, PolicyKind::kNerp);
+  EXPECT_EQ(panda.model, method(c, "nerp").model);
+  EXPECT_EQ(panda.collision, method(c, "nerp").collision);
+  EXPECT_EQ(c.panda.mppi.samples, 32);  // the eval-level panda section is read
+  EXPECT_NE(c.fingerprint,
+            EvalConfig::load(config_file("table1"), {"panda.mppi.samples=16"}).fingerprint);
+}
+
+TEST(EvalConfig, ExecutorIsCheckedAndOptional) {
+  auto message = [](const std::string& file, const std::vector<std::string>& ov) {
+    try {
+      EvalConfig::load(config_file(file), ov);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string bad = message("table1", {"methods.nerp.executor=robot"});
+  EXPECT_NE(bad.find("methods.nerp.executor"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("robot"), std::string::npos) << bad;
+  // The model-based expert never perceives: the Panda has no cloud to grasp from.
+  const std::string expert = message("table1", {"methods.expert.executor=panda"});
+  EXPECT_NE(expert.find("methods.expert.executor"), std::string::npos) << expert;
+  EXPECT_NE(message("table1", {"panda.max_placemnts=3"}).find("panda.max_placemnts"),
+            std::string::npos);
+  // Configs that never mention an executor keep teleport and get no panda keys in their dump
+  // (so their fingerprints, and the episodes recorded under them, stay valid).
+  const EvalConfig t3 = EvalConfig::load(config_file("table3"), {});
+  for (const MethodSpec& m : t3.methods) EXPECT_EQ(m.executor, "teleport") << m.name;
+  EXPECT_EQ(t3.resolved.find("executor"), std::string::npos);
+  EXPECT_EQ(t3.resolved.find("panda"), std::string::npos);
+  const EvalConfig p3 = EvalConfig::load(config_file("table3"), {"methods.nerp.executor=panda"});
+  EXPECT_EQ(method(p3, "nerp").executor, "panda");
+  EXPECT_EQ(method(p3, "no_goal").executor, "teleport");
+  EXPECT_NE(p3.resolved.find("panda"), std::string::npos);  // defaults recorded once used
 }
 
 TEST(EvalConfig, BadInputNamesTheKey) {

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -43,6 +44,25 @@ const std::string& tiny_dataset() {
     o.out_dir = dir.str();
     o.progress_bar = false;
     sim::run_datagen(p, o);
+    return true;
+  }();
+  (void)made;
+  return dir.path.native();
+}
+
+// The same with objects at half size (the Panda's gripper opens 8 cm) rendered at 320x240, so
+// that grasps from the observed clouds can succeed.
+const std::string& small_objects_dataset() {
+  static TempDir dir("small");
+  static const bool made = [] {
+    Config cfg = Config::parse(
+        "seed: 1001\nproblems: 2\nscene: {num_objects: 2}\nobjects: {scale: 0.5}\n"
+        "datagen: {problems_per_shard: 2, points_per_object: 32, render_scale: 0.5}\n",
+        "small.yaml");
+    sim::DatagenRunOptions o;
+    o.out_dir = dir.str();
+    o.progress_bar = false;
+    sim::run_datagen(sim::DatagenParams::from_config(cfg), o);
     return true;
   }();
   (void)made;
@@ -183,6 +203,50 @@ TEST(EvalHarness, AnInterruptStopsCleanlyAndResumeFinishes) {
   EXPECT_EQ(done.episodes_run, 2);
   EXPECT_EQ(read_file((fs::path(out) / "results.md").string()).find("Incomplete"),
             std::string::npos);
+}
+
+TEST(EvalHarness, PandaMethodsGetThePandaExecutorAndItsFailuresAreCounted) {
+  TempDir dir("panda");
+  // Short MPPI segments keep the test fast; failures (timeouts included) are what is checked.
+  const EvalConfig c =
+      tiny_config(dir, {"methods.heuristic.executor=panda", "panda.mppi.samples=16",
+                        "panda.max_control_steps=60", "episode.render_scale=0.5",
+                        "problem_sets.tiny.data=" + small_objects_dataset()});
+  for (const MethodSpec& m : c.methods) {
+    const auto inst = instantiate(m);
+    EXPECT_EQ(make_executor(c, m, *inst)->name(), m.name == "heuristic" ? "panda" : "teleport");
+  }
+  const std::string out = (dir.path / "out").string();
+  const EvalReport r = run(c, out, 1);
+  EXPECT_EQ(r.episodes_run, 4);
+  const std::set<std::string> panda_modes{"no grasp", "no ik",   "collision",
+                                          "drop",     "timeout", "placement"};
+  int failures = 0;
+  for (const EpisodeRecord& e : log_of(out)) {
+    EXPECT_TRUE(e.error.empty()) << e.error;
+    int by_mode = 0;
+    for (const auto& [mode, n] : e.failure_modes) {
+      by_mode += n;
+      if (e.method == "heuristic")
+        EXPECT_TRUE(panda_modes.count(mode)) << mode;
+      else
+        EXPECT_EQ(mode, "placement");  // teleport's only mode
+    }
+    // Decisions without an action count as failed too, but have no executor mode.
+    EXPECT_LE(by_mode, e.failed_executions) << e.method;
+    if (e.method == "heuristic") failures += by_mode;
+  }
+  const std::string md = read_file((fs::path(out) / "results.md").string());
+  EXPECT_NE(md.find("panda for heuristic"), std::string::npos) << md;
+  EXPECT_EQ(md.find("Execution failures") != std::string::npos,
+            r.summary.rows[0].failed_executions + r.summary.rows[1].failed_executions > 0)
+      << md;
+  std::printf("panda executions failed by mode: %d (in %d heuristic failed executions)\n", failures,
+              r.summary.rows[1].failed_executions);
+  // A fresh executor per episode: two workers give the same outcomes as one.
+  const std::string out2 = (dir.path / "out2").string();
+  run(c, out2, 2);
+  expect_same_outcomes(log_of(out), log_of(out2));
 }
 
 TEST(EvalHarness, MissingDataNamesTheDatagenCommand) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "plan/eval_tables.h"
@@ -153,6 +154,61 @@ TEST(EvalTables, PaperTablesTwoAndThree) {
   EXPECT_FALSE(paper_row("table2", "2").has_value());  // not in the paper
   EXPECT_DOUBLE_EQ(paper_row("table3", "no_goal")->success_mean, 48.21);
   EXPECT_FALSE(paper_row("unseen", "nerp").has_value());
+}
+
+TEST(EvalTables, ExecutionFailuresAreBrokenDownByMode) {
+  std::vector<EpisodeRecord> recs = two_seeds();
+  // expert seed 1: two failed executions (drop, no grasp), seed 2: one (drop).
+  recs[0].failed_executions = 2;
+  recs[0].failure_modes = {{"drop", 1}, {"no grasp", 1}};
+  recs[5].failed_executions = 1;
+  recs[5].failure_modes = {{"drop", 1}};
+  // heuristic: an old record with a failure but no modes, and one with a placement failure.
+  recs[8].failed_executions = 2;
+  EpisodeRecord h2 = rec("heuristic", 2, 0, {0, 0, 0}, 10, 0.3);
+  h2.failed_executions = 1;
+  h2.failure_modes = {{"placement", 1}};
+  recs.push_back(h2);
+  const std::vector<RowSpec> rows{{"objects-5", "expert", "Expert", "expert"},
+                                  {"objects-5", "heuristic", "Heuristic", "heuristic"}};
+  const EvalSummary s = summarize(recs, rows, kRadii, 0, "table1", "t");
+  EXPECT_EQ(s.rows[0].failed_executions, 3);
+  EXPECT_EQ(s.rows[0].failure_modes.at("drop"), 2);
+  EXPECT_EQ(s.rows[0].failure_modes.at("no grasp"), 1);
+  EXPECT_EQ(s.rows[1].failed_executions, 3);
+  EXPECT_EQ(failure_count(s.rows[1], "placement"), 1);
+  EXPECT_EQ(failure_count(s.rows[1], "unrecorded"), 2);  // the old record's
+  EXPECT_EQ(failure_count(s.rows[0], "unrecorded"), 0);
+  EXPECT_EQ(failure_count(s.rows[0], "timeout"), 0);
+  EXPECT_EQ(failure_mode_columns(s),
+            (std::vector<std::string>{"drop", "no grasp", "placement", "unrecorded"}));
+
+  const std::string md = results_markdown(s, "");
+  const std::size_t table = md.find("Execution failures");
+  ASSERT_NE(table, std::string::npos) << md;
+  EXPECT_NE(md.find("| Method | Episodes | Failed executions | drop | no grasp | placement | "
+                    "unrecorded |",
+                    table),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| Expert | 8 | 3 | 2 | 1 | 0 | 0 |", table), std::string::npos) << md;
+  EXPECT_NE(md.find("| Heuristic | 2 | 3 | 0 | 0 | 1 | 2 |", table), std::string::npos) << md;
+
+  const std::string csv = results_csv(s);
+  EXPECT_NE(csv.find(",failure_modes,"), std::string::npos);
+  EXPECT_NE(csv.find(",3,drop:2;no grasp:1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",3,placement:1;unrecorded:2,"), std::string::npos) << csv;
+
+  const nlohmann::json j = nlohmann::json::parse(results_json(s, "{}"));
+  EXPECT_EQ(j["rows"][0]["failure_modes"]["drop"], 2);
+  EXPECT_EQ(j["rows"][1]["failure_modes"]["unrecorded"], 2);
+}
+
+TEST(EvalTables, NoFailuresNoFailureTable) {
+  const std::vector<RowSpec> rows{{"objects-5", "expert", "Expert", "expert"}};
+  const EvalSummary s = summarize(two_seeds(), rows, kRadii, 0, "table1", "t");
+  EXPECT_TRUE(failure_mode_columns(s).empty());
+  EXPECT_EQ(results_markdown(s, "").find("Execution failures"), std::string::npos);
 }
 
 }  // namespace

@@ -23,11 +23,13 @@ void register_eval(CLI::App& app) {
       "Evaluate planners on rearrangement problem sets, as the paper's Tables I-III: every "
       "method of the config (policy: expert | nerp | heuristic | random, with NeRP's ablation "
       "switches as planner_overrides) on the first `problems` problems of every problem set, "
-      "once per evaluation seed, in simulation with the teleport executor.\n"
+      "once per evaluation seed, in simulation with the teleport executor, or the simulated "
+      "Panda (grasp, MPPI, place) for methods with executor: panda (settings: section panda).\n"
       "Writes into --out: episodes.jsonl (one line per episode), results.json, results.csv and "
       "results.md (a paper-shaped table: success rate at 5 mm, 1 cm and 2 cm, planning steps "
       "and final error over the successful episodes, time per decision, mean ± std over the "
-      "seeds, the paper's numbers beside ours), config.yaml and eval.json.\n"
+      "seeds, the paper's numbers beside ours; then the failed executions per method by mode: "
+      "no grasp, no ik, collision, drop, timeout, placement), config.yaml and eval.json.\n"
       "Episode (set, method, seed, problem) uses Rng(seed).split(problem), so results do not "
       "depend on --jobs. Ctrl-C stops cleanly; rerun with --resume to finish (recorded episodes "
       "are skipped; `problems` may be raised on resume). A missing problem set is reported with "
@@ -50,7 +52,8 @@ void register_eval(CLI::App& app) {
                 "Config overrides key.sub=value, e.g. problems=50 seeds=[1,2,3] runs=/work/runs "
                 "only=[expert,nerp] methods.nerp.planner_overrides=[n_rollouts=8] "
                 "episode.perception.segmentation.method=oracle (every method) "
-                "methods.heuristic.episode_overrides=[max_failed_executions=5] (one method)");
+                "methods.heuristic.episode_overrides=[max_failed_executions=5] (one method) "
+                "methods.nerp.executor=panda panda.mppi.samples=32");
   c->callback([a] {
     const plan::EvalConfig cfg = plan::EvalConfig::load(a->config, a->overrides);
     install_interrupt_handler();

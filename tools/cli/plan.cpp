@@ -1,5 +1,6 @@
 // nerp plan: run the NeRP planner (Algorithm 1) on one problem, executing every decision with
-// the teleport executor, and write what it did (per-step pictures, a JSON log).
+// the teleport or the Panda executor, and write what it did (per-step pictures, a JSON log; with
+// the Panda, frame sequences of the arm and a video).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include "core/runtime.h"
 #include "nn/graph_batch.h"
 #include "plan/nerp_planner.h"
+#include "plan/panda_executor.h"
+#include "plan/panda_pictures.h"
 #include "plan/plan_log.h"
 #include "plan/plan_pictures.h"
 #include "plan/planner_config.h"
@@ -38,7 +41,7 @@ const char* kSceneHelp =
     "not overlap and must stand on the table, initially and at their targets.";
 
 struct Args {
-  std::string model, collision, data, scene, out, config;
+  std::string model, collision, data, scene, out, config, executor;
   long long problem = 0;
   long long seed = -1;
   bool no_pictures = false, quiet = false;
@@ -110,12 +113,24 @@ sim::SceneSpec load_scene_file(const std::string& path, std::optional<Eigen::Iso
   return s;
 }
 
+// plan.json gets the Panda's counters (plan/plan_log.cpp knows no executor).
+void add_to_log(const std::string& path, const plan::PandaExecutor* panda) {
+  nlohmann::json j = nlohmann::json::parse(read_file(path));
+  if (panda)
+    j["panda"] = {{"control_steps", panda->stats().control_steps},
+                  {"line_steps", panda->stats().line_steps},
+                  {"net_pairs", panda->stats().net_pairs},
+                  {"mppi_seconds", panda->stats().mppi_seconds}};
+  atomic_write(path, j.dump(2) + "\n");
+}
+
 void run_plan(const Args& a) {
   NERP_CHECK(a.data.empty() != a.scene.empty(),
              "give exactly one of --data DIR (with --problem I) and --scene FILE");
   Config resolved;
   std::vector<std::string> ov = a.overrides;
   if (a.seed >= 0) ov.push_back("seed=" + std::to_string(a.seed));
+  if (!a.executor.empty()) ov.push_back("executor=" + a.executor);
   plan::PlanSettings st = plan::PlanSettings::load(a.config, ov, &resolved);
   configure_runtime(st.planner.threads);
   if (st.planner.collision == plan::CollisionMode::kNet)
@@ -160,12 +175,28 @@ void run_plan(const Args& a) {
       st.planner.collision_points);
   plan::NerpPlanner planner(st.planner, models->planner_model(), models->collision_model());
   plan::TeleportExecutor teleport(st.teleport);
+  std::unique_ptr<plan::PandaExecutor> panda;
+  if (st.executor == "panda") {
+    st.panda.record_frames = !a.no_pictures;
+    // The same u_ξ as the planner's (null with planner.collision none: arm/scene checks only).
+    panda = std::make_unique<plan::PandaExecutor>(st.panda, models->collision_model());
+  }
+  plan::Executor& executor = panda ? static_cast<plan::Executor&>(*panda) : teleport;
   fs::create_directories(a.out);
   atomic_write((fs::path(a.out) / "config.yaml").string(), resolved.dump());
-  std::printf("%s: %s, %s%s, %d objects; %s\n", version_string().c_str(), planner.name().c_str(),
-              source.c_str(),
+  std::printf("%s: %s, executor %s, %s%s, %d objects; %s\n", version_string().c_str(),
+              planner.name().c_str(), executor.name().c_str(), source.c_str(),
               a.data.empty() ? "" : (" problem " + std::to_string(a.problem)).c_str(), scene.size(),
               st.planner.summary().c_str());
+  const sim::CameraIntrinsics view_camera =
+      st.episode.view.camera.scaled(st.episode.view.render_scale);
+  std::unique_ptr<plan::PandaPictureWriter> frames;
+  if (panda && !a.no_pictures) {
+    plan::PandaPictureParams pp;
+    pp.video = (fs::path(a.out) / "plan.avi").string();
+    frames = std::make_unique<plan::PandaPictureWriter>(scene, view_camera, camera_pose,
+                                                        (fs::path(a.out) / "frames").string(), pp);
+  }
 
   std::vector<nlohmann::json> perception;  // per step, for the log
   std::vector<Eigen::Isometry3d> before;
@@ -184,10 +215,16 @@ void run_plan(const Args& a) {
         : d.to_goal ? "goal"
                     : "storage",
         d.goal_score, d.timing.total,
-        s.execution.ok ? "executed" : ("FAILED (" + s.execution.failure + ")").c_str(),
+        s.execution.ok ? "executed"
+        : s.execution.mode.empty()
+            ? ("FAILED (" + s.execution.failure + ")").c_str()
+            : ("FAILED (" + s.execution.mode + ": " + s.execution.failure + ")").c_str(),
         s.true_error);
     std::fflush(stdout);
     std::vector<Eigen::Isometry3d> after = plan::object_poses(world, scene.size());
+    // frames() is the last execute's: only a step that reached the executor has its own.
+    if (frames && s.object >= 0)
+      frames->write_step(index, panda->robot(), before, after, panda->frames());
     if (!a.no_pictures) {
       plan::StepPicture pic;
       pic.scene = &scene;
@@ -195,7 +232,7 @@ void run_plan(const Args& a) {
       pic.after = after;
       pic.step = &s;
       pic.perceived = per;
-      pic.camera = st.episode.view.camera.scaled(st.episode.view.render_scale);
+      pic.camera = view_camera;
       pic.index = index;
       char name[32];
       std::snprintf(name, sizeof name, "step-%02d.png", index);
@@ -206,11 +243,20 @@ void run_plan(const Args& a) {
 
   Rng rng(st.seed);
   const plan::EpisodeResult r =
-      plan::run_episode(scene, camera_pose, planner, teleport, st.episode, rng, observer);
+      plan::run_episode(scene, camera_pose, planner, executor, st.episode, rng, observer);
+  if (frames) {
+    frames->finish();
+    if (frames->video_frames() > 0)
+      std::printf("frames: %d PNGs in %s/frames, video %s/plan.avi (%d frames)\n",
+                  frames->pngs_written(), a.out.c_str(), a.out.c_str(), frames->video_frames());
+    else
+      std::printf("frames: %d PNGs in %s/frames (no video: %s)\n", frames->pngs_written(),
+                  a.out.c_str(), frames->video_error().c_str());
+  }
 
   plan::PlanLogInfo info;
   info.planner = planner.name();
-  info.executor = teleport.name();
+  info.executor = executor.name();
   info.model_dir = a.model;
   info.collision_dir = models->collision ? a.collision : "";
   info.source = source;
@@ -222,6 +268,7 @@ void run_plan(const Args& a) {
   info.perception = std::move(perception);
   const std::string log = (fs::path(a.out) / "plan.json").string();
   plan::write_plan_log(log, info, scene, r, st.episode.thresholds);
+  if (panda) add_to_log(log, panda.get());
   if (!a.no_pictures)
     plan::write_episode_picture(scene, before, r, (fs::path(a.out) / "episode.png").string());
   if (r.end_reason == "no object perceived" && r.steps.empty())
@@ -240,11 +287,25 @@ void run_plan(const Args& a) {
                   r.success[k] ? "yes" : "no");
     success += buf;
   }
+  std::string modes;
+  for (const auto& [mode, n] : r.failure_modes)
+    modes += (modes.empty() ? " (" : ", ") + mode + " " + std::to_string(n);
+  if (!modes.empty()) modes += ")";
   std::printf(
-      "result: %s after %d actions (%d failed, horizon %d); success %s; final error mean %.4f m, "
+      "result: %s after %d actions (%d failed%s, horizon %d); success %s; final error mean %.4f m, "
       "max %.4f m; median planning time %.3f s per decision -> %s\n",
-      r.end_reason.c_str(), r.actions, r.failed_executions, r.horizon, success.c_str(),
-      r.final_error, r.max_error, median, a.out.c_str());
+      r.end_reason.c_str(), r.actions, r.failed_executions, modes.c_str(), r.horizon,
+      success.c_str(), r.final_error, r.max_error, median, a.out.c_str());
+  if (panda) {
+    const plan::PandaStats& ps = panda->stats();
+    std::printf(
+        "panda: %lld control steps (+%lld interpolated), %.3f s in MPPI (%.1f ms per step), "
+        "%lld net pairs\n",
+        static_cast<long long>(ps.control_steps), static_cast<long long>(ps.line_steps),
+        ps.mppi_seconds,
+        ps.control_steps ? 1000 * ps.mppi_seconds / static_cast<double>(ps.control_steps) : 0.0,
+        static_cast<long long>(ps.net_pairs));
+  }
 }
 
 }  // namespace
@@ -255,10 +316,12 @@ void register_plan(CLI::App& app) {
       "plan",
       "Plan and carry out one rearrangement with NeRP (Algorithm 1): observe (render, segment, "
       "align), decide (rollouts of the selector, delta proposals, collision net, goal net), "
-      "execute (teleport and settle), until the planner stops or the horizon is spent. Prints "
-      "every decision; writes into --out: plan.json (seeds, versions, config, every decision "
-      "with its proposals and timing, true errors, the result), step-NN.png (current and target "
-      "views, proposals, cost map and the chosen move from above), episode.png and config.yaml.");
+      "execute (teleport and settle, or the Panda: grasp, MPPI, place), until the planner stops "
+      "or the horizon is spent. Prints every decision; writes into --out: plan.json (seeds, "
+      "versions, config, every decision with its proposals and timing, execution and failure "
+      "mode, true errors, the result), step-NN.png (current and target views, proposals, cost "
+      "map and the chosen move from above), episode.png and config.yaml; with --executor panda "
+      "also frames/step-NN-MMM.png (the arm from the scene camera) and plan.avi.");
   c->add_option("--model", a->model, "Core-model run folder (config.yaml + model.safetensors)")
       ->required();
   c->add_option("--collision", a->collision,
@@ -271,7 +334,10 @@ void register_plan(CLI::App& app) {
   c->add_option("--config", a->config,
                 "Plan config (e.g. configs/plan/nerp.yaml); default: built-in defaults");
   c->add_option("--seed", a->seed, "Seed (overrides 'seed')");
-  c->add_flag("--no-pictures", a->no_pictures, "Skip the PNGs");
+  c->add_option("--executor", a->executor,
+                "teleport | panda (overrides 'executor'; default: the config's, else teleport)")
+      ->check(CLI::IsMember({"teleport", "panda"}));
+  c->add_flag("--no-pictures", a->no_pictures, "Skip the PNGs and the video");
   c->add_flag("-q,--quiet", a->quiet, "Only warnings and errors on stderr");
   c->add_option("overrides", a->overrides,
                 "Config overrides key.sub=value, e.g. planner.n_rollouts=8 episode.horizon=k+1");

@@ -1,6 +1,12 @@
 #pragma once
 // Each subcommand lives in its own file and registers itself on the root app.
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "plan/panda_executor.h"
+#include "plan/planner_config.h"
 
 namespace nerp::cli {
 
@@ -19,5 +25,7 @@ void register_bench_train(CLI::App& bench);
 void register_bench_align(CLI::App& bench);
 // Adds `collision` under the `bench` subcommand (tools/cli/bench_collision.cpp).
 void register_bench_collision(CLI::App& bench);
+// Adds `mppi` under the `bench` subcommand (tools/cli/bench_mppi.cpp).
+void register_bench_mppi(CLI::App& bench);
 
 }  // namespace nerp::cli

@@ -1,0 +1,458 @@
+#include "plan/panda_executor.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "core/error.h"
+#include "core/runtime.h"
+#include "nn/collision_net.h"
+#include "plan/episode.h"
+#include "plan_test_util.h"
+#include "sim/panda_body.h"
+
+namespace nerp::plan {
+namespace {
+
+// Poses compared part by part (Isometry3d::isApprox trips a GCC 12 AVX-512 false warning).
+bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm() < 1e-9 &&
+         (a.linear() - b.linear()).norm() < 1e-9;
+}
+
+// Objects on a table, seen by the test camera, segmented and aligned by the oracle: the
+// executor gets only what a robot would see (the observed clouds).
+struct Staged {
+  sim::SceneSpec scene;
+  sim::World world{sim::TableSpec{}};
+  Perceived per;
+  int node = -1;  // of object 0
+
+  explicit Staged(sim::SceneSpec s)
+      : scene(std::move(s)), world(sim::build_world(scene, scene.initial)) {
+    PerceptionParams pp;
+    pp.segmentation.method = graph::SegmentationMethod::kOracle;
+    pp.alignment = AlignmentMethod::kOracle;
+    const graph::ObservedCloud now =
+        train::render_view(world, test::test_camera(), test::test_view(), nullptr);
+    const graph::ObservedCloud target = train::render_view(
+        sim::build_world(scene, scene.target), test::test_camera(), test::test_view(), nullptr);
+    per = perceive(now, target, pp);
+    for (int i = 0; i < per.num_nodes(); ++i)
+      if (per.node_object[static_cast<std::size_t>(i)] == 0) node = i;
+  }
+
+  // Object 0's planned move: its observed target centroid minus its observed centroid.
+  Decision decision() const {
+    Decision d;
+    d.node = node;
+    d.object = 0;
+    d.delta =
+        (per.graph.nodes.block<1, 3>(node, 3) - per.graph.nodes.block<1, 3>(node, 0)).transpose();
+    d.delta.z() = 0;
+    return d;
+  }
+};
+
+// A box to move and a cylinder beside its path, on the 0.8 x 0.6 table.
+sim::SceneSpec box_and_neighbour(const sim::TableSpec& table = {}, double goal_x = 0.15,
+                                 double box_size = 0.05) {
+  sim::SceneSpec s;
+  s.table = table;
+  s.shapes.push_back(sim::make_shape(sim::ShapeFamily::kBox, {box_size, box_size, 0.08},
+                                     Eigen::Vector3f(0.85f, 0.15f, 0.1f)));
+  s.shapes.push_back(sim::make_shape(sim::ShapeFamily::kCylinder, {0.035, 0.1},
+                                     Eigen::Vector3f(0.1f, 0.3f, 0.85f)));
+  s.initial = {{-0.15, 0.05, 0.3}, {0.0, 0.1, 0.0}};
+  s.target = {{goal_x, 0.0, 0.3}, {0.0, 0.1, 0.0}};
+  return s;
+}
+
+ExecutionRequest request_for(const Staged& s, const Decision& d, Rng& rng) {
+  ExecutionRequest r;
+  r.world_id = 1;
+  r.delta = d.delta;
+  r.decision = &d;
+  r.perceived = &s.per;
+  r.node = s.node;
+  r.rng = &rng;
+  return r;
+}
+
+// Every recorded frame: the arm (and the held object) against the world as it was then. Objects
+// other than the moved one stay put; the moved one is at its start before it is held, at its
+// held pose while held, and at its final pose after.
+void expect_no_contact(const PandaExecutor& ex, const sim::SceneSpec& scene,
+                       const Eigen::Isometry3d& final_pose) {
+  const std::vector<PandaFrame>& frames = ex.frames();
+  ASSERT_FALSE(frames.empty());
+  sim::World w = sim::build_world(scene, scene.initial);
+  const sim::PandaKinematics kin(ex.robot());
+  const sim::PandaBody body(kin);
+  bool released = false;
+  double closest = 1e9;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const PandaFrame& f = frames[i];
+    if (f.held_world_id != 0) {
+      w.set_pose(f.held_world_id, f.held_pose);
+      released = true;  // from the next unheld frame on, the object is at its final pose
+      EXPECT_TRUE(w.colliding_with(f.held_world_id).empty()) << "frame " << i;
+    } else if (released) {
+      w.set_pose(1, final_pose);
+    }
+    sim::PandaQuery q;
+    q.include_base = false;
+    q.exclude_id = f.held_world_id;
+    const double d = sim::PandaBody::scene_distance(body.geometry(f.q, f.opening), w, q).distance;
+    closest = std::min(closest, d);
+    EXPECT_GE(d, -2e-4) << "frame " << i << " of " << frames.size();
+  }
+  std::printf("  %zu frames, closest arm-scene distance %.1f mm\n", frames.size(), closest * 1e3);
+}
+
+TEST(PandaExecutor, GraspsAndPlacesABoxAtTheGoal) {
+  Staged s(box_and_neighbour());
+  ASSERT_GE(s.node, 0);
+  test::GeometricCollision net(0.01f);
+  PandaExecutorParams p;
+  p.record_frames = true;
+  PandaExecutor ex(p, &net);
+  Rng rng(3);
+  const Decision d = s.decision();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const PandaStats& st = ex.stats();
+  std::printf(
+      "  execute %.2f s: %lld MPPI steps (%.1f steps/s in MPPI), %lld line steps, %lld "
+      "net pairs\n",
+      secs, static_cast<long long>(st.control_steps), st.control_steps / st.mppi_seconds,
+      static_cast<long long>(st.line_steps), static_cast<long long>(st.net_pairs));
+  ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+  EXPECT_EQ(r.mode, "");
+  const Eigen::Vector3d at = s.world.pose(1).translation();
+  const sim::PlanarPose& goal = s.scene.target[0];
+  EXPECT_LT(std::hypot(at.x() - goal.x, at.y() - goal.y), 0.01) << at.transpose();
+  EXPECT_TRUE(s.world.colliding_with(1).empty());
+  EXPECT_TRUE(s.world.on_table(1));
+  // The neighbour was not touched.
+  EXPECT_LT((s.world.pose(2).translation() - s.scene.initial[1].isometry().translation()).norm(),
+            1e-9);
+  EXPECT_GT(st.control_steps, 0);
+  // The arm ends above the table, clear of everything.
+  EXPECT_GT(ex.frames().back().opening, 0.05);
+  expect_no_contact(ex, s.scene, s.world.pose(1));
+}
+
+TEST(PandaExecutor, PrefersTheCheapestReachablePlacementPoint) {
+  Staged s(box_and_neighbour());
+  ASSERT_GE(s.node, 0);
+  PandaExecutor ex(PandaExecutorParams{}, nullptr);
+  Rng rng(4);
+  Decision d = s.decision();
+  // Three points: unreachable (3 m away) but cheapest, then the goal, then a spot 5 cm off.
+  const Vec3 c = s.per.graph.nodes.block<1, 3>(s.node, 0).transpose();
+  const Vec3 goal = c + d.delta;
+  d.placement_points.resize(3, 3);
+  d.placement_points.row(0) = (goal + Vec3(3.0f, 0, 0)).transpose();
+  d.placement_points.row(1) = goal.transpose();
+  d.placement_points.row(2) = (goal + Vec3(0, -0.05f, 0)).transpose();
+  d.placement_cost.resize(3);
+  d.placement_cost << 0.0f, 0.001f, 0.05f;
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+  const Eigen::Vector3d at = s.world.pose(1).translation();
+  EXPECT_LT(std::hypot(at.x() - s.scene.target[0].x, at.y() - s.scene.target[0].y), 0.01);
+}
+
+TEST(PandaExecutor, CarriesOverATallNeighbourAndBackAgain) {
+  // An 18 cm tall wall between the start and the goal: the carried box must pass over it (the
+  // u_xi double sees the clouds come close); then the same executor moves it back, starting
+  // from where the first move left the arm.
+  sim::SceneSpec scene = box_and_neighbour();
+  scene.shapes[1] = sim::make_shape(sim::ShapeFamily::kBox, {0.04, 0.2, 0.18},
+                                    Eigen::Vector3f(0.1f, 0.3f, 0.85f));
+  scene.initial[1] = {0.0, 0.1, 0.0};
+  scene.target[1] = scene.initial[1];
+  Staged s(scene);
+  ASSERT_GE(s.node, 0);
+  // Clouds thinned to 256 points are ~1.5 cm apart: a 2 cm gap sees any overlap.
+  test::GeometricCollision net(0.02f);
+  PandaExecutorParams p;
+  p.record_frames = true;
+  PandaExecutor ex(p, &net);
+  Rng rng(8);
+  const Decision d = s.decision();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const PandaStats& st = ex.stats();
+  std::printf(
+      "  execute %.2f s: %lld MPPI steps (%.1f steps/s in MPPI), %lld net pairs in %d "
+      "calls\n",
+      secs, static_cast<long long>(st.control_steps), st.control_steps / st.mppi_seconds,
+      static_cast<long long>(st.net_pairs), net.calls);
+  ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+  const Eigen::Vector3d at = s.world.pose(1).translation();
+  EXPECT_LT(std::hypot(at.x() - scene.target[0].x, at.y() - scene.target[0].y), 0.01);
+  EXPECT_GT(ex.stats().net_pairs, 0);
+  EXPECT_GT(net.calls, 0);
+  expect_no_contact(ex, scene, s.world.pose(1));
+  // The highest the held box's bottom got: over the wall's top.
+  double highest = 0;
+  for (const PandaFrame& f : ex.frames())
+    if (f.held_world_id != 0) highest = std::max(highest, f.held_pose.translation().z());
+  EXPECT_GT(highest, 0.18);
+
+  // And back: re-perceive the moved scene and plan the reverse move.
+  sim::SceneSpec back = scene;
+  back.initial[0] = sim::PlanarPose::from_isometry(s.world.pose(1));
+  back.target[0] = scene.initial[0];
+  Staged s2(back);
+  ASSERT_GE(s2.node, 0);
+  const sim::PandaJoints q_end = ex.joints();
+  const Decision d2 = s2.decision();
+  s2.world.set_pose(1, s.world.pose(1));  // exactly where it came to rest
+  const ExecutionResult r2 = ex.execute(s2.world, request_for(s2, d2, rng));
+  ASSERT_TRUE(r2.ok) << r2.mode << ": " << r2.failure;
+  EXPECT_TRUE(ex.frames().front().q.isApprox(q_end));  // started where the last move ended
+  const Eigen::Vector3d home = s2.world.pose(1).translation();
+  EXPECT_LT(std::hypot(home.x() - scene.initial[0].x, home.y() - scene.initial[0].y), 0.01);
+  expect_no_contact(ex, back, s2.world.pose(1));
+}
+
+// Counts what reaches a collision model.
+class CountingModel : public PairCollisionModel {
+ public:
+  explicit CountingModel(const PairCollisionModel& inner) : inner_(inner) {}
+  std::vector<float> probabilities(const std::vector<CloudPair>& pairs, Rng& rng) const override {
+    calls += 1;
+    pairs_scored += static_cast<std::int64_t>(pairs.size());
+    largest = std::max(largest, static_cast<int>(pairs.size()));
+    for (const CloudPair& p : pairs) most_points = std::max(most_points, p.moved.rows());
+    return inner_.probabilities(pairs, rng);
+  }
+  int input_points() const override { return inner_.input_points(); }
+  mutable int calls = 0, largest = 0;
+  mutable std::int64_t pairs_scored = 0;
+  mutable Index most_points = 0;
+
+ private:
+  const PairCollisionModel& inner_;
+};
+
+TEST(PandaExecutor, NetInTheLoopIsBudgetedPerIteration) {
+  // The full-size u_xi architecture (untrained: its answers are arbitrary, its cost is real) on
+  // the wall scene with a tight pair budget: no call may exceed it, and the stats count every
+  // pair the model saw. Prints the control rate with the net in the loop (the arm's own checks
+  // still avoid the wall; the held box may touch it: any outcome but an invalid world passes).
+  sim::SceneSpec scene = box_and_neighbour();
+  scene.shapes[1] = sim::make_shape(sim::ShapeFamily::kBox, {0.04, 0.2, 0.18},
+                                    Eigen::Vector3f(0.1f, 0.3f, 0.85f));
+  scene.initial[1] = {0.0, 0.1, 0.0};
+  scene.target[1] = scene.initial[1];
+  Staged s(scene);
+  ASSERT_GE(s.node, 0);
+  configure_runtime(1);  // as `nerp plan` does: one GEMM thread (two spin on a shared VM)
+  Rng init(0);
+  nn::CollisionNet<float> cnet(nn::CollisionNetConfig{}, init);
+  cnet.eval();
+  const CollisionNetPairModel u_xi(cnet, 128);
+  CountingModel counting(u_xi);
+  PandaExecutorParams p;
+  p.max_net_pairs = 48;
+  p.collision_threshold = 1;  // untrained answers would block everything; the net still runs
+  p.cloud_points = 0;         // the model's 128
+  p.max_control_steps = 60;
+  PandaExecutor ex(p, &counting);
+  Rng rng(11);
+  const Decision d = s.decision();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const PandaStats& st = ex.stats();
+  std::printf(
+      "  %s %s: %.2f s, %lld MPPI steps, %.1f steps/s in MPPI, %lld net pairs in %d "
+      "calls (largest %d)\n",
+      r.ok ? "ok" : r.mode.c_str(), r.failure.c_str(), secs,
+      static_cast<long long>(st.control_steps), st.control_steps / st.mppi_seconds,
+      static_cast<long long>(st.net_pairs), counting.calls, counting.largest);
+  EXPECT_GT(counting.calls, 0);
+  EXPECT_LE(counting.largest, p.max_net_pairs);
+  EXPECT_EQ(st.net_pairs, counting.pairs_scored);
+  EXPECT_LE(counting.most_points, 128);
+  for (const int id : s.world.ids()) EXPECT_TRUE(s.world.colliding_with(id).empty()) << id;
+}
+
+TEST(PandaExecutor, HiddenObstacleAtThePlaceIsACollisionAndLeavesTheWorldValid) {
+  // An object the camera never saw stands at the goal: lowering the box into it is a collision,
+  // the box drops from its last free pose and, resting on it, is put back.
+  Staged s(box_and_neighbour());
+  ASSERT_GE(s.node, 0);
+  const Eigen::Isometry3d before = s.world.pose(1);
+  const int hidden =
+      s.world.add(sim::make_shape(sim::ShapeFamily::kBox, {0.06, 0.06, 0.04}), s.scene.target[0]);
+  PandaExecutor ex(PandaExecutorParams{}, nullptr);
+  Rng rng(9);
+  const Decision d = s.decision();
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.mode, "collision") << r.failure;
+  EXPECT_NE(r.failure.find("object " + std::to_string(hidden - 1)), std::string::npos) << r.failure;
+  for (const int id : s.world.ids()) EXPECT_TRUE(s.world.colliding_with(id).empty()) << id;
+  EXPECT_TRUE(s.world.on_table(1));
+  // Either back at the start, or dropped beside the obstacle on the table.
+  const bool restored = same_pose(s.world.pose(1), before);
+  EXPECT_TRUE(restored || s.world.bounds(1).first.z() < 0.005) << r.failure;
+}
+
+TEST(PandaExecutor, TooFewControlStepsIsATimeoutWithTheWorldUnchanged) {
+  Staged s(box_and_neighbour());
+  ASSERT_GE(s.node, 0);
+  PandaExecutorParams p;
+  p.max_control_steps = 2;  // the approach to the pre-grasp alone needs more
+  PandaExecutor ex(p, nullptr);
+  Rng rng(10);
+  std::vector<Eigen::Isometry3d> before;
+  for (const int id : s.world.ids()) before.push_back(s.world.pose(id));
+  const Decision d = s.decision();
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.mode, "timeout") << r.failure;
+  EXPECT_EQ(ex.stats().control_steps, 2);
+  for (std::size_t i = 0; i < before.size(); ++i)
+    EXPECT_TRUE(same_pose(s.world.pose(s.world.ids()[i]), before[i])) << "object " << i;
+}
+
+TEST(PandaExecutor, TooWideAnObjectIsNoGrasp) {
+  Staged s(box_and_neighbour({}, 0.15, 0.12));  // 12 x 12 cm: wider than the 8 cm stroke
+  ASSERT_GE(s.node, 0);
+  PandaExecutor ex(PandaExecutorParams{}, nullptr);
+  Rng rng(5);
+  const Decision d = s.decision();
+  const Eigen::Isometry3d before = s.world.pose(1);
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.mode, "no grasp") << r.failure;
+  EXPECT_NE(r.failure.find("exceeds"), std::string::npos) << r.failure;
+  EXPECT_TRUE(same_pose(s.world.pose(1), before));
+}
+
+// Moves perceived object 0 to its observed goal, every decision (perception-based, like NeRP).
+class ScriptedMove : public Policy {
+ public:
+  std::string name() const override { return "scripted"; }
+  Decision decide(const DecisionContext& ctx, Rng&) override {
+    horizons.push_back(ctx.horizon_left);
+    Decision d;
+    for (int i = 0; i < ctx.perceived->num_nodes(); ++i)
+      if (ctx.perceived->node_object[static_cast<std::size_t>(i)] == 0) d.node = i;
+    if (d.node < 0) {
+      d.stop = true;
+      return d;
+    }
+    const auto& n = ctx.perceived->graph.nodes;
+    d.delta = (n.block<1, 3>(d.node, 3) - n.block<1, 3>(d.node, 0)).transpose();
+    d.delta.z() = 0;
+    return d;
+  }
+  std::vector<int> horizons;
+};
+
+TEST(PandaExecutor, NoGraspGivesTheHorizonBackInAnEpisode) {
+  const sim::SceneSpec scene = box_and_neighbour({}, 0.15, 0.12);
+  ScriptedMove policy;
+  PandaExecutor ex(PandaExecutorParams{}, nullptr);
+  EpisodeParams ep;
+  ep.view = test::test_view();
+  ep.perception.segmentation.method = graph::SegmentationMethod::kOracle;
+  ep.perception.alignment = AlignmentMethod::kOracle;
+  ep.max_failed_executions = 3;
+  Rng rng(6);
+  const EpisodeResult r = run_episode(scene, test::test_camera(), policy, ex, ep, rng);
+  EXPECT_EQ(r.actions, 3);
+  EXPECT_EQ(r.failed_executions, 3);
+  EXPECT_EQ(r.failure_modes.at("no grasp"), 3);
+  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_EQ(policy.horizons, (std::vector<int>{4, 4, 4}));  // 2k, never spent
+}
+
+TEST(PandaExecutor, UnreachablePlacementIsNoIkAndChangesNothing) {
+  // A 3 m table: the robot stands at the middle of its long side, the goal 1.3 m to the right.
+  const sim::TableSpec table{3.0, 0.6, 0.04};
+  Staged s(box_and_neighbour(table));
+  ASSERT_GE(s.node, 0);
+  PandaExecutor ex(PandaExecutorParams{}, nullptr);
+  const sim::PandaJoints q0 = ex.joints();
+  Rng rng(7);
+  Decision d = s.decision();
+  d.delta.x() += 1.15f;  // the camera does not see that far: the planned move goes there
+  std::vector<Eigen::Isometry3d> before;
+  for (const int id : s.world.ids()) before.push_back(s.world.pose(id));
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.mode, "no ik") << r.failure;
+  EXPECT_NE(r.failure.find("placement"), std::string::npos) << r.failure;
+  for (std::size_t i = 0; i < before.size(); ++i)
+    EXPECT_TRUE(same_pose(s.world.pose(s.world.ids()[i]), before[i])) << "object " << i;
+  EXPECT_TRUE(ex.joints().isApprox(q0));
+  EXPECT_LT(ex.robot().base.translation().y(), -table.half_y());
+}
+
+TEST(PandaExecutor, BaseStandsBesideTheLongEdge) {
+  PandaExecutorParams p;
+  const sim::PandaConfig wide = p.robot_for(sim::TableSpec{0.9, 0.5, 0.04});
+  EXPECT_NEAR(wide.base.translation().y(), -0.25 - p.base_offset, 1e-12);
+  EXPECT_NEAR(wide.base.translation().x(), 0, 1e-12);
+  // Facing +y: the base's x axis points across the table.
+  EXPECT_GT(wide.base.linear().col(0).y(), 0.999);
+  const sim::PandaConfig deep = p.robot_for(sim::TableSpec{0.5, 0.7, 0.04});
+  EXPECT_NEAR(deep.base.translation().x(), -0.25 - p.base_offset, 1e-12);
+  EXPECT_GT(deep.base.linear().col(0).x(), 0.999);
+  p.base_beside_table = false;
+  EXPECT_TRUE(same_pose(p.robot_for(sim::TableSpec{}).base, p.robot.base));
+}
+
+TEST(PandaExecutor, ConfigKeys) {
+  const Config c = Config::parse(
+      "approach_height: 0.12\nmax_control_steps: 50\nrobot: {base_x: 0.1, base_y: -0.5, "
+      "base_yaw_deg: 90}\nik: {max_restarts: 5}\ngrasp: {margin: 0.008, num_yaws: 4}\n"
+      "mppi: {samples: 32, horizon: 10}\n",
+      "panda.yaml");
+  const PandaExecutorParams p = PandaExecutorParams::from_config(c);
+  c.check_unknown_keys();
+  EXPECT_DOUBLE_EQ(p.approach_height, 0.12);
+  EXPECT_EQ(p.max_control_steps, 50);
+  EXPECT_FALSE(p.base_beside_table);
+  EXPECT_NEAR(p.robot.base.translation().y(), -0.5, 1e-12);
+  EXPECT_NEAR(p.robot.base.linear().col(0).y(), 1, 1e-12);
+  EXPECT_EQ(p.ik.max_restarts, 5);
+  EXPECT_DOUBLE_EQ(p.grasp.margin, 0.008);
+  EXPECT_EQ(p.grasp.num_yaws, 4);
+  EXPECT_EQ(p.mppi.samples, 32);
+  EXPECT_EQ(p.mppi.horizon, 10);
+  EXPECT_TRUE(PandaExecutorParams::from_config(Config()).base_beside_table);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"approach_heigth: 0.1\n", "approach_heigth"},
+      {"grasp: {marginn: 0.01}\n", "grasp.marginn"},
+      {"robot: {base_z: 0.1}\n", "robot.base_z"},
+      {"mppi: {sampels: 8}\n", "mppi.sampels"}};
+  for (const auto& [yaml, key] : bad) {
+    const Config b = Config::parse(yaml, "panda.yaml");
+    PandaExecutorParams::from_config(b);
+    try {
+      b.check_unknown_keys();
+      ADD_FAILURE() << "no error for " << yaml;
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("panda.yaml"), std::string::npos) << what;
+      EXPECT_NE(what.find("'" + key + "'"), std::string::npos) << what;
+    }
+  }
+  EXPECT_THROW(PandaExecutorParams::from_config(Config::parse("lift_height: -1\n", "p.yaml")),
+               Error);
+}
+
+}  // namespace
+}  // namespace nerp::plan
