@@ -172,6 +172,9 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       st.execution.ok = false;
       st.execution.failure = d.node < 0 ? (d.reason.empty() ? "no action" : d.reason)
                                         : "no scene object under node " + std::to_string(d.node);
+      // Counted by mode like an executor's failure, so the tables account for every one.
+      st.execution.mode = d.node < 0 ? "no action" : "no object";
+      res.failure_modes[st.execution.mode] += 1;
     } else {
       ExecutionRequest req;
       req.world_id = world_ids[static_cast<std::size_t>(st.object)];

@@ -56,6 +56,18 @@ class Flaky : public Executor {
   int calls = 0;
 };
 
+// Never finds a move (every proposal rejected): node -1, no stop.
+class NoMove : public Policy {
+ public:
+  std::string name() const override { return "no-move"; }
+  bool uses_perception() const override { return false; }
+  Decision decide(const DecisionContext&, Rng&) override {
+    Decision d;
+    d.reason = "every proposal rejected";
+    return d;
+  }
+};
+
 // Goals are free: two straight moves solve it.
 sim::SceneSpec free_goals() {
   return test::make_scene({{-0.2, 0.0, 0.0}, {0.2, 0.0, 0.0}},
@@ -191,6 +203,20 @@ TEST(Episode, ConfigKeys) {
       EXPECT_NE(std::string(e.what()).find("e.yaml"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(Episode, DecisionsWithoutAMoveAreCountedAsFailuresByMode) {
+  NoMove policy;
+  AlwaysFails ex;
+  EpisodeParams p = quick_params();
+  p.max_failed_executions = 2;
+  Rng rng(0);
+  const EpisodeResult r = run_episode(free_goals(), test::test_camera(), policy, ex, p, rng);
+  EXPECT_EQ(ex.calls, 0);  // nothing to carry out
+  EXPECT_EQ(r.failed_executions, 2);
+  EXPECT_EQ(r.failure_modes.at("no action"), 2);
+  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_EQ(r.steps[0].execution.failure, "every proposal rejected");
 }
 
 }  // namespace
