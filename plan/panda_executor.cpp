@@ -293,6 +293,7 @@ PandaExecutorParams PandaExecutorParams::from_config(const Config& s) {
   p.waypoint_tolerance = s.get_double("waypoint_tolerance", p.waypoint_tolerance, 1e-5, 0.1);
   p.max_control_steps = s.get_int("max_control_steps", p.max_control_steps, 1, 100000);
   p.arm_clearance = s.get_double("arm_clearance", p.arm_clearance, 0.0, 0.2);
+  p.grasp_contact_depth = s.get_double("grasp_contact_depth", p.grasp_contact_depth, 0.0, 0.05);
   p.collision_threshold = s.get_double("collision_threshold", p.collision_threshold, 0.0, 1.0);
   p.collision_margin = s.get_double("collision_margin", p.collision_margin, 0.0, 1.0);
   p.max_placements = s.get_int("max_placements", p.max_placements, 1, 4096);
@@ -370,7 +371,8 @@ class Run {
   const sim::PandaIk& ik() const { return ik_; }
   PandaJoints& q() { return q_; }
   double opening = sim::kPandaMaxOpening;
-  int held = 0;                                                      // World id
+  int held = 0;     // World id
+  int grasped = 0;  // World id of the object being grasped (grasp_contact_depth applies), 0: none
   Eigen::Isometry3d held_in_tcp = Eigen::Isometry3d::Identity();     // object -> TCP frame
   Eigen::Isometry3d last_free_held = Eigen::Isometry3d::Identity();  // last contact-free pose
   // The held object's lowest bound where it rested when grasped: World::bounds of a compound or
@@ -386,6 +388,21 @@ class Run {
     query.include_base = false;
     return sim::PandaBody::scene_distance(sim::PandaBody::geometry(kin_.forward(q), open), world_,
                                           query);
+  }
+
+  // The arm's contact at q (exclude_id left out), or nullopt when there is none: penetration
+  // deeper than kContact, except up to grasp_contact_depth into the object being grasped.
+  std::optional<sim::PandaDistance> contact(const PandaJoints& q, double open,
+                                            int exclude_id) const {
+    const sim::PandaDistance d = arm_distance(q, open, exclude_id);
+    if (d.distance >= -kContact) return std::nullopt;
+    if (grasped == 0 || d.object != grasped || grasped == exclude_id ||
+        d.distance < -p_.grasp_contact_depth)
+      return d;
+    // The nearest contact is the grasped object within its tolerance: any other?
+    const sim::PandaDistance rest = arm_distance(q, open, grasped);
+    if (rest.distance >= -kContact) return std::nullopt;
+    return rest;
   }
 
   // Whether a TCP pose is worth IK at all (farther than the arm's reach from the shoulder).
@@ -432,7 +449,7 @@ class Run {
       pose.translation() = from.translation() + (to.translation() - from.translation()) * i / n;
       const std::optional<PandaJoints> next = track(q, pose);
       if (!next || (*next - q).cwiseAbs().maxCoeff() > kMaxLineJump) return {};
-      if (arm_distance(*next, open, exclude_id).distance < -kContact) return {};
+      if (contact(*next, open, exclude_id)) return {};
       q = *next;
       out.push_back(q);
     }
@@ -478,11 +495,11 @@ class Run {
       world_.set_pose(held, held_pose);
     }
     record();
-    const sim::PandaDistance d = arm_distance(q, opening, held);
-    if (d.distance < -kContact)
+    if (const std::optional<sim::PandaDistance> d = contact(q, opening, held))
       return "the arm touched " +
-             (d.object == 0 ? std::string("the table") : "object " + std::to_string(d.object - 1)) +
-             " (" + mm(-d.distance) + " deep)";
+             (d->object == 0 ? std::string("the table")
+                             : "object " + std::to_string(d->object - 1)) +
+             " (" + mm(-d->distance) + " deep)";
     if (held) {
       if (const auto hit = world_.colliding_with(held); !hit.empty())
         return "the held object hit object " + std::to_string(hit.front() - 1);
@@ -633,6 +650,7 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
   m.frames.clear();
   m.robot = p.robot_for(world.table());
   Run run(p, m.collision, world, m.robot, m.q, m.frames, m.stats, rng);
+  run.grasped = id;
   const Eigen::Isometry3d before = world.pose(id);
 
   ExecutionResult res;

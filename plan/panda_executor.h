@@ -47,10 +47,16 @@ struct PandaExecutorParams {
   double waypoint_tolerance = 0.005;  // metres: MPPI reached a waypoint (TCP position)
   int max_control_steps = 400;        // per motion segment; more = "timeout"
   double arm_clearance = 0.01;        // arm closer than this to the scene costs / fails
-  double collision_threshold = 0.5;   // u_ξ probability above which the held object collides
-  double collision_margin = 0.02;     // bounding spheres farther apart skip the net
-  int max_placements = 8;             // placement points tried, lowest cost first
-  bool record_frames = false;         // keep the joint trajectory of every execute (pictures)
+  // Metres the hand may press into the object being grasped, on the way down and back up,
+  // before it counts as a collision. The grasp's width comes from a partial cloud, so the hidden
+  // side can stick out a few mm past an open finger; a real hand nudges the object, the
+  // kinematic one passes through it. 0 = any contact fails. (20 small-object problems: 0 -> 5 mm
+  // took "no ik" failures from 35 to see README.)
+  double grasp_contact_depth = 0.005;
+  double collision_threshold = 0.5;  // u_ξ probability above which the held object collides
+  double collision_margin = 0.02;    // bounding spheres farther apart skip the net
+  int max_placements = 8;            // placement points tried, lowest cost first
+  bool record_frames = false;        // keep the joint trajectory of every execute (pictures)
   // MPPI task cost per rollout state (see panda_executor.cpp): goal_weight * ||q - q*||^2,
   // clearance_weight * (arm_clearance - d)^2 while the arm is within arm_clearance of the scene,
   // contact_cost per state in contact (arm, or held object below the table top), net_cost per

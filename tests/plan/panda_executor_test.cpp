@@ -414,15 +414,57 @@ TEST(PandaExecutor, BaseStandsBesideTheLongEdge) {
   EXPECT_TRUE(same_pose(p.robot_for(sim::TableSpec{}).base, p.robot.base));
 }
 
+// The camera sees part of an object: here the far 8 mm of a 5 cm wide box are missing from its
+// cloud, so the grasp's width is short and the far finger comes down 2-3 mm inside the box.
+// Strict contact rules make that "no ik" (the 10 cm side rules out every other axis);
+// grasp_contact_depth lets the hand nudge it, as a real one would.
+TEST(PandaExecutor, ShortCloudWidthIsToleratedUpToGraspContactDepth) {
+  sim::SceneSpec scene = box_and_neighbour();
+  scene.shapes[0] = sim::make_shape(sim::ShapeFamily::kBox, {0.05, 0.1, 0.08},
+                                    Eigen::Vector3f(0.85f, 0.15f, 0.1f));
+  scene.initial[0].yaw = 0;
+  scene.target[0].yaw = 0;
+  scene.initial[1].y = scene.target[1].y = 0.22;  // the neighbour out of the way
+  const auto run = [&](double depth) {
+    Staged s(scene);
+    EXPECT_GE(s.node, 0);
+    Mat& cloud = s.per.clouds[static_cast<std::size_t>(s.node)];
+    const double far_x = scene.initial[0].x + 0.025 - 0.008;
+    std::vector<Index> keep;
+    for (Index i = 0; i < cloud.rows(); ++i)
+      if (cloud(i, 0) < far_x) keep.push_back(i);
+    cloud = Mat(cloud(keep, Eigen::all));
+    PandaExecutorParams p;
+    p.grasp.margin = 0.005;  // as configs/plan/nerp.yaml
+    p.grasp_contact_depth = depth;
+    test::GeometricCollision net(0.01f);
+    PandaExecutor ex(p, &net);
+    Rng rng(7);
+    const Decision d = s.decision();
+    const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+    const Eigen::Vector3d at = s.world.pose(1).translation();
+    const double err = std::hypot(at.x() - scene.target[0].x, at.y() - scene.target[0].y);
+    return std::make_pair(r, err);
+  };
+  const auto [strict, strict_err] = run(0.0);
+  EXPECT_FALSE(strict.ok);
+  EXPECT_EQ(strict.mode, "no ik") << strict.failure;
+  const auto [tolerant, err] = run(0.005);
+  ASSERT_TRUE(tolerant.ok) << tolerant.mode << ": " << tolerant.failure;
+  EXPECT_LT(err, 0.01);
+}
+
 TEST(PandaExecutor, ConfigKeys) {
   const Config c = Config::parse(
-      "approach_height: 0.12\nmax_control_steps: 50\nrobot: {base_x: 0.1, base_y: -0.5, "
+      "approach_height: 0.12\ngrasp_contact_depth: 0.002\nmax_control_steps: 50\nrobot: {base_x: "
+      "0.1, base_y: -0.5, "
       "base_yaw_deg: 90}\nik: {max_restarts: 5}\ngrasp: {margin: 0.008, num_yaws: 4}\n"
       "mppi: {samples: 32, horizon: 10}\n",
       "panda.yaml");
   const PandaExecutorParams p = PandaExecutorParams::from_config(c);
   c.check_unknown_keys();
   EXPECT_DOUBLE_EQ(p.approach_height, 0.12);
+  EXPECT_DOUBLE_EQ(p.grasp_contact_depth, 0.002);
   EXPECT_EQ(p.max_control_steps, 50);
   EXPECT_FALSE(p.base_beside_table);
   EXPECT_NEAR(p.robot.base.translation().y(), -0.5, 1e-12);
