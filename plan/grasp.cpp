@@ -151,6 +151,12 @@ void GraspParams::validate() const {
   nonneg(centre_weight, "centre_weight");
   nonneg(clearance_weight, "clearance_weight");
   nonneg(clearance_cap, "clearance_cap");
+  pos(rim_band, "rim_band");
+  pos(max_rim_width, "max_rim_width");
+  pos(rim_grip_depth, "rim_grip_depth");
+  check(num_rim_rays >= 1 && num_rim_rays <= 360, "num_rim_rays", num_rim_rays,
+        "an integer in [1, 360]");
+  nonneg(rim_penalty, "rim_penalty");
 }
 
 Vec3d GraspCandidate::axis() const {
@@ -188,6 +194,13 @@ std::string GraspResult::summary(int max_reasons) const {
     s << ": " << r.reason;
   }
   if (static_cast<int>(rejected.size()) > n) s << "; (" << rejected.size() - n << " more)";
+  // A hollow object's rim rejections come after the ordinary ones: name the first, which says
+  // why even the rim would not do.
+  for (std::size_t i = static_cast<std::size_t>(n); i < rejected.size(); ++i)
+    if (rejected[i].reason.rfind("rim:", 0) == 0) {
+      s << "; first " << fmt("yaw %.1f deg ", rejected[i].yaw * 180 / kPi) << rejected[i].reason;
+      break;
+    }
   return s.str();
 }
 
@@ -255,6 +268,11 @@ struct AxisView {
   }
 };
 
+std::string check_hand(const AxisView& view, double a_lo, double a_hi, double b_c, double top,
+                       double tcp_z, const Mat& object, const std::vector<Mat>& others,
+                       const GraspParams& params, const Eigen::Vector2d& footprint_centre,
+                       GraspCandidate* out);
+
 // One candidate: the axis, shifted sideways by `shift` from the middle of the object's extent
 // across it. Returns "" and fills *out when feasible, else the reason it is not.
 std::string evaluate(const AxisView& view, double shift, const Mat& object,
@@ -296,6 +314,23 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
     return fmt("fingertips at z %.3f m, below the table clearance %.3f m", tcp_z,
                params.table_clearance);
 
+  return check_hand(view, a_lo, a_hi, b_c, top, tcp_z, object, others, params, footprint_centre,
+                    out);
+}
+
+// The tests every candidate passes once its width [a_lo, a_hi] along view.u, its centre b_c
+// across, the object's top and the fingertip height are known: the fingers' and the palm's sweeps
+// must hold none of the object's own points and keep obstacle_margin from the others'. Fills
+// *out (the ordinary score) and returns "" when feasible, else the reason.
+// object (N, 3), the cloud view was built from; others[j] (M_j, 3).
+std::string check_hand(const AxisView& view, double a_lo, double a_hi, double b_c, double top,
+                       double tcp_z, const Mat& object, const std::vector<Mat>& others,
+                       const GraspParams& params, const Eigen::Vector2d& footprint_centre,
+                       GraspCandidate* out) {
+  const double half_depth = params.finger_depth / 2;
+  const double width = a_hi - a_lo;
+  const double opening = width + 2 * params.margin;
+  const double grip = top - tcp_z;
   const double a_c = (a_lo + a_hi) / 2;
   std::vector<Sweep> sweeps{Sweep{a_c - opening / 2 - params.finger_width, a_c - opening / 2,
                                   b_c - half_depth, b_c + half_depth, tcp_z},
@@ -343,6 +378,155 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
   return "";
 }
 
+// The rim of a hollow object, as its cloud shows it.
+struct Rim {
+  double top = 0;      // metres, the highest point's z
+  double r_inner = 0;  // metres from the footprint centre: the ring's inner radius (a low quantile)
+  double r_outer = 0;  // metres: the ring's outer radius
+  double band = 0;     // metres: the rim band used, rim_band or less for a shallow object
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // the ring's centre (xy)
+};
+
+// The centre of a circle fitted to the points' xy by algebraic least squares (x^2 + y^2 + D x +
+// E y + F = 0, linear in D, E, F): a rim seen only in part, or a mug whose handle pulls the
+// footprint's extents off centre, still gives the ring's own centre. Falls back to `fallback`
+// when the fit is degenerate (fewer than 3 points, or collinear). xy (K) points.
+Eigen::Vector2d circle_centre(const std::vector<Eigen::Vector2d>& xy,
+                              const Eigen::Vector2d& fallback) {
+  if (xy.size() < 3) return fallback;
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector2d& p : xy) {
+    const Eigen::Vector2d d = p - fallback;  // relative to a nearby point: better conditioned
+    const Eigen::Vector3d row(d.x(), d.y(), 1);
+    ata += row * row.transpose();
+    atb -= row * d.squaredNorm();
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+  if (ldlt.info() != Eigen::Success || std::abs(ata.determinant()) < 1e-18) return fallback;
+  const Eigen::Vector3d def = ldlt.solve(atb);
+  const Eigen::Vector2d c = fallback + Eigen::Vector2d(-def.x() / 2, -def.y() / 2);
+  return c.allFinite() && (c - fallback).norm() < 0.1 ? c : fallback;
+}
+
+// Whether the object looks hollow seen from above: the points within rim_band of its top form a
+// ring (few of them near the middle, where a solid top would have as many as
+// anywhere), spread around it (a partial view still shows the rim's top face all round), and
+// there are clearly lower points inside the ring (the cavity's wall or floor). A solid top, a
+// box's or a cylinder's, fills the disc and fails the ring test.
+// The ring's centre is fitted to the band's points (circle_centre). object (N, 3), N >= 1;
+// footprint_centre (xy). Fills *rim when hollow.
+bool find_rim(const Mat& object, const Eigen::Vector2d& footprint_centre, const GraspParams& params,
+              Rim* rim) {
+  double top = -kInf;
+  for (Index i = 0; i < object.rows(); ++i) top = std::max(top, static_cast<double>(object(i, 2)));
+  // A shallow bowl (2 cm) has its floor within two bands of the rim: the band shrinks with the
+  // height so that the cavity still shows below it.
+  const double band = std::min(params.rim_band, top / 4);
+  std::vector<Eigen::Vector2d> band_xy;  // (K) the band points' xy
+  for (Index i = 0; i < object.rows(); ++i)
+    if (object(i, 2) >= top - band) band_xy.emplace_back(object(i, 0), object(i, 1));
+  const Eigen::Vector2d centre = circle_centre(band_xy, footprint_centre);
+  std::vector<double> radii;  // (K) band points' distances from the centre
+  constexpr int kSectors = 8;
+  std::array<int, kSectors> sector{};
+  for (Index i = 0; i < object.rows(); ++i) {
+    if (object(i, 2) < top - band) continue;
+    const Eigen::Vector2d d = Eigen::Vector2d(object(i, 0), object(i, 1)) - centre;
+    radii.push_back(d.norm());
+    const double t = std::atan2(d.y(), d.x()) + kPi;  // [0, 2 pi]
+    ++sector[static_cast<std::size_t>(
+        std::min(kSectors - 1, static_cast<int>(t / (2 * kPi) * kSectors)))];
+  }
+  if (static_cast<int>(radii.size()) < 4 * params.min_band_points) return false;
+  std::sort(radii.begin(), radii.end());
+  // Quantiles, not extremes: a stray point inside the ring must not close it.
+  const auto quantile = [&](double q) {
+    return radii[static_cast<std::size_t>(q * static_cast<double>(radii.size() - 1))];
+  };
+  const double r_in = quantile(0.05), r_out = quantile(1.0);
+  // A ring: its inner radius well away from the centre and the band narrow beside the radius.
+  if (r_in < 0.5 * r_out || r_out - r_in > params.max_rim_width) return false;
+  int filled = 0;
+  for (const int c : sector) filled += c >= params.min_band_points ? 1 : 0;
+  if (filled < kSectors * 3 / 4) return false;
+  // The cavity: points clearly below the band and inside the ring's inner radius (a bowl's
+  // sloped wall and floor; a mug's vertical inner wall lies about at that radius, about half of
+  // its points inside it). A solid object's sides lie at or beyond the ring's outer radius.
+  int inside = 0;
+  for (Index i = 0; i < object.rows(); ++i) {
+    if (object(i, 2) >= top - 2 * band) continue;
+    const Eigen::Vector2d d = Eigen::Vector2d(object(i, 0), object(i, 1)) - centre;
+    if (d.norm() < r_in) ++inside;
+  }
+  if (inside < params.min_band_points) return false;
+  rim->top = top;
+  rim->r_inner = r_in;
+  rim->r_outer = r_out;
+  rim->band = band;
+  rim->centre = centre;
+  return true;
+}
+
+// A rim grasp along the ray from the rim's centre at angle `theta` (radians, unwrapped: it picks
+// the side). The wall is the run of strip points (under the fingers, from the fingertips up) that
+// ends at the ray's outermost point, taken inwards while consecutive points lie within
+// half the rim band of each other, so the far wall and the floor stay out of it. Returns "" and
+// fills *out when feasible, else the reason. object (N, 3); others[j] (M_j, 3).
+std::string evaluate_rim(const Mat& object, const std::vector<Mat>& others, const Rim& rim,
+                         double theta, const GraspParams& params, GraspCandidate* out) {
+  const Eigen::Vector2d& centre = rim.centre;
+  const AxisView view(object, theta);
+  const double a0 = view.u.dot(centre), b_c = view.v.dot(centre);
+  const double half_depth = params.finger_depth / 2;
+  // Shallow fingertips: a bowl's inner wall slopes inwards below the rim, towards the inside
+  // finger.
+  const double depth =
+      std::min({params.rim_grip_depth, params.finger_length, params.depth_fraction * rim.top});
+  const double tcp_z = std::max(rim.top - depth, params.table_clearance);
+  const double grip = rim.top - tcp_z;
+  if (grip < params.min_grip_depth - 1e-6)
+    return fmt("rim: top %.3f m leaves a %.3f m grip above the table clearance, expected >= %.3f m",
+               rim.top, grip, params.min_grip_depth);
+  std::vector<double> along;  // (K) strip points' radial coordinates, on this side of the centre
+  for (Index i = 0; i < object.rows(); ++i) {
+    const std::size_t s = static_cast<std::size_t>(i);
+    if (object(i, 2) < tcp_z || std::abs(view.b[s] - b_c) > half_depth + params.margin) continue;
+    if (view.a[s] - a0 > 0) along.push_back(view.a[s]);
+  }
+  if (static_cast<int>(along.size()) < params.min_band_points)
+    return fmt("rim: only %.0f observed points under the fingers, expected >= %.0f",
+               static_cast<double>(along.size()), params.min_band_points);
+  std::sort(along.begin(), along.end());
+  const double a_hi = along.back();
+  double a_lo = a_hi;
+  for (auto it = along.rbegin() + 1; it != along.rend() && a_lo - *it <= rim.band / 2; ++it)
+    a_lo = *it;
+  const double width = a_hi - a_lo;
+  if (width > params.max_rim_width)
+    return fmt("rim: wall %.3f m thick along the ray, expected <= %.3f m", width,
+               params.max_rim_width);
+  // The wall must be the rim's: from the ray's outermost point inwards to about the ring's
+  // inner radius (the strip's ends reach a little further in, where the ring curves away).
+  if (a_hi - a0 < rim.r_inner)
+    return fmt("rim: the ray's outermost point is %.3f m from the centre, inside the rim at %.3f m",
+               a_hi - a0, rim.r_inner);
+  const double opening = width + 2 * params.margin;
+  if (opening > params.max_opening)
+    return fmt("rim: opening %.3f m (width %.3f m + 2 x margin) exceeds the gripper's %.3f m",
+               opening, width, params.max_opening);
+  if (const std::string why =
+          check_hand(view, a_lo, a_hi, b_c, rim.top, tcp_z, object, others, params, centre, out);
+      !why.empty())
+    return "rim: " + why;
+  out->yaw = wrap_half(theta);
+  out->rim = true;
+  // Below every ordinary grasp; among rims, thin walls and room around the hand first.
+  out->score = -params.rim_penalty - width +
+               params.clearance_weight * std::min(out->clearance, params.clearance_cap);
+  return "";
+}
+
 }  // namespace
 
 GraspResult plan_grasps(const Mat& object, const std::vector<Mat>& others,
@@ -380,6 +564,19 @@ GraspResult plan_grasps(const Mat& object, const std::vector<Mat>& others,
         result.candidates.push_back(g);
       else
         result.rejected.push_back({yaw, shift, why});
+    }
+  }
+  // Rim grasps, after every ordinary candidate (their rejections follow the ordinary ones).
+  Rim rim;
+  if (params.rim_grasps && find_rim(object, centre, params, &rim)) {
+    for (int k = 0; k < params.num_rim_rays; ++k) {
+      const double theta = minor + 2 * kPi * k / params.num_rim_rays;
+      GraspCandidate g;
+      const std::string why = evaluate_rim(object, others, rim, theta, params, &g);
+      if (why.empty())
+        result.candidates.push_back(g);
+      else
+        result.rejected.push_back({wrap_half(theta), 0, why});
     }
   }
   std::stable_sort(

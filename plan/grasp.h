@@ -16,6 +16,17 @@
 // when a finger at the open width would sit in
 // the object's own points.
 //
+// Rim grasps. A bowl (or any open container) is often wider than the stroke across, yet its wall
+// is thin: it is grasped by the rim, the closing axis radial, one finger inside the cavity and one
+// outside, pinching the wall. An object counts as hollow when the points within rim_band of its
+// top (at most a quarter of its height, for shallow bowls) form a ring around the footprint centre
+// and there are clearly lower points inside the ring's inner radius (the cavity, as a camera sees
+// it from above). Then, for num_rim_rays directions around the centre, the wall's radial extent
+// along the ray (the points in a strip under the fingers, from the fingertips up) gives the width;
+// the fingertips go only rim_grip_depth below the top, since a sloped inner wall closes in on the
+// inside finger further down. Rim grasps pass the same finger, palm and obstacle tests, and score
+// rim_penalty below the others, so they are used only when an object has no ordinary grasp.
+//
 // Conventions. The closing axis is a direction in the table plane, yaw radians from +x, wrapped
 // to (-pi/2, pi/2] (the gripper is symmetric, yaw and yaw + pi are the same grasp). "tcp" is the
 // point midway between the two fingertips (the bottom faces of the finger boxes).
@@ -55,6 +66,13 @@ struct GraspParams {
   double centre_weight = 1.0;
   double clearance_weight = 0.5;
   double clearance_cap = 0.03;
+  // Rim grasps of hollow objects (see the header comment); false: ordinary grasps only.
+  bool rim_grasps = true;
+  double rim_band = 0.01;         // metres below the top that count as the rim
+  double max_rim_width = 0.02;    // metres: a thicker "wall" is not a rim
+  double rim_grip_depth = 0.015;  // metres: fingertips at most this far below the rim top
+  int num_rim_rays = 12;          // radial closing directions around the footprint centre
+  double rim_penalty = 1.0;       // score subtracted from a rim grasp (ranks it last)
 
   // Throws nerp::Error naming the field and value (e.g. "grasp.margin: expected ...").
   void validate() const;
@@ -69,6 +87,7 @@ struct GraspCandidate {
   double clearance = 0;      // metres from the hand's sweeps to the nearest other point (inf: none)
   double centre_offset = 0;  // metres from the footprint centre (xy)
   double grip_depth = 0;     // metres of object between the fingers (object top - tcp z)
+  bool rim = false;          // a rim grasp: object_width is the wall's, the axis radial
 
   // Unit closing axis (cos yaw, sin yaw, 0) in the table frame.
   Vec3d axis() const;

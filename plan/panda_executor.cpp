@@ -237,6 +237,12 @@ GraspParams grasp_from_config(const Config& s, GraspParams g) {
   g.centre_weight = s.get_double("centre_weight", g.centre_weight, 0.0, 1e6);
   g.clearance_weight = s.get_double("clearance_weight", g.clearance_weight, 0.0, 1e6);
   g.clearance_cap = s.get_double("clearance_cap", g.clearance_cap, 0.0, 1.0);
+  g.rim_grasps = s.get_bool("rim_grasps", g.rim_grasps);
+  g.rim_band = s.get_double("rim_band", g.rim_band, 0.0, 1.0);
+  g.max_rim_width = s.get_double("max_rim_width", g.max_rim_width, 0.0, 1.0);
+  g.rim_grip_depth = s.get_double("rim_grip_depth", g.rim_grip_depth, 0.0, 1.0);
+  g.num_rim_rays = s.get_int("num_rim_rays", g.num_rim_rays, 1, 360);
+  g.rim_penalty = s.get_double("rim_penalty", g.rim_penalty, 0.0, 1e6);
   return g;
 }
 

@@ -80,6 +80,45 @@ Mat sample_cylinder(double x, double y, double radius, double height, int n, Rng
   return out;
 }
 
+// A bowl at (x, y) like sim::make_shape's: outer wall r(z) = rf + (R - rf) sin(pi/2 z / H), the
+// inner wall `thick` inside it, the rim's top face at z = H, the floor at z = thick. Points are
+// sampled about uniformly in z (walls), radius (rim) and area (floor). With `view` non-zero (the
+// direction towards the camera), wall points whose outward normal faces away from it are dropped
+// (the far outer wall, the near inner wall): a one-sided view. Returns (n', 3), table frame.
+Mat sample_bowl(double x, double y, double R, double H, double thick, double rf, int n, Rng& rng,
+                const Vec3d& view = Vec3d::Zero()) {
+  const auto outer = [&](double z) { return rf + (R - rf) * std::sin(kPi / 2 * z / H); };
+  std::vector<Vec3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double t = rng.uniform(0, 2 * kPi);
+    const Vec3d radial(std::cos(t), std::sin(t), 0);
+    const double kind = rng.uniform();
+    double r = 0, z = 0;
+    Vec3d normal = Vec3d::UnitZ();
+    if (kind < 0.15) {  // rim top
+      r = rng.uniform(R - thick, R);
+      z = H;
+    } else if (kind < 0.5) {  // outer wall
+      z = rng.uniform(0, H);
+      r = outer(z);
+      normal = radial;
+    } else if (kind < 0.85) {  // inner wall
+      z = rng.uniform(thick, H);
+      r = outer(z) - thick;
+      normal = -radial;
+    } else {  // floor
+      r = (outer(thick) - thick) * std::sqrt(rng.uniform());
+      z = thick;
+    }
+    if (!view.isZero() && normal.z() == 0 && normal.dot(view) <= 0) continue;
+    pts.push_back(Vec3d(x, y, 0) + r * radial + Vec3d(0, 0, z));
+  }
+  Mat out(static_cast<Index>(pts.size()), 3);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    out.row(static_cast<Index>(i)) = pts[i].cast<float>().transpose();
+  return out;
+}
+
 // Angle between two closing axes (undirected), radians in [0, pi/2].
 double axis_angle(double a, double b) {
   return std::abs(sim::wrap_angle(2 * (a - b))) / 2;
@@ -291,6 +330,122 @@ TEST(Grasp, GripperBoxesSitAtTheOpenWidth) {
   EXPECT_NEAR(pose.linear().determinant(), 1, 1e-12);
 }
 
+TEST(Grasp, BowlWiderThanTheGripperIsGraspedByItsRim) {
+  Rng rng(11);
+  // 10 cm across, 4 cm tall, a 5 mm wall: seen from one side at 55 degrees elevation.
+  const double x = 0.1, y = -0.05, R = 0.05, H = 0.04, thick = 0.005;
+  const double el = deg(55);
+  const Vec3d view(-std::cos(el) * std::cos(deg(20)), -std::cos(el) * std::sin(deg(20)),
+                   std::sin(el));
+  const Mat cloud = sample_bowl(x, y, R, H, thick, 0.025, 4000, rng, view);
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  for (const GraspCandidate& g : r.candidates) {
+    EXPECT_TRUE(g.rim);
+    EXPECT_LE(g.opening, params.max_opening);
+    EXPECT_LT(g.object_width, params.max_rim_width);
+    // On the rim band (the strip's curvature and the wall's slope widen it a little)...
+    const Eigen::Vector2d d = g.tcp.head<2>() - Eigen::Vector2d(x, y);
+    EXPECT_GT(d.norm(), R - thick - 0.01) << g.tcp.transpose();
+    EXPECT_LT(d.norm(), R + 0.002) << g.tcp.transpose();
+    // ...closing radially, fingertips shallow below the rim top.
+    EXPECT_LT(axis_angle(g.yaw, std::atan2(d.y(), d.x())), deg(3)) << g.yaw;
+    EXPECT_NEAR(g.tcp.z(), H - params.rim_grip_depth, 1e-3);
+    EXPECT_FALSE(sweep_hits(g, params, cloud, 0)) << "an open finger overlaps the bowl";
+  }
+  // Most directions around the rim work, from the seen and the unseen side alike.
+  EXPECT_GE(r.candidates.size(), static_cast<std::size_t>(params.num_rim_rays / 2))
+      << r.summary(20);
+  // Without rim grasps it is too wide.
+  GraspParams no_rim = params;
+  no_rim.rim_grasps = false;
+  const GraspResult none = plan_grasps(cloud, {}, kTable, no_rim);
+  EXPECT_TRUE(none.empty());
+  EXPECT_NE(none.summary().find("exceeds"), std::string::npos) << none.summary();
+}
+
+TEST(Grasp, ShallowBowlIsGraspedByItsRim) {
+  Rng rng(15);
+  // 9 cm across and only 2.1 cm tall: the floor lies within two 1 cm bands of the rim, so the
+  // band shrinks with the height; the fingertips go half the height down at most.
+  const double R = 0.045, H = 0.021;
+  const Mat cloud = sample_bowl(0, 0, R, H, 0.005, 0.017, 4000, rng, Vec3d(0.5, 0.3, 0.8));
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  for (const GraspCandidate& g : r.candidates) {
+    EXPECT_TRUE(g.rim);
+    EXPECT_LE(g.opening, params.max_opening);
+    EXPECT_GT(g.tcp.head<2>().norm(), R - 0.015) << g.tcp.transpose();
+    EXPECT_LT(g.tcp.head<2>().norm(), R + 0.002) << g.tcp.transpose();
+    EXPECT_NEAR(g.tcp.z(), H - params.depth_fraction * H, 1e-3);
+    EXPECT_FALSE(sweep_hits(g, params, cloud, 0));
+  }
+}
+
+TEST(Grasp, MugIsGraspedByItsRimAboutTheRingsCentre) {
+  Rng rng(16);
+  // A straight-walled mug 6.6 cm across (too wide with the margins) with a handle at +x: the
+  // handle pulls the footprint's extents off the ring's centre, the fitted circle does not.
+  const double x = -0.1, y = 0.05, R = 0.033, H = 0.06;
+  const Mat body = sample_bowl(x, y, R, H, 0.003, R, 4000, rng, Vec3d(-0.4, -0.3, 0.85));
+  const Mat handle = sample_box({x + R + 0.01, y, 0, 0.02, 0.008, 0.03}, 300, rng);
+  Mat cloud(body.rows() + handle.rows(), 3);
+  cloud << body, handle;
+  for (Index i = body.rows(); i < cloud.rows(); ++i) cloud(i, 2) += 0.015f;  // z in [1.5, 4.5] cm
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  for (const GraspCandidate& g : r.candidates) {
+    EXPECT_TRUE(g.rim);
+    EXPECT_LE(g.opening, params.max_opening);
+    const Eigen::Vector2d d = g.tcp.head<2>() - Eigen::Vector2d(x, y);
+    EXPECT_GT(d.norm(), R - 0.01) << g.tcp.transpose();
+    EXPECT_LT(d.norm(), R + 0.002) << g.tcp.transpose();
+    EXPECT_LT(axis_angle(g.yaw, std::atan2(d.y(), d.x())), deg(3)) << g.yaw;
+    EXPECT_FALSE(sweep_hits(g, params, cloud, 0));
+  }
+}
+
+TEST(Grasp, RimGraspsRankBelowOrdinaryOnes) {
+  Rng rng(12);
+  // A 6 cm bowl fits the gripper across: the ordinary grasps come first.
+  const Mat cloud = sample_bowl(0, 0, 0.03, 0.04, 0.004, 0.02, 4000, rng);
+  const GraspResult r = plan_grasps(cloud, {}, kTable);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  EXPECT_FALSE(r.candidates[0].rim);
+  bool seen_rim = false;
+  for (const GraspCandidate& g : r.candidates) {
+    if (g.rim) seen_rim = true;
+    EXPECT_TRUE(g.rim || !seen_rim) << "an ordinary grasp ranked after a rim grasp";
+  }
+  EXPECT_TRUE(seen_rim);
+}
+
+TEST(Grasp, SolidWideCylinderHasNoRimGrasp) {
+  Rng rng(13);
+  const Mat cloud = sample_cylinder(0.05, 0.05, 0.05, 0.05, 4000, rng);
+  const GraspResult r = plan_grasps(cloud, {}, kTable);
+  EXPECT_TRUE(r.empty()) << r.summary();
+  for (const GraspRejection& j : r.rejected) EXPECT_EQ(j.reason.find("rim"), std::string::npos);
+}
+
+TEST(Grasp, NeighbourInTheBowlBlocksTheRimThere) {
+  Rng rng(14);
+  const double R = 0.05, H = 0.04;
+  const Mat cloud = sample_bowl(0, 0, R, H, 0.005, 0.025, 4000, rng);
+  // A tall post just outside the rim at +x: no outside finger fits there.
+  const Mat post = sample_box({R + 0.012, 0, 0, 0.01, 0.03, 0.1}, 1500, rng);
+  const GraspParams params;
+  const GraspResult r = plan_grasps(cloud, {post}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  for (const GraspCandidate& g : r.candidates) {
+    EXPECT_FALSE(sweep_hits(g, params, post, params.obstacle_margin * 0.99));
+    EXPECT_GT(std::abs(std::atan2(g.tcp.y(), g.tcp.x())), deg(20)) << g.tcp.transpose();
+  }
+}
+
 template <typename F>
 std::string error_of(F&& f) {
   try {
@@ -321,6 +476,14 @@ TEST(Grasp, BadInputIsAnError) {
   bad = GraspParams{};
   bad.num_yaws = 1;
   EXPECT_NE(error_of([&] { plan_grasps(cloud, {}, kTable, bad); }).find("grasp.num_yaws"),
+            std::string::npos);
+  bad = GraspParams{};
+  bad.max_rim_width = 0;
+  EXPECT_NE(error_of([&] { plan_grasps(cloud, {}, kTable, bad); }).find("grasp.max_rim_width"),
+            std::string::npos);
+  bad = GraspParams{};
+  bad.num_rim_rays = 0;
+  EXPECT_NE(error_of([&] { plan_grasps(cloud, {}, kTable, bad); }).find("grasp.num_rim_rays"),
             std::string::npos);
 }
 

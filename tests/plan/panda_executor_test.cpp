@@ -145,6 +145,38 @@ TEST(PandaExecutor, GraspsAndPlacesABoxAtTheGoal) {
   expect_no_contact(ex, s.scene, s.world.pose(1));
 }
 
+TEST(PandaExecutor, GraspsABowlWiderThanTheGripperByItsRim) {
+  // 10 cm across: no grasp across it fits the 8 cm stroke, one across its 5 mm wall does.
+  sim::SceneSpec scene = box_and_neighbour();
+  scene.shapes[0] = sim::make_shape(sim::ShapeFamily::kBowl, {0.05, 0.04, 0.005, 0.025},
+                                    Eigen::Vector3f(0.85f, 0.15f, 0.1f));
+  scene.initial[0] = {-0.15, 0.05, 0.0};
+  scene.target[0] = {0.15, 0.0, 0.0};
+  Staged s(scene);
+  ASSERT_GE(s.node, 0);
+  test::GeometricCollision net(0.01f);
+  PandaExecutorParams p;
+  p.record_frames = true;
+  PandaExecutor ex(p, &net);
+  Rng rng(3);
+  const Decision d = s.decision();
+  const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+  ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+  const Eigen::Vector3d at = s.world.pose(1).translation();
+  const sim::PlanarPose& goal = s.scene.target[0];
+  EXPECT_LT(std::hypot(at.x() - goal.x, at.y() - goal.y), 0.01) << at.transpose();
+  EXPECT_TRUE(s.world.colliding_with(1).empty());
+  EXPECT_TRUE(s.world.on_table(1));
+  expect_no_contact(ex, s.scene, s.world.pose(1));
+  // Without rim grasps the same bowl cannot be picked up.
+  Staged s2(scene);
+  p.grasp.rim_grasps = false;
+  PandaExecutor plain(p, &net);
+  const ExecutionResult none = plain.execute(s2.world, request_for(s2, s2.decision(), rng));
+  EXPECT_FALSE(none.ok);
+  EXPECT_EQ(none.mode, "no grasp") << none.failure;
+}
+
 TEST(PandaExecutor, PrefersTheCheapestReachablePlacementPoint) {
   Staged s(box_and_neighbour());
   ASSERT_GE(s.node, 0);
@@ -452,6 +484,21 @@ TEST(PandaExecutor, ShortCloudWidthIsToleratedUpToGraspContactDepth) {
   const auto [tolerant, err] = run(0.005);
   ASSERT_TRUE(tolerant.ok) << tolerant.mode << ": " << tolerant.failure;
   EXPECT_LT(err, 0.01);
+}
+
+TEST(PandaExecutor, RimGraspConfigKeys) {
+  const Config c = Config::parse(
+      "grasp: {rim_grasps: false, rim_band: 0.008, max_rim_width: 0.015, rim_grip_depth: 0.01, "
+      "num_rim_rays: 16, rim_penalty: 2}\n",
+      "panda.yaml");
+  const PandaExecutorParams p = PandaExecutorParams::from_config(c);
+  c.check_unknown_keys();
+  EXPECT_FALSE(p.grasp.rim_grasps);
+  EXPECT_DOUBLE_EQ(p.grasp.rim_band, 0.008);
+  EXPECT_DOUBLE_EQ(p.grasp.max_rim_width, 0.015);
+  EXPECT_DOUBLE_EQ(p.grasp.rim_grip_depth, 0.01);
+  EXPECT_EQ(p.grasp.num_rim_rays, 16);
+  EXPECT_DOUBLE_EQ(p.grasp.rim_penalty, 2);
 }
 
 TEST(PandaExecutor, ConfigKeys) {
