@@ -140,6 +140,7 @@ panda:
                            # (80 random moves: 0.05 m 34 ok / 27 no ik, 0.2 m 59 ok / 4 no ik)
   grasp:                     # plan/grasp.h GraspParams
     margin: 0.005            # opening = object width + 2 margin <= 0.08 (0.01: most objects too wide)
+    rim_grasps: true         # hollow objects (bowls, mugs) by the rim when no ordinary grasp fits
   approach_height: 0.1       # pre-grasp / pre-place this far above
   lift_height: 0.15          # carry the object with its bottom this high above the table
   waypoint_tolerance: 0.005  # MPPI reached a waypoint (TCP position, metres)
