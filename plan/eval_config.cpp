@@ -187,13 +187,18 @@ EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::stri
 
   root.check_unknown_keys();
   c.resolved = root.dump();
-  YAML::Node fp = YAML::Load(c.resolved);
+  c.fingerprint = eval_fingerprint(c.resolved);
+  return c;
+}
+
+std::string eval_fingerprint(const std::string& yaml) {
+  YAML::Node fp = YAML::Load(yaml);
   fp.remove("problems");
   fp.remove("only");
+  fp.remove("seeds");
   YAML::Emitter e;
   e << fp;
-  c.fingerprint = e.c_str();
-  return c;
+  return e.c_str();
 }
 
 }  // namespace nerp::plan

@@ -89,8 +89,9 @@ struct EvalConfig {
   PandaExecutorParams panda;  // section `panda`, read when present or when a method uses it
   int primary_threshold = 0;  // index into episode.thresholds for steps and final error
   std::string resolved;       // Config::dump() of the whole file with overrides and defaults
-  // The resolved config without `problems` and `only`: episodes recorded under one
-  // fingerprint stay valid when more problems or other methods are asked for later.
+  // eval_fingerprint(resolved): episodes recorded under one fingerprint stay valid when more
+  // problems, seeds or other methods are asked for later (an episode is keyed by set, method,
+  // seed and problem, and the tables cover only the ones asked for).
   std::string fingerprint;
 
   // Reads the file, applies "key.sub=value" overrides, validates every key (unknown keys are
@@ -98,5 +99,9 @@ struct EvalConfig {
   //   throws: nerp::Error "<file>: <key>: <problem>".
   static EvalConfig load(const std::string& path, const std::vector<std::string>& overrides);
 };
+
+// A resolved eval config (or an older fingerprint) without `problems`, `only` and `seeds`, the
+// keys a resumed evaluation may change. Throws YAML errors on text that is not YAML.
+std::string eval_fingerprint(const std::string& yaml);
 
 }  // namespace nerp::plan

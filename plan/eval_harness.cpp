@@ -169,10 +169,11 @@ void check_folder(const EvalConfig& c, const EvalOptions& o, std::size_t recorde
   if (!o.resume)
     throw Error(o.out_dir + ": holds an evaluation already (" + std::to_string(recorded) +
                 " episodes recorded); pass --resume to continue it, or use another --out");
-  if (had["fingerprint"].get<std::string>() != c.fingerprint)
+  // Normalised: folders written before seeds could change kept them in the fingerprint.
+  if (eval_fingerprint(had["fingerprint"].get<std::string>()) != c.fingerprint)
     throw Error(meta.string() + ": this folder holds an evaluation of another configuration (" +
                 had.value("config_file", std::string("?")) +
-                "); only `problems` and `only` may change on --resume. Use another --out");
+                "); only `problems`, `seeds` and `only` may change on --resume. Use another --out");
 }
 
 void claim_folder(const EvalConfig& c, const EvalOptions& o) {

@@ -42,11 +42,13 @@ TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
   EXPECT_EQ(c.problem_sets[0].data, "/data/runs/eval/objects-5");
   const EvalConfig all = EvalConfig::load(config_file("table1"), {});
   EXPECT_EQ(all.methods.size(), 5u);  // and NeRP once more with the Panda executor
-  // problems and only do not change what an episode means.
+  // problems, seeds and only do not change what an episode means; a planner key does.
   EXPECT_EQ(c.fingerprint,
             EvalConfig::load(config_file("table1"), {"runs=/data/runs"}).fingerprint);
-  EXPECT_NE(all.fingerprint,
+  EXPECT_EQ(all.fingerprint,
             EvalConfig::load(config_file("table1"), {"seeds=[4,5,6]"}).fingerprint);
+  EXPECT_NE(all.fingerprint,
+            EvalConfig::load(config_file("table1"), {"planner.n_rollouts=8"}).fingerprint);
 }
 
 TEST(EvalConfig, TableThreeAblationSwitches) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -183,8 +185,19 @@ TEST(EvalHarness, ResumeMayChangeProblemsAndMethodsButNotTheRest) {
   const EvalReport fewer = run(tiny_config(dir, {"problems=1"}), out, 1, true);
   EXPECT_EQ(fewer.episodes_run, 0);
   EXPECT_EQ(fewer.summary.rows[0].episodes, 1);
-  // Another seed set (or anything else) is another evaluation.
-  EXPECT_THROW(run(tiny_config(dir, {"seeds=[2]"}), out, 1, true), Error);
+  // Another seed: only its episodes run, and the results cover only it.
+  const EvalReport other_seed = run(tiny_config(dir, {"seeds=[2]", "problems=1"}), out, 1, true);
+  EXPECT_EQ(other_seed.episodes_reused, 0);
+  EXPECT_EQ(other_seed.episodes_run, 2);
+  EXPECT_EQ(other_seed.summary.rows[0].episodes, 1);
+  // A folder written when the fingerprint still held the seeds resumes too.
+  const fs::path meta = fs::path(out) / "eval.json";
+  nlohmann::json j = nlohmann::json::parse(read_file(meta.string()));
+  j["fingerprint"] = "seeds: [1]\n" + j["fingerprint"].get<std::string>();
+  atomic_write(meta.string(), j.dump());
+  EXPECT_EQ(run(tiny_config(dir, {"problems=1"}), out, 1, true).episodes_run, 0);
+  // Anything else is another evaluation.
+  EXPECT_THROW(run(tiny_config(dir, {"episode.max_failed_executions=2"}), out, 1, true), Error);
 }
 
 TEST(EvalHarness, AnInterruptStopsCleanlyAndResumeFinishes) {
