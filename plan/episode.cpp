@@ -170,10 +170,10 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       // failed step that costs no budget.
       st.object = -1;
       st.execution.ok = false;
-      st.execution.failure = d.node < 0 ? (d.reason.empty() ? "no action" : d.reason)
-                                        : "no scene object under node " + std::to_string(d.node);
       // Counted by mode like an executor's failure, so the tables account for every one.
       st.execution.mode = d.node < 0 ? "no action" : "no object";
+      st.execution.failure = d.node < 0 ? (d.reason.empty() ? st.execution.mode : d.reason)
+                                        : "no scene object under node " + std::to_string(d.node);
       res.failure_modes[st.execution.mode] += 1;
     } else {
       ExecutionRequest req;

@@ -381,8 +381,7 @@ std::string check_hand(const AxisView& view, double a_lo, double a_hi, double b_
 // The rim of a hollow object, as its cloud shows it.
 struct Rim {
   double top = 0;      // metres, the highest point's z
-  double r_inner = 0;  // metres from the footprint centre: the ring's inner radius (a low quantile)
-  double r_outer = 0;  // metres: the ring's outer radius
+  double r_inner = 0;  // metres from the ring's centre: its inner radius (a low quantile)
   double band = 0;     // metres: the rim band used, rim_band or less for a shallow object
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // the ring's centre (xy)
 };
@@ -430,9 +429,8 @@ bool find_rim(const Mat& object, const Eigen::Vector2d& footprint_centre, const 
   std::vector<double> radii;  // (K) band points' distances from the centre
   constexpr int kSectors = 8;
   std::array<int, kSectors> sector{};
-  for (Index i = 0; i < object.rows(); ++i) {
-    if (object(i, 2) < top - band) continue;
-    const Eigen::Vector2d d = Eigen::Vector2d(object(i, 0), object(i, 1)) - centre;
+  for (const Eigen::Vector2d& p : band_xy) {
+    const Eigen::Vector2d d = p - centre;
     radii.push_back(d.norm());
     const double t = std::atan2(d.y(), d.x()) + kPi;  // [0, 2 pi]
     ++sector[static_cast<std::size_t>(
@@ -462,7 +460,6 @@ bool find_rim(const Mat& object, const Eigen::Vector2d& footprint_centre, const 
   if (inside < params.min_band_points) return false;
   rim->top = top;
   rim->r_inner = r_in;
-  rim->r_outer = r_out;
   rim->band = band;
   rim->centre = centre;
   return true;

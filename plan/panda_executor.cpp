@@ -402,9 +402,7 @@ class Run {
                                             int exclude_id) const {
     const sim::PandaDistance d = arm_distance(q, open, exclude_id);
     if (d.distance >= -kContact) return std::nullopt;
-    if (grasped == 0 || d.object != grasped || grasped == exclude_id ||
-        d.distance < -p_.grasp_contact_depth)
-      return d;
+    if (grasped == 0 || d.object != grasped || d.distance < -p_.grasp_contact_depth) return d;
     // The nearest contact is the grasped object within its tolerance: any other?
     const sim::PandaDistance rest = arm_distance(q, open, grasped);
     if (rest.distance >= -kContact) return std::nullopt;

@@ -51,7 +51,7 @@ struct PandaExecutorParams {
   // before it counts as a collision. The grasp's width comes from a partial cloud, so the hidden
   // side can stick out a few mm past an open finger; a real hand nudges the object, the
   // kinematic one passes through it. 0 = any contact fails. (20 small-object problems: 0 -> 5 mm
-  // took "no ik" failures from 35 to see README.)
+  // took "no ik" failures from 35 to 31 and Panda success from 20% to 25%.)
   double grasp_contact_depth = 0.005;
   double collision_threshold = 0.5;  // u_ξ probability above which the held object collides
   double collision_margin = 0.02;    // bounding spheres farther apart skip the net

@@ -144,6 +144,18 @@ bool sweep_hits(const GraspCandidate& g, const GraspParams& p, const Mat& points
 
 const sim::TableSpec kTable;
 
+// The checks every rim grasp of a ring centred at `centre` passes: a rim grasp within the
+// stroke, its tcp on the rim band (r_lo, r_hi) from the centre, no open finger in `cloud`.
+void expect_on_rim(const GraspCandidate& g, const GraspParams& params, const Mat& cloud,
+                   const Eigen::Vector2d& centre, double r_lo, double r_hi) {
+  EXPECT_TRUE(g.rim);
+  EXPECT_LE(g.opening, params.max_opening);
+  const double r = (g.tcp.head<2>() - centre).norm();
+  EXPECT_GT(r, r_lo) << g.tcp.transpose();
+  EXPECT_LT(r, r_hi) << g.tcp.transpose();
+  EXPECT_FALSE(sweep_hits(g, params, cloud, 0)) << "an open finger overlaps the object";
+}
+
 TEST(Grasp, BoxClosesAlongItsShortSide) {
   Rng rng(1);
   const BoxShape box{0.1, -0.05, deg(30)};
@@ -342,17 +354,13 @@ TEST(Grasp, BowlWiderThanTheGripperIsGraspedByItsRim) {
   const GraspResult r = plan_grasps(cloud, {}, kTable, params);
   ASSERT_FALSE(r.empty()) << r.summary();
   for (const GraspCandidate& g : r.candidates) {
-    EXPECT_TRUE(g.rim);
-    EXPECT_LE(g.opening, params.max_opening);
-    EXPECT_LT(g.object_width, params.max_rim_width);
     // On the rim band (the strip's curvature and the wall's slope widen it a little)...
-    const Eigen::Vector2d d = g.tcp.head<2>() - Eigen::Vector2d(x, y);
-    EXPECT_GT(d.norm(), R - thick - 0.01) << g.tcp.transpose();
-    EXPECT_LT(d.norm(), R + 0.002) << g.tcp.transpose();
+    expect_on_rim(g, params, cloud, {x, y}, R - thick - 0.01, R + 0.002);
+    EXPECT_LT(g.object_width, params.max_rim_width);
     // ...closing radially, fingertips shallow below the rim top.
+    const Eigen::Vector2d d = g.tcp.head<2>() - Eigen::Vector2d(x, y);
     EXPECT_LT(axis_angle(g.yaw, std::atan2(d.y(), d.x())), deg(3)) << g.yaw;
     EXPECT_NEAR(g.tcp.z(), H - params.rim_grip_depth, 1e-3);
-    EXPECT_FALSE(sweep_hits(g, params, cloud, 0)) << "an open finger overlaps the bowl";
   }
   // Most directions around the rim work, from the seen and the unseen side alike.
   EXPECT_GE(r.candidates.size(), static_cast<std::size_t>(params.num_rim_rays / 2))
@@ -375,12 +383,8 @@ TEST(Grasp, ShallowBowlIsGraspedByItsRim) {
   const GraspResult r = plan_grasps(cloud, {}, kTable, params);
   ASSERT_FALSE(r.empty()) << r.summary();
   for (const GraspCandidate& g : r.candidates) {
-    EXPECT_TRUE(g.rim);
-    EXPECT_LE(g.opening, params.max_opening);
-    EXPECT_GT(g.tcp.head<2>().norm(), R - 0.015) << g.tcp.transpose();
-    EXPECT_LT(g.tcp.head<2>().norm(), R + 0.002) << g.tcp.transpose();
+    expect_on_rim(g, params, cloud, {0, 0}, R - 0.015, R + 0.002);
     EXPECT_NEAR(g.tcp.z(), H - params.depth_fraction * H, 1e-3);
-    EXPECT_FALSE(sweep_hits(g, params, cloud, 0));
   }
 }
 
@@ -398,13 +402,9 @@ TEST(Grasp, MugIsGraspedByItsRimAboutTheRingsCentre) {
   const GraspResult r = plan_grasps(cloud, {}, kTable, params);
   ASSERT_FALSE(r.empty()) << r.summary();
   for (const GraspCandidate& g : r.candidates) {
-    EXPECT_TRUE(g.rim);
-    EXPECT_LE(g.opening, params.max_opening);
+    expect_on_rim(g, params, cloud, {x, y}, R - 0.01, R + 0.002);
     const Eigen::Vector2d d = g.tcp.head<2>() - Eigen::Vector2d(x, y);
-    EXPECT_GT(d.norm(), R - 0.01) << g.tcp.transpose();
-    EXPECT_LT(d.norm(), R + 0.002) << g.tcp.transpose();
     EXPECT_LT(axis_angle(g.yaw, std::atan2(d.y(), d.x())), deg(3)) << g.yaw;
-    EXPECT_FALSE(sweep_hits(g, params, cloud, 0));
   }
 }
 

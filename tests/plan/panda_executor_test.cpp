@@ -478,7 +478,7 @@ TEST(PandaExecutor, ShortCloudWidthIsToleratedUpToGraspContactDepth) {
     const double err = std::hypot(at.x() - scene.target[0].x, at.y() - scene.target[0].y);
     return std::make_pair(r, err);
   };
-  const auto [strict, strict_err] = run(0.0);
+  const ExecutionResult strict = run(0.0).first;
   EXPECT_FALSE(strict.ok);
   EXPECT_EQ(strict.mode, "no ik") << strict.failure;
   const auto [tolerant, err] = run(0.005);
