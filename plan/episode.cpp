@@ -96,8 +96,9 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
   PerceivedTarget target;  // the target view, rendered and segmented once
   if (policy.uses_perception()) {
     const sim::World target_world = sim::build_world(scene, scene.target);
-    target = perceive_target(train::render_view(target_world, next_pose(), params.view, noise),
-                             params.perception);
+    const ViewGeometry view{params.view.camera.scaled(params.view.render_scale), next_pose()};
+    target = perceive_target(train::render_view(target_world, view.pose, params.view, noise),
+                             params.perception, &view);
   }
   auto errors = [&] {  // (K) ||true centre - target centre||
     std::vector<double> e(static_cast<std::size_t>(K));
@@ -122,8 +123,9 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
     double perception_s = 0;
     if (policy.uses_perception()) {
       const auto t0 = Clock::now();
-      per =
-          perceive(train::render_view(world, pose, params.view, noise), target, params.perception);
+      const ViewGeometry view{params.view.camera.scaled(params.view.render_scale), pose};
+      per = perceive(train::render_view(world, pose, params.view, noise), target, params.perception,
+                     &view);
       perception_s = std::chrono::duration<double>(Clock::now() - t0).count();
     }
     if (h < 0) {  // Algorithm 1 lines 2-3: the budget from the first segmentation

@@ -69,6 +69,7 @@ PerceptionParams PerceptionParams::from_config(const Config& section) {
           ? graph::NodePosition::Kind::kTop
           : graph::NodePosition::Kind::kCentroid;
   p.node_position.top_band = section.get_double("top_band", p.node_position.top_band, 0.0, 1.0);
+  p.registration = RegistrationParams::from_config(section.section("registration"));
   const Config f = section.section("features");
   graph::ObjectDescriptorParams& d = p.features.descriptor;
   p.features.max_cost = f.get_double("max_cost", p.features.max_cost, 1e-9, 1.0);
@@ -93,17 +94,18 @@ double Perceived::error() const {
   return e;
 }
 
-PerceivedTarget perceive_target(const graph::ObservedCloud& target,
-                                const PerceptionParams& params) {
+PerceivedTarget perceive_target(const graph::ObservedCloud& target, const PerceptionParams& params,
+                                const ViewGeometry* view) {
   graph::validate(target, "perceive: target view", needs_ids(params));
   PerceivedTarget t;
   t.segments = graph::segment(target, params.segmentation);
   for (const auto& s : t.segments) t.ids.push_back(majority_id(s, target));
+  if (view && params.registration.enabled) t.image = make_label_image(target, t.segments, *view);
   return t;
 }
 
 Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& target,
-                   const PerceptionParams& params) {
+                   const PerceptionParams& params, const ViewGeometry* view) {
   graph::validate(current, "perceive: current view", needs_ids(params));
   Perceived out;
   out.current_segments = graph::segment(current, params.segmentation);
@@ -126,6 +128,19 @@ Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& t
     out.target_clouds.push_back(out.target_segments[ts].points);
     // Instance id k + 1 is scene object k (sim::build_world).
     out.node_object.push_back(current_ids[cs] > 0 ? current_ids[cs] - 1 : -1);
+  }
+  if (view && target.image && params.registration.enabled && out.num_nodes() > 0) {
+    const LabelImage image = make_label_image(current, out.current_segments, *view);
+    for (int i = 0; i < out.num_nodes(); ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      const Vec3 p_t = out.graph.nodes.block<1, 3>(i, 0).transpose();
+      const Vec3 p_T = out.graph.nodes.block<1, 3>(i, 3).transpose();
+      const Registration r = register_translation(
+          image, out.graph.current_segment[ii], out.clouds[ii], *target.image,
+          out.graph.target_segment[ii], out.target_clouds[ii], p_T - p_t, params.registration);
+      out.graph.nodes.block<1, 3>(i, 3) = (p_t + r.delta).transpose();
+      out.registration.push_back(r);
+    }
   }
   return out;
 }

@@ -6,6 +6,7 @@
 // they carry the renderer's instance ids; perception-based planners never read them except
 // through `node_object`, which stands for "the robot grasps the object under that segment" and
 // is used only by the executor and by diagnostics.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "graph/alignment.h"
 #include "graph/scene_graph.h"
 #include "graph/segmentation.h"
+#include "plan/view_registration.h"
 
 namespace nerp::plan {
 
@@ -24,10 +26,13 @@ struct PerceptionParams {
   AlignmentMethod alignment = AlignmentMethod::kFeatures;  // oracle: by instance id
   graph::AlignmentParams features;                         // the feature alignment's settings
   graph::NodePosition node_position;                       // centroid (the paper's) | top
+  // Not in the paper: p_T of every node moved so that p_T - p_t is the translation the two
+  // views agree on (plan/view_registration.h); needs both views' cameras.
+  RegistrationParams registration;
 
   // Keys: segmentation.{method, oracle_min_points, pcl.*}, alignment (oracle|features),
-  // features.{max_cost, ...}, node_position (centroid|top), top_band. Throws nerp::Error naming the
-  // file and key.
+  // features.{max_cost, ...}, node_position (centroid|top), top_band, registration.*. Throws
+  // nerp::Error naming the file and key.
   static PerceptionParams from_config(const Config& section);
 };
 
@@ -40,6 +45,8 @@ struct Perceived {
   // (n) scene object index (instance id - 1) of the majority of node i's current points, or -1
   // when the cloud has no ids. Simulation only: the executor's "object under the gripper".
   std::vector<int> node_object;
+  // (n) node i's view registration (registration.enabled with both views' cameras), else empty.
+  std::vector<Registration> registration;
 
   int num_nodes() const { return graph.num_nodes(); }
   // e = sum_i ||p_t,i - p_T,i|| over the nodes (Algorithm 1's ComputeError), metres.
@@ -56,11 +63,16 @@ Perceived perceive(const graph::ObservedCloud& current, const graph::ObservedClo
 // episode, so the runner segments it once and perceives every current view against it.
 struct PerceivedTarget {
   std::vector<graph::Segment> segments;
-  std::vector<int> ids;  // (segments) majority instance id, -1 when the cloud has no ids
+  std::vector<int> ids;             // (segments) majority instance id, -1 when the cloud has no ids
+  std::optional<LabelImage> image;  // with a view geometry and registration.enabled
 };
-PerceivedTarget perceive_target(const graph::ObservedCloud& target, const PerceptionParams& params);
+// view: where the target observation was taken (null: unknown; no registration).
+PerceivedTarget perceive_target(const graph::ObservedCloud& target, const PerceptionParams& params,
+                                const ViewGeometry* view = nullptr);
 // The same as perceive(current, target cloud, params) with the target segmented beforehand.
+// view: where the current observation was taken; with target.image and registration.enabled
+// every node's p_T is set to p_t + the registered translation.
 Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& target,
-                   const PerceptionParams& params);
+                   const PerceptionParams& params, const ViewGeometry* view = nullptr);
 
 }  // namespace nerp::plan

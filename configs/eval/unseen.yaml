@@ -99,6 +99,8 @@ episode:
       oracle_min_points: 1
     alignment: features      # features | oracle
     node_position: top       # not in the paper (configs/plan/nerp.yaml); centroid = its ComputeMean
+    registration:            # not in the paper (configs/plan/nerp.yaml): p_T - p_t as both views agree
+      enabled: true
     features:
       max_cost: 0.5
   camera:

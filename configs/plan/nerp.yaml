@@ -63,6 +63,16 @@ episode:
                              # top_band of the highest; the top is seen from every camera, so p_T - p_t does not carry
                              # the partial view's bias (30 eval problems: 5 mm success 70% -> 80%, steps 10.0 -> 7.9)
     top_band: 0.01
+    registration:            # NOT in the paper: p_T moved so that p_T - p_t is the translation both views agree on
+      enabled: true          # (plan/view_registration.h): points the other camera could not see (cut by the image
+                             # border, hidden by a neighbour) do not vote, so the border/occlusion bias of the two
+                             # partial views is gone (50 eval problems, seed 1: 5 mm success 76% -> 98%)
+      window: 0.04           # search p_T - p_t +- this (metres) in x and y
+      coarse_step: 0.004     # first grid step; two finer grids follow (1 mm, 0.25 mm)
+      depth_tolerance: 0.005 # a moved point this close to the depth the other camera measured agrees
+      unknown_cost: 0.2      # cost of a point the other view cannot show (a contradiction costs 1)
+      max_points: 300        # per cloud
+      min_votes: 30          # fewer points seen by both cameras: keep p_T - p_t
     features:
       max_cost: 0.5          # descriptor distance above which two segments never match
   camera:                    # as configs/datagen.yaml (the views the model was trained on)

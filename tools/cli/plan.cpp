@@ -241,7 +241,10 @@ void run_plan(const Args& a) {
     before = std::move(after);
   };
 
-  Rng rng(st.seed);
+  // With --data the episode's stream is nerp eval's, Rng(seed).split(problem), so that
+  // `nerp plan --seed S --problem I` replays the episode eval recorded for seed S, problem I.
+  Rng rng =
+      a.data.empty() ? Rng(st.seed) : Rng(st.seed).split(static_cast<std::uint64_t>(a.problem));
   const plan::EpisodeResult r =
       plan::run_episode(scene, camera_pose, planner, executor, st.episode, rng, observer);
   if (frames) {
@@ -333,7 +336,9 @@ void register_plan(CLI::App& app) {
   c->add_option("--out", a->out, "Output folder (created)")->required();
   c->add_option("--config", a->config,
                 "Plan config (e.g. configs/plan/nerp.yaml); default: built-in defaults");
-  c->add_option("--seed", a->seed, "Seed (overrides 'seed')");
+  c->add_option("--seed", a->seed,
+                "Seed (overrides 'seed'); with --data the episode is nerp eval's for this seed and "
+                "--problem, so an eval episode can be replayed with its pictures");
   c->add_option("--executor", a->executor,
                 "teleport | panda (overrides 'executor'; default: the config's, else teleport)")
       ->check(CLI::IsMember({"teleport", "panda"}));
