@@ -117,6 +117,7 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
 
   EpisodeResult res;
   int h = -1, fails_in_row = 0;
+  std::vector<FailedMove> failed_moves;  // since the last successful execution
   for (;;) {
     const Eigen::Isometry3d pose = next_pose();
     Perceived per;
@@ -150,6 +151,7 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
     ctx.table = &scene.table;
     ctx.horizon_left = h;
     ctx.step = res.actions;
+    ctx.failed_moves = &failed_moves;
     EpisodeStep st;
     st.decision = policy.decide(ctx, rng);
     st.decision.timing.perception = perception_s;
@@ -194,7 +196,12 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
     if (st.execution.ok) {
       h -= 1;
       fails_in_row = 0;
+      failed_moves.clear();  // the scene changed: what failed may fit now
     } else {
+      if (st.object >= 0 && d.node >= 0 && d.node < per.num_nodes()) {
+        const Vec3 from = per.graph.nodes.block<1, 3>(d.node, 0).transpose();
+        failed_moves.push_back({from, from + d.delta});
+      }
       res.failed_executions += 1;
       fails_in_row += 1;  // the horizon is given back (paper IV-C)
     }

@@ -166,6 +166,17 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
       obstacles.push_back(per.current_segments[static_cast<std::size_t>(c)].points);
   checker_.set_scene(per.clouds, *ctx.table, coll, obstacles);
 
+  // The real step does not repeat a move that failed since the scene last changed.
+  auto failed_before = [&](int node, const Vec3& delta) {
+    if (config_.failed_move_radius <= 0 || !ctx.failed_moves) return false;
+    const Vec3 from = per.graph.nodes.block<1, 3>(node, 0).transpose();
+    for (const FailedMove& f : *ctx.failed_moves)
+      if ((from - f.from).head<2>().norm() < 0.02f &&
+          (from + delta - f.to).head<2>().norm() < config_.failed_move_radius)
+        return true;
+    return false;
+  };
+
   std::vector<Rollout> ro(static_cast<std::size_t>(R));
   for (Rollout& x : ro) {
     x.nodes = per.graph.nodes;
@@ -251,7 +262,8 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
         x.collides.assign(static_cast<std::size_t>(B), -1);
         for (int b = 0; b < B; ++b) {
           const Vec3 shift = rr.offsets.row(x.node).transpose() + x.deltas.row(b).transpose();
-          x.off_table[static_cast<std::size_t>(b)] = checker_.on_table(x.node, shift) ? 0 : 1;
+          x.off_table[static_cast<std::size_t>(b)] =
+              checker_.on_table(x.node, shift) && !(s == 0 && failed_before(x.node, shift)) ? 0 : 1;
           if (!x.off_table[static_cast<std::size_t>(b)]) x.order.push_back(b);
         }
         if (goal_net)
@@ -373,7 +385,7 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
   }
   if (best < 0) {
     d.node = -1;
-    d.reason = "every proposal was rejected (off the table or colliding) in " +
+    d.reason = "every proposal was rejected (off the table, colliding or failed before) in " +
                std::to_string(config_.resample_tries) + " tries of " + std::to_string(R) +
                " rollouts";
     return finish();

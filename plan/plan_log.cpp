@@ -106,6 +106,22 @@ nlohmann::json scene_to_json(const sim::SceneSpec& scene) {
           {"objects", objects}};
 }
 
+namespace {
+// Per node: the translation before and after the view registration, its cost there and the
+// points that voted (an empty array when the registration is off).
+nlohmann::json registration_to_json(const std::vector<Registration>& regs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Registration& r : regs)
+    out.push_back({{"delta0", {r.delta0.x(), r.delta0.y(), r.delta0.z()}},
+                   {"delta", {r.delta.x(), r.delta.y(), r.delta.z()}},
+                   {"cost0", r.cost0},
+                   {"cost", r.cost},
+                   {"votes", r.votes},
+                   {"refined", r.refined}});
+  return out;
+}
+}  // namespace
+
 nlohmann::json perception_to_json(const Perceived& p) {
   nlohmann::json sizes = nlohmann::json::array(), target_sizes = nlohmann::json::array();
   for (const auto& s : p.current_segments) sizes.push_back(s.size());
@@ -117,7 +133,8 @@ nlohmann::json perception_to_json(const Perceived& p) {
           {"node_current_segment", p.graph.current_segment},
           {"unmatched_current", p.alignment.unmatched_current},
           {"unmatched_target", p.alignment.unmatched_target},
-          {"observed_error_m", p.error()}};
+          {"observed_error_m", p.error()},
+          {"registration", registration_to_json(p.registration)}};
 }
 
 void write_plan_log(const std::string& path, const PlanLogInfo& info, const sim::SceneSpec& scene,

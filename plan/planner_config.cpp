@@ -33,6 +33,7 @@ PlannerConfig PlannerConfig::from_config(const Config& s) {
   c.placement_radius = s.get_double("placement_radius", c.placement_radius, 0.0, 10.0);
   c.goal_snap_radius = s.get_double("goal_snap_radius", c.goal_snap_radius, 0.0, 10.0);
   c.skip_nodes_at_goal = s.get_bool("skip_nodes_at_goal", c.skip_nodes_at_goal);
+  c.failed_move_radius = s.get_double("failed_move_radius", c.failed_move_radius, 0.0, 10.0);
   c.threads = s.get_int("threads", c.threads, 0, 256);
   return c;
 }

@@ -55,6 +55,12 @@ struct PlannerConfig {
   // stop_tolerance (the expert it imitates never moves an object that is at its goal, so its
   // scores for such nodes are out of distribution). false = Mult(ρ) over every node.
   bool skip_nodes_at_goal = false;
+  // Not in the paper: a move that failed in execution (placement interpenetrated) since the
+  // scene last changed is not proposed again: in the real step (rollout step 0) a proposal
+  // for the same object (its node within 2 cm of where it was) that lands within this radius
+  // of the failed destination is rejected like an off-table one. The world is as it was after
+  // a failed execution, so the same move would fail again and spend another try. 0 = off.
+  double failed_move_radius = 0;
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
   // (0.28 s vs 1.9 s per decision at load 7 on 2 cores).

@@ -18,6 +18,12 @@
 
 namespace nerp::plan {
 
+// A perceived node's executed translation that failed: from its observed position to there.
+struct FailedMove {
+  Vec3 from = Vec3::Zero();  // p_t of the node when it was tried, table frame, metres
+  Vec3 to = Vec3::Zero();    // from + delta
+};
+
 // What a policy may look at for one decision.
 struct DecisionContext {
   const Perceived* perceived = nullptr;   // this view's graph and clouds (perception policies)
@@ -27,6 +33,9 @@ struct DecisionContext {
   const sim::TableSpec* table = nullptr;        // the table top (every policy may know its extents)
   int horizon_left = 0;                         // h: decisions left in the budget
   int step = 0;                                 // actions executed so far in the episode
+  // Moves that failed in execution since the last one that succeeded (the world is unchanged
+  // since), oldest first; null or empty: none.
+  const std::vector<FailedMove>* failed_moves = nullptr;
 };
 
 // Seconds spent in each part of one decision (zero where a policy has no such part). `total` is

@@ -169,7 +169,7 @@ Registration register_translation(const LabelImage& current, int current_segment
   // partial views' difference in centroid height, not a motion, so it is not applied.
   Registration r;
   const Eigen::Vector3d d0(delta0.x(), delta0.y(), 0.0);
-  r.delta = delta0;
+  r.delta0 = r.delta = delta0;
   const Score s0 = score(d0);
   r.cost = r.cost0 = s0.cost;
   r.votes = s0.votes;

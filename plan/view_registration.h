@@ -58,11 +58,12 @@ struct RegistrationParams {
 };
 
 struct Registration {
-  Vec3 delta = Vec3::Zero();  // refined translation (x, y searched; z = delta0.z), table frame
-  double cost = 0;            // mean cost per point at delta (0 = every point consistent)
-  double cost0 = 0;           // the same at delta0
-  int votes = 0;              // points seen consistently or contradicted (not unknown) at delta
-  bool refined = false;       // false: too few votes, delta = delta0
+  Vec3 delta0 = Vec3::Zero();  // the translation it started from (p_T - p_t), table frame
+  Vec3 delta = Vec3::Zero();   // refined translation (x, y searched; z = delta0.z), table frame
+  double cost = 0;             // mean cost per point at delta (0 = every point consistent)
+  double cost0 = 0;            // the same at delta0
+  int votes = 0;               // points seen consistently or contradicted (not unknown) at delta
+  bool refined = false;        // false: too few votes, delta = delta0
 };
 
 // The translation taking current segment `current_segment` (cloud `current_points` (P, 3)) to

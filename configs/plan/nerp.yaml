@@ -46,6 +46,9 @@ planner:
   goal_snap_radius: 0.05     # NOT in the paper (0 = the paper's planner): a proposed delta within this of the
                              # node's imagined p_T - p_t becomes p_T - p_t, in every rollout step, before the checks
   skip_nodes_at_goal: true   # NOT in the paper: the selector's Mult(rho) leaves out nodes already within stop_tolerance
+  failed_move_radius: 0.03   # NOT in the paper: a move that failed in execution is not proposed again (its object to
+                             # within this radius of the same place) until the scene changes; 0 = off (500 problems,
+                             # seed 1: 37 of NeRP's 44 failures were the same failed placement tried three times)
   threads: 1                 # GEMM threads (0 = all): the GEMMs are small, a 2nd core barely helps
 
 episode:

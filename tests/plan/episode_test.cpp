@@ -219,5 +219,49 @@ TEST(Episode, DecisionsWithoutAMoveAreCountedAsFailuresByMode) {
   EXPECT_EQ(r.steps[0].execution.failure, "every proposal rejected");
 }
 
+// A perception policy that sends the first node away from its goal there, and records which
+// failed moves the runner showed it.
+class PerceivedToGoal : public Policy {
+ public:
+  std::string name() const override { return "perceived"; }
+  Decision decide(const DecisionContext& ctx, Rng&) override {
+    seen.push_back(ctx.failed_moves ? *ctx.failed_moves : std::vector<FailedMove>{});
+    Decision d;
+    const Mat& v = ctx.perceived->graph.nodes;
+    for (int i = 0; i < ctx.perceived->num_nodes(); ++i) {
+      const Vec3 delta = (v.block<1, 3>(i, 3) - v.block<1, 3>(i, 0)).transpose();
+      if (delta.head<2>().norm() > 0.003f) {
+        d.node = i;
+        d.delta = Vec3(delta.x(), delta.y(), 0);
+        tried.push_back(v.block<1, 3>(i, 0).transpose());
+        return d;
+      }
+    }
+    d.stop = true;
+    return d;
+  }
+  std::vector<std::vector<FailedMove>> seen;
+  std::vector<Vec3> tried;  // p_t of every node sent
+};
+
+// The runner tells the policy which moves failed since the last success: one after a failure,
+// none again once a move succeeded (the scene changed).
+TEST(Episode, FailedMovesAreShownUntilAMoveSucceeds) {
+  PerceivedToGoal policy;
+  Flaky ex;  // ok, fail, ok, fail, ...
+  EpisodeParams p = quick_params();
+  p.horizon = HorizonMode::kObjectsPlusOne;  // h = 3
+  Rng rng(0);
+  const EpisodeResult r = run_episode(free_goals(), test::test_camera(), policy, ex, p, rng);
+  ASSERT_EQ(r.actions, 5);
+  ASSERT_EQ(policy.seen.size(), 5u);
+  const std::vector<std::size_t> want{0, 0, 1, 0, 1};
+  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_EQ(policy.seen[k].size(), want[k]) << k;
+  // The failed move of decision 2 (index 1), as shown to decision 3: from p_t, by its delta.
+  const FailedMove& f = policy.seen[2][0];
+  EXPECT_LT((f.from - policy.tried[1]).norm(), 1e-6f);
+  EXPECT_LT((f.to - f.from - r.steps[1].decision.delta).norm(), 1e-6f);
+}
+
 }  // namespace
 }  // namespace nerp::plan

@@ -510,6 +510,54 @@ TEST(NerpPlanner, GoalSnapExecutesTheObservedGoalTranslation) {
   }
 }
 
+// A goal move that failed in execution (the world unchanged since) is not proposed again: with
+// the memory on, no proposal of the same node near the failed destination is accepted and the
+// planner moves something else or goes elsewhere; with it off (the paper's), it repeats.
+TEST(NerpPlanner, DoesNotRepeatAMoveThatFailedInExecution) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p =
+      hand_made({{-0.2f, 0, 0}, {0.2f, 0.1f, 0}}, {{-0.1f, -0.1f, 0}, {0.1f, 0.15f, 0}});
+  ScriptedModel model;
+  PlannerConfig cfg = swap_config();
+  cfg.collision = CollisionMode::kNone;
+  cfg.goal_snap_radius = 0.05;
+  Rng first_rng(3);
+  const Decision first = NerpPlanner(cfg, model, nullptr).decide(context(p, table, 4), first_rng);
+  ASSERT_GE(first.node, 0);
+  ASSERT_TRUE(first.to_goal);
+  const Vec3 from = p.graph.nodes.block<1, 3>(first.node, 0).transpose();
+  const std::vector<FailedMove> failed{{from, from + first.delta}};
+  for (const double radius : {0.0, 0.03}) {
+    cfg.failed_move_radius = radius;
+    NerpPlanner planner(cfg, model, nullptr);
+    DecisionContext ctx = context(p, table, 4);
+    ctx.failed_moves = &failed;
+    Rng rng(3);
+    const Decision d = planner.decide(ctx, rng);
+    ASSERT_GE(d.node, 0) << radius;
+    const bool repeats =
+        d.node == first.node && (from + d.delta - failed[0].to).head<2>().norm() < 0.03f;
+    EXPECT_EQ(repeats, radius == 0.0)
+        << "radius " << radius << ": node " << d.node << " delta " << d.delta.transpose();
+    if (radius > 0 && d.node == first.node) {
+      for (Index b = 0; b < d.proposals.rows(); ++b) {
+        if (d.rejected[static_cast<std::size_t>(b)]) continue;
+        EXPECT_GE((from + Vec3(d.proposals.row(b).transpose()) - failed[0].to).head<2>().norm(),
+                  0.03f);
+      }
+    }
+  }
+  // Another object's failure, or the same object from elsewhere, blocks nothing.
+  cfg.failed_move_radius = 0.03;
+  const std::vector<FailedMove> elsewhere{{from + Vec3(0.05f, 0, 0), from + first.delta}};
+  DecisionContext ctx = context(p, table, 4);
+  ctx.failed_moves = &elsewhere;
+  Rng rng(3);
+  const Decision d = NerpPlanner(cfg, model, nullptr).decide(ctx, rng);
+  EXPECT_EQ(d.node, first.node);
+  EXPECT_LT((d.delta - first.delta).norm(), 1e-6f);
+}
+
 // The snap happens before the checks: a snapped δ that lands the object on another one is
 // rejected by the collision model like any proposal (it used to be swapped in after them).
 TEST(NerpPlanner, SnappedProposalsAreCollisionChecked) {
