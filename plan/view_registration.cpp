@@ -12,17 +12,16 @@ namespace {
 // What one projected point says about a candidate translation.
 enum class Vote { kConsistent, kContradicts, kUnknown };
 
-// The pixel a table-frame point falls on and its camera depth (table_to_camera: the view's
-// pose inverted); false when it is behind the camera or outside the image.
-bool project(const sim::CameraIntrinsics& k, const Eigen::Isometry3d& table_to_camera,
-             const Eigen::Vector3d& p, int* pixel, double* z) {
-  const Eigen::Vector3d c = table_to_camera * p;
+// The pixel (row-major index) a camera-frame point falls on; false when it is behind the
+// camera or outside the image. One rule for building the label images and for testing moved
+// points against them, so that a point lands on the pixel it came from.
+bool pixel_of(const sim::CameraIntrinsics& k, const Eigen::Vector3d& c, std::size_t* pixel) {
   if (c.z() <= 1e-6) return false;
   const long u = std::lround(k.fx * c.x() / c.z() + k.cx);
   const long v = std::lround(k.fy * c.y() / c.z() + k.cy);
   if (u < 0 || v < 0 || u >= k.width || v >= k.height) return false;
-  *pixel = static_cast<int>(v * k.width + u);
-  *z = c.z();
+  *pixel =
+      static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width) + static_cast<std::size_t>(u);
   return true;
 }
 
@@ -46,13 +45,8 @@ struct Projector {
   // point_cam: a point in this camera's frame; shift_cam: the translation in that frame.
   Vote vote(const Eigen::Vector3d& point_cam, const Eigen::Vector3d& shift_cam) const {
     const Eigen::Vector3d c = point_cam + shift_cam;
-    if (c.z() <= 1e-6) return Vote::kUnknown;
-    const sim::CameraIntrinsics& k = img->view.camera;
-    const double u = k.fx * c.x() / c.z() + k.cx, v = k.fy * c.y() / c.z() + k.cy;
-    if (!(u > -0.5 && v > -0.5 && u < k.width - 0.5 && v < k.height - 0.5)) return Vote::kUnknown;
-    const std::size_t pix =
-        static_cast<std::size_t>(std::lround(v)) * static_cast<std::size_t>(k.width) +
-        static_cast<std::size_t>(std::lround(u));
+    std::size_t pix = 0;
+    if (!pixel_of(img->view.camera, c, &pix)) return Vote::kUnknown;
     const double d = img->depth[pix];
     if (d <= 0) return Vote::kContradicts;  // the camera saw nothing where the point would be
     if (d < c.z() - tolerance) return Vote::kUnknown;      // hidden behind something nearer
@@ -112,12 +106,11 @@ LabelImage make_label_image(const graph::ObservedCloud& cloud,
     }
   const Eigen::Isometry3d table_to_camera = view.pose.inverse(Eigen::Isometry);
   for (Index i = 0; i < cloud.size(); ++i) {
-    int pix = 0;
-    double z = 0;
-    if (!project(view.camera, table_to_camera, cloud.points.row(i).transpose().cast<double>(), &pix,
-                 &z))
-      continue;
-    const auto p = static_cast<std::size_t>(pix);
+    const Eigen::Vector3d c =
+        table_to_camera * Eigen::Vector3d(cloud.points.row(i).transpose().cast<double>());
+    const double z = c.z();
+    std::size_t p = 0;
+    if (!pixel_of(view.camera, c, &p)) continue;
     if (img.depth[p] > 0 && img.depth[p] <= z) continue;  // keep the nearest (one per pixel)
     img.depth[p] = static_cast<float>(z);
     img.label[p] = owner[static_cast<std::size_t>(i)];

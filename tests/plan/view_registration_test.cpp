@@ -125,8 +125,9 @@ TEST(ViewRegistration, RemovesTheBiasOfAnObjectCutByTheImageBorder) {
   EXPECT_LT(r.cost, r.cost0);
 }
 
-// A taller box right in front of the target hides its lower part in the target view; the
-// naive translation is biased away from the camera, the registration is not.
+// A taller box right in front of the target hides its lower part in the target view: the
+// hidden points must not vote, so the registration stays within 3 mm of the truth and no
+// worse than the top-centroid translation.
 TEST(ViewRegistration, RemovesTheBiasOfAnOccludedTarget) {
   sim::SceneSpec scene = test::make_scene({{-0.2, 0.15, 0.0}, {0.3, -0.25, 0.0}},
                                           {{0.1, 0.05, 0.0}, {0.1, -0.035, 0.0}});
