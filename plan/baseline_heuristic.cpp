@@ -5,24 +5,13 @@
 #include <limits>
 
 #include "core/error.h"
+#include "plan/storage_search.h"
 
 namespace nerp::plan {
 namespace {
 
-// Displacement that takes a node out of every collision query: the checker culls pairs whose
-// bounding boxes are apart, so a node this far away is never paired.
-constexpr float kFarAway = 1.0e4f;
-
 Vec3 current_centroid(const Mat& nodes, const Mat& offsets, int j) {
   return nodes.row(j).head<3>().transpose() + offsets.row(j).transpose();
-}
-
-// (n, 3) offsets with every node but `keep` moved out of reach; `keep` at `keep_offset`.
-Mat only_node(const Mat& offsets, int keep, const Vec3& keep_offset) {
-  Mat o = Mat::Constant(offsets.rows(), 3, 0.0f);
-  o.col(0).setConstant(kFarAway);
-  o.row(keep) = keep_offset.transpose();
-  return o;
 }
 
 }  // namespace
@@ -100,30 +89,14 @@ std::optional<HeuristicStep> heuristic_step(const Mat& nodes, const Mat& offsets
   if (occupants.empty()) return HeuristicStep{i, to_goal, true};
 
   // Storage for a random occupant j: clear of everything where it stands and of i at its
-  // target. Half the queries see the scene as it is, half only i at its target.
+  // target.
   const int j = occupants[rng.below(occupants.size())];
   const Mat i_at_goal = only_node(offsets, i, goal_offset);
-  const Vec3 from = current_centroid(nodes, offsets, j);
-  const double hx = table.half_x(), hy = table.half_y();
-  for (int round = 0; round < p.storage_rounds; ++round) {
-    std::vector<Vec3> deltas;
-    for (int b = 0; b < p.storage_candidates; ++b) {
-      const Vec3 spot(static_cast<float>(rng.uniform(-hx, hx)),
-                      static_cast<float>(rng.uniform(-hy, hy)), from.z());
-      const Vec3 d = spot - from;
-      if (checker.on_table(j, offsets.row(j).transpose() + d)) deltas.push_back(d);
-    }
-    if (deltas.empty()) continue;
-    std::vector<CollisionChecker::Query> q;
-    for (const Vec3& d : deltas) q.push_back({j, offsets.row(j).transpose() + d, &offsets});
-    for (const Vec3& d : deltas) q.push_back({j, offsets.row(j).transpose() + d, &i_at_goal});
-    const std::vector<std::uint8_t> c = checker.collides(q, rng, stats);
-    std::vector<std::size_t> free;
-    for (std::size_t b = 0; b < deltas.size(); ++b)
-      if (!c[b] && !c[b + deltas.size()]) free.push_back(b);
-    if (!free.empty()) return HeuristicStep{j, deltas[free[rng.below(free.size())]], false};
-  }
-  return std::nullopt;
+  const std::optional<Vec3> d =
+      find_storage(nodes, offsets, j, {&offsets, &i_at_goal}, checker, table,
+                   {p.storage_candidates, p.storage_rounds}, rng, stats);
+  if (!d) return std::nullopt;
+  return HeuristicStep{j, *d, false};
 }
 
 HeuristicPolicy::HeuristicPolicy(const HeuristicParams& params, const PairCollisionModel* collision)

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "nn/graph_batch.h"
 #include "plan/placement.h"
+#include "plan/storage_search.h"
 
 namespace nerp::plan {
 namespace {
@@ -93,6 +94,44 @@ int sample_node(const Mat* logits, Index row0, const std::vector<double>& errors
 }
 
 }  // namespace
+
+std::optional<std::pair<int, Vec3>> NerpPlanner::storage_fallback(
+    const Perceived& per, const sim::TableSpec& table, Rng& rng,
+    const std::function<bool(int, const Vec3&)>& failed_before) {
+  const Mat& nodes = per.graph.nodes;  // (n, 6)
+  const auto n = static_cast<int>(nodes.rows());
+  const std::vector<double> err = node_errors(nodes);
+  std::vector<int> pending;
+  for (int i = 0; i < n; ++i)
+    if (err[static_cast<std::size_t>(i)] >= config_.stop_tolerance) pending.push_back(i);
+  // The selector's order (its scores of the observed graph), or a random one.
+  if (config_.selector == SelectorMode::kModel) {
+    const Mat logits = model_.selector_logits(model_.encode(nodes, 1));  // (n, 1)
+    std::stable_sort(pending.begin(), pending.end(),
+                     [&](int a, int b) { return logits(a, 0) > logits(b, 0); });
+  } else {
+    rng.shuffle(pending);
+  }
+  const Mat now = Mat::Zero(n, 3);
+  // Node k alone at its target (the executor settles objects: dz = 0).
+  std::vector<Mat> at_goal(static_cast<std::size_t>(n));
+  for (const int k : pending) {
+    Vec3 to_goal = (nodes.block<1, 3>(k, 3) - nodes.block<1, 3>(k, 0)).transpose();
+    to_goal.z() = 0;
+    at_goal[static_cast<std::size_t>(k)] = only_node(now, k, to_goal);
+  }
+  const StorageSearch search{config_.storage_candidates, config_.storage_rounds};
+  for (const int i : pending) {
+    std::vector<const Mat*> scenes{&now};
+    for (const int k : pending)
+      if (k != i) scenes.push_back(&at_goal[static_cast<std::size_t>(k)]);
+    const std::optional<Vec3> d =
+        find_storage(nodes, now, i, scenes, checker_, table, search, rng, &stats_,
+                     [&](const Vec3& delta) { return failed_before(i, delta); });
+    if (d) return std::make_pair(i, *d);
+  }
+  return std::nullopt;
+}
 
 NerpPlanner::NerpPlanner(const PlannerConfig& config, const PlannerModel& model,
                          const PairCollisionModel* collision)
@@ -384,10 +423,25 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
     }
   }
   if (best < 0) {
+    const std::string why =
+        "every proposal was rejected (off the table, colliding or failed before) in " +
+        std::to_string(config_.resample_tries) + " tries of " + std::to_string(R) + " rollouts";
     d.node = -1;
-    d.reason = "every proposal was rejected (off the table, colliding or failed before) in " +
-               std::to_string(config_.resample_tries) + " tries of " + std::to_string(R) +
-               " rollouts";
+    d.reason = why;
+    if (config_.storage_fallback) {
+      const auto t0 = Clock::now();
+      const std::optional<std::pair<int, Vec3>> f =
+          storage_fallback(per, *ctx.table, r, failed_before);
+      tm.collision += since(t0);
+      if (f) {
+        d.node = f->first;
+        d.delta = f->second;
+        d.fallback = true;
+        d.reason = why + "; storage fallback";
+        d.placement_points = (per.graph.nodes.block<1, 3>(d.node, 0) + d.delta.transpose());
+        d.placement_cost = RowVec::Zero(1);
+      }
+    }
     return finish();
   }
   d.node = first.node;

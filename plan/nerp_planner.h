@@ -11,8 +11,12 @@
 // A rollout ends early once every node is within stop_tolerance. The executed decision is the
 // first step of the rollout with the least final e (ties: the shorter one), with the placement
 // points and cost map of lines 34-38. The rollouts run in lockstep so that every network call
-// covers all of them at once.
+// covers all of them at once. When no rollout has a first step, planner.storage_fallback (not in
+// the paper) moves a node to a free storage spot instead of giving up (Decision::fallback).
+#include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "plan/collision_checker.h"
 #include "plan/model_bundle.h"
@@ -33,7 +37,8 @@ class NerpPlanner : public Policy {
   // requires: ctx.perceived and ctx.table set; ctx.horizon_left >= 1 (0 is treated as 1).
   // ensures: stop when every node's observed error is below stop_tolerance (or there is no
   //          node); otherwise a move of a node, or node -1 with `reason` when every proposal
-  //          of every try was rejected. Deterministic given rng's state.
+  //          of every try was rejected (and storage_fallback is off or found no free spot).
+  //          Deterministic given rng's state.
   // throws: nerp::Error when the graph has more nodes than the model supports.
   Decision decide(const DecisionContext& ctx, Rng& rng) override;
 
@@ -42,6 +47,14 @@ class NerpPlanner : public Policy {
   const CollisionStats& collision_stats() const { return stats_; }
 
  private:
+  // The storage fallback: (node, δ) for the first node not at its goal, in the selector's
+  // order, with a storage spot free in the observed scene and clear of every other such node
+  // at its target, δ not refused by failed_before(node, δ); nullopt when there is none.
+  // requires: checker_.set_scene() for this decision.
+  std::optional<std::pair<int, Vec3>> storage_fallback(
+      const Perceived& per, const sim::TableSpec& table, Rng& rng,
+      const std::function<bool(int, const Vec3&)>& failed_before);
+
   PlannerConfig config_;
   const PlannerModel& model_;
   CollisionChecker checker_;

@@ -38,6 +38,7 @@ nlohmann::json decision_to_json(const Decision& d) {
   j["to_goal"] = d.to_goal;
   j["goal_score"] = d.goal_score;
   j["reason"] = d.reason;
+  j["fallback"] = d.fallback;
   j["rollouts"] = d.rollouts;
   j["rollout_steps"] = d.rollout_steps;
   j["rollout_error"] = d.rollout_error;

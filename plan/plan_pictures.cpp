@@ -195,7 +195,12 @@ void write_step_picture(const StepPicture& in, const std::string& path) {
                   true, kInk, 2, cv::LINE_AA);
 
   char line1[256], line2[256];
-  if (d.node >= 0)
+  if (d.node >= 0 && d.fallback)
+    std::snprintf(line1, sizeof line1,
+                  "step %d: object %d (node %d), delta (%+.3f, %+.3f) m, storage move by the "
+                  "fallback search (no rollout had a first step), planning %.3f s",
+                  in.index, st.object, d.node, d.delta.x(), d.delta.y(), d.timing.total);
+  else if (d.node >= 0)
     std::snprintf(line1, sizeof line1,
                   "step %d: object %d (node %d), delta (%+.3f, %+.3f) m, %s move, goal score "
                   "%.2f, planning %.3f s; best of %d rollouts ends at e = %.3f m after %d steps",

@@ -61,6 +61,17 @@ struct PlannerConfig {
   // of the failed destination is rejected like an off-table one. The world is as it was after
   // a failed execution, so the same move would fail again and spend another try. 0 = off.
   double failed_move_radius = 0;
+  // Not in the paper: when every proposal of every rollout's first step was rejected (off the
+  // table, colliding, failed before), the real step falls back to a storage move instead of no
+  // action: the nodes not at their goal, in the selector's order, each get a storage search
+  // (plan/storage_search.h) for a spot free where everything stands now and clear of every
+  // other node's target; the first node with a free spot is moved there. The δ-proposal net
+  // mostly proposes the goal move (the expert's storage moves are rare in its data), so when
+  // two goals are mutually occupied all its proposals can collide. false = no action (the
+  // paper's planner: a failed execution).
+  bool storage_fallback = false;
+  int storage_candidates = 32;  // spots per batched storage query
+  int storage_rounds = 4;       // queries per node before the next node is tried
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
   // (0.28 s vs 1.9 s per decision at load 7 on 2 cores).

@@ -91,6 +91,9 @@ planner:
   goal_snap_radius: 0.05     # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
   skip_nodes_at_goal: true   # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
   failed_move_radius: 0.03   # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
+  storage_fallback: true     # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
+  storage_candidates: 32
+  storage_rounds: 4
   threads: 0
 
 # The simulated episode around every decision (plan/episode.h), as configs/plan/nerp.yaml.

@@ -49,6 +49,10 @@ planner:
   failed_move_radius: 0.03   # NOT in the paper: a move that failed in execution is not proposed again (its object to
                              # within this radius of the same place) until the scene changes; 0 = off (500 problems,
                              # seed 1: 37 of NeRP's 44 failures were the same failed placement tried three times)
+  storage_fallback: true     # NOT in the paper: when every proposal of every rollout is rejected, store a node (selector's
+                             # order) at a free spot clear of the other targets instead of no action (false = paper)
+  storage_candidates: 32     # storage_fallback: spots per batched collision query ...
+  storage_rounds: 4          # ... and queries per node
   threads: 1                 # GEMM threads (0 = all): the GEMMs are small, a 2nd core barely helps
 
 episode:

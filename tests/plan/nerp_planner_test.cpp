@@ -622,5 +622,57 @@ TEST(NerpPlanner, SkipNodesAtGoalLeavesThemOutOfTheDraw) {
   EXPECT_EQ(picked_one[1], 0);
 }
 
+// storage_fallback: with deterministic proposals (always the goal move) a swap has no
+// collision-free proposal at all; the paper's planner gives up (no action), the fallback stores
+// one object at a spot clear of both where the other stands and of the other's target, and the
+// swap then finishes with two goal moves.
+TEST(NerpPlanner, StorageFallbackStoresABlockerWhenEveryProposalCollides) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived start = hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}}, {{0.1f, 0, 0}, {-0.1f, 0, 0}});
+  ScriptedModel model;
+  test::GeometricCollision collision(0.01f);
+  PlannerConfig cfg = swap_config();
+  cfg.proposals = ProposalMode::kDeterministic;
+  {
+    NerpPlanner paper(cfg, model, &collision);
+    Rng rng(2);
+    const Decision d = paper.decide(context(start, table, 4), rng);
+    EXPECT_EQ(d.node, -1);
+    EXPECT_FALSE(d.fallback);
+  }
+  cfg.storage_fallback = true;
+  NerpPlanner planner(cfg, model, &collision);
+  Perceived p = start;
+  Rng rng(2);
+  std::vector<Decision> done;
+  for (int h = 4; h > 0 && done.size() < 6; --h) {
+    const Decision d = planner.decide(context(p, table, h), rng);
+    if (d.stop) break;
+    ASSERT_GE(d.node, 0) << d.reason;
+    apply(p, d);
+    done.push_back(d);
+  }
+  ASSERT_EQ(done.size(), 3u) << "expected storage (fallback), goal, goal";
+  EXPECT_TRUE(done[0].fallback);
+  EXPECT_FALSE(done[0].to_goal);
+  EXPECT_NE(done[0].reason.find("storage fallback"), std::string::npos) << done[0].reason;
+  const int stored = done[0].node, other = 1 - stored;
+  EXPECT_GE(clearance(start, stored, done[0].delta), 0.01f);
+  const Mat moved =
+      start.clouds[static_cast<std::size_t>(stored)].rowwise() + done[0].delta.transpose();
+  const Mat& other_target = start.target_clouds[static_cast<std::size_t>(other)];
+  float to_target = 1e9f;
+  for (Index k = 0; k < moved.rows(); ++k)
+    to_target =
+        std::min(to_target, (other_target.rowwise() - moved.row(k)).rowwise().norm().minCoeff());
+  EXPECT_GE(to_target, 0.01f) << "the stored object blocks the other's target";
+  ASSERT_EQ(done[0].placement_points.rows(), 1);
+  EXPECT_TRUE(done[1].to_goal && !done[1].fallback);
+  EXPECT_EQ(done[1].node, other);
+  EXPECT_TRUE(done[2].to_goal);
+  EXPECT_EQ(done[2].node, stored);
+  EXPECT_LT(p.error(), 1e-5);
+}
+
 }  // namespace
 }  // namespace nerp::plan

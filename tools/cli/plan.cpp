@@ -211,9 +211,10 @@ void run_plan(const Args& a) {
         "step %2d  object %2d (node %2d)  delta (%+.3f, %+.3f) m  %-7s  goal score %.2f  "
         "plan %.3f s  %s  true error %.4f m\n",
         index, s.object, d.node, d.delta.x(), d.delta.y(),
-        d.node < 0  ? "-"
-        : d.to_goal ? "goal"
-                    : "storage",
+        d.node < 0   ? "-"
+        : d.to_goal  ? "goal"
+        : d.fallback ? "storage (fallback)"
+                     : "storage",
         d.goal_score, d.timing.total,
         s.execution.ok ? "executed"
         : s.execution.mode.empty()
