@@ -8,7 +8,8 @@
 // δ = p_T - p_t) collides with another node's observed cloud, that occupant is moved to storage:
 // storage_candidates placements sampled uniformly on the table in one batched collision query
 // (plan/storage_search.h), rejecting every one that leaves the table, collides with another
-// object where it stands or with i at its target; a random survivor is executed. Otherwise i moves by δ = p_T - p_t.
+// object where it stands or with i at its target; a random survivor is executed. Otherwise i
+// moves by δ = p_T - p_t.
 //
 // heuristic_step() is that rule for one object of a (possibly imagined) scene; the random
 // baseline (plan/baseline_random.h) calls it inside its rollouts.

@@ -69,7 +69,7 @@ TEST(StorageSearch, HonoursTheRejectPredicateAndGivesUp) {
     ASSERT_TRUE(d.has_value());
     EXPECT_GE(s.nodes(0, 0) + d->x(), 0.0f);
   }
-  // Refuse everything: nothing after the rounds, and the deterministic stream says so twice.
+  // Refuse everything: nothing after the rounds, having asked about at most every candidate.
   int asked = 0;
   const auto none = find_storage(s.nodes, s.now, 0, {&s.now}, s.checker, s.table, {8, 3}, rng,
                                  nullptr, [&](const Vec3&) { return ++asked, true; });
