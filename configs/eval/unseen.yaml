@@ -82,7 +82,7 @@ planner:
   resample_tries: 3
   placement_k: 8
   placement_radius: 0.05
-  goal_snap_radius: 0.05     # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
+  goal_snap_radius: 0.10     # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
   skip_nodes_at_goal: true   # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
   failed_move_radius: 0.03   # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
   storage_fallback: true     # not in the paper (configs/plan/nerp.yaml); false = the paper's planner

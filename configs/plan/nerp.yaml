@@ -43,7 +43,7 @@ planner:
   resample_tries: 3          # draws of node and proposals when every proposal is rejected
   placement_k: 8             # Algorithm 1 line 37: k nearest placements to p_best ...
   placement_radius: 0.05     # ... within this ball
-  goal_snap_radius: 0.05     # NOT in the paper (0 = the paper's planner): a proposed delta within this of the
+  goal_snap_radius: 0.10     # NOT in the paper (0 = the paper's planner): a proposed delta within this of the
                              # node's imagined p_T - p_t becomes p_T - p_t, in every rollout step, before the checks
   skip_nodes_at_goal: true   # NOT in the paper: the selector's Mult(rho) leaves out nodes already within stop_tolerance
   failed_move_radius: 0.03   # NOT in the paper: a move that failed in execution is not proposed again (its object to
