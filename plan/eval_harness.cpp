@@ -21,6 +21,7 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "core/runtime.h"
+#include "plan/eval_chart.h"
 #include "plan/model_bundle.h"
 #include "plan/nerp_planner.h"
 #include "plan/panda_executor.h"
@@ -417,6 +418,7 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   atomic_write((dir / "results.csv").string(), results_csv(rep.summary));
   atomic_write((dir / "results.md").string(),
                results_markdown(rep.summary, preamble(c, rep, manifests)));
+  write_results_chart(rep.summary, (dir / "results.png").string());
   return rep;
 }
 

@@ -9,6 +9,7 @@
 //   RUN/results.json     metrics per row and seed, with the seeds, versions and config
 //   RUN/results.csv      one line per row
 //   RUN/results.md       the paper-shaped table, the paper's numbers beside ours
+//   RUN/results.png      success at the primary radius per row, the paper's as diamonds
 //
 // Episode (set, method, seed, problem) runs with Rng(seed).split(problem's generator index)
 // for the policy and the camera noise, so its result does not depend on --jobs, on the order

@@ -23,7 +23,7 @@ args=(--config "$root/configs/eval/table1.yaml" -q runs="$tmp" problems=2 seeds=
       only=[expert,heuristic] methods.heuristic.collision=geometric)
 
 out=$("$nerp" eval "${args[@]}" --out "$tmp/run" --jobs 2 2>&1) || fail "eval failed: $out"
-for f in episodes.jsonl results.json results.csv results.md config.yaml eval.json; do
+for f in episodes.jsonl results.json results.csv results.md results.png config.yaml eval.json; do
   [[ -s "$tmp/run/$f" ]] || fail "eval did not write $f"
 done
 [[ $(wc -l <"$tmp/run/episodes.jsonl") -eq 4 ]] || fail "expected 4 episodes: $(cat "$tmp/run/episodes.jsonl")"

@@ -125,7 +125,8 @@ TEST(EvalHarness, RunsEveryEpisodeOnceAndWritesTheResults) {
   EXPECT_EQ(r.episodes_run, 4);
   EXPECT_FALSE(r.interrupted);
   EXPECT_EQ(log_of(out).size(), 4u);
-  for (const char* f : {"results.json", "results.csv", "results.md", "config.yaml", "eval.json"})
+  for (const char* f :
+       {"results.json", "results.csv", "results.md", "results.png", "config.yaml", "eval.json"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   ASSERT_EQ(r.summary.rows.size(), 2u);
   EXPECT_EQ(r.summary.rows[0].episodes, 2);
