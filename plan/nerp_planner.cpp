@@ -47,6 +47,7 @@ struct Attempt {
   std::vector<int> order;               // on-table candidates in checking order
   std::size_t cursor = 0;               // best_first: next candidate to check
   int pick = -1;                        // the chosen proposal, -1 while none is known free
+  bool storage = false;                 // rollout_storage: deltas is the one storage move found
 };
 
 struct Step {
@@ -95,6 +96,28 @@ int sample_node(const Mat* logits, Index row0, const std::vector<double>& errors
 
 }  // namespace
 
+std::optional<Vec3> NerpPlanner::storage_move(const Mat& observed, const Mat& nodes,
+                                              const Mat& offsets, int i,
+                                              const std::vector<int>& pending,
+                                              const sim::TableSpec& table,
+                                              const StorageSearch& search, Rng& rng,
+                                              const std::function<bool(const Vec3&)>& reject) {
+  // Clear of where everything is, and of each other pending node standing at its target (the
+  // executor settles objects: dz = 0). Scenes in `pending`'s order: the checker's draws follow
+  // the query order.
+  std::vector<Mat> at_goal;
+  at_goal.reserve(pending.size());
+  for (const int k : pending) {
+    if (k == i) continue;
+    Vec3 to_goal = (nodes.block<1, 3>(k, 3) - nodes.block<1, 3>(k, 0)).transpose();
+    to_goal.z() = 0;
+    at_goal.push_back(only_node(offsets, k, offsets.row(k).transpose() + to_goal));
+  }
+  std::vector<const Mat*> scenes{&offsets};
+  for (const Mat& m : at_goal) scenes.push_back(&m);
+  return find_storage(observed, offsets, i, scenes, checker_, table, search, rng, &stats_, reject);
+}
+
 std::optional<std::pair<int, Vec3>> NerpPlanner::storage_fallback(
     const Perceived& per, const sim::TableSpec& table, Rng& rng,
     const std::function<bool(int, const Vec3&)>& failed_before) {
@@ -113,21 +136,10 @@ std::optional<std::pair<int, Vec3>> NerpPlanner::storage_fallback(
     rng.shuffle(pending);
   }
   const Mat now = Mat::Zero(n, 3);
-  // Node k alone at its target (the executor settles objects: dz = 0).
-  std::vector<Mat> at_goal(static_cast<std::size_t>(n));
-  for (const int k : pending) {
-    Vec3 to_goal = (nodes.block<1, 3>(k, 3) - nodes.block<1, 3>(k, 0)).transpose();
-    to_goal.z() = 0;
-    at_goal[static_cast<std::size_t>(k)] = only_node(now, k, to_goal);
-  }
   const StorageSearch search{config_.storage_candidates, config_.storage_rounds};
   for (const int i : pending) {
-    std::vector<const Mat*> scenes{&now};
-    for (const int k : pending)
-      if (k != i) scenes.push_back(&at_goal[static_cast<std::size_t>(k)]);
-    const std::optional<Vec3> d =
-        find_storage(nodes, now, i, scenes, checker_, table, search, rng, &stats_,
-                     [&](const Vec3& delta) { return failed_before(i, delta); });
+    const std::optional<Vec3> d = storage_move(nodes, nodes, now, i, pending, table, search, rng,
+                                               [&](const Vec3& v) { return failed_before(i, v); });
     if (d) return std::make_pair(i, *d);
   }
   return std::nullopt;
@@ -369,8 +381,46 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
       }
       pending = std::move(still);
     }
-    // Every try rejected: this rollout is stuck where it is.
-    for (const Index a : pending) ro[static_cast<std::size_t>(active[a])].done = true;
+    // Every try rejected: this rollout is stuck where it is, or (rollout_storage) stores a
+    // node of its selector draw, with one round of the storage search (this runs for every
+    // stuck rollout, so it is kept to one batched collision query).
+    for (const Index a : pending) {
+      Rollout& rr = ro[static_cast<std::size_t>(active[a])];
+      rr.done = true;
+      if (!config_.rollout_storage) continue;
+      const auto t0 = Clock::now();
+      const std::vector<double> e0 = node_errors(rr.nodes);
+      const int node = sample_node(config_.selector == SelectorMode::kModel ? &logits : nullptr,
+                                   a * n, e0, tol, true, r);
+      std::vector<int> others;
+      for (int k = 0; k < n; ++k)
+        if (e0[static_cast<std::size_t>(k)] >= tol) others.push_back(k);
+      const std::optional<Vec3> f =
+          storage_move(per.graph.nodes, rr.nodes, rr.offsets, node, others, *ctx.table,
+                       StorageSearch{config_.storage_candidates, 1}, r,
+                       [&](const Vec3& delta) { return s == 0 && failed_before(node, delta); });
+      tm.collision += since(t0);
+      if (!f) continue;
+      const Vec3 delta = *f;
+      if (s == 0) {  // the executed step, if this rollout wins: one checked, free proposal
+        Attempt& x = rr.first;
+        x.node = node;
+        x.deltas = delta.transpose();
+        x.scores = x.logits = RowVec::Constant(1, -1.0f);
+        x.off_table.assign(1, 0);
+        x.collides.assign(1, 0);
+        x.order.assign(1, 0);
+        x.cursor = 1;
+        x.pick = 0;
+        x.storage = true;
+      }
+      rr.nodes.block<1, 3>(node, 0) += delta.transpose();
+      rr.offsets.row(node) += delta.transpose();
+      const std::vector<double> e = node_errors(rr.nodes);
+      rr.error = sum_of(e);
+      rr.steps.push_back({node, delta, -1.0, rr.error});
+      rr.done = max_of(e) < tol || s + 1 == horizon;
+    }
   }
 
   // Line 32: the rollout with the least final error. Rollouts that reached the stop tolerance
@@ -446,8 +496,9 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
   }
   d.node = first.node;
   d.delta = first.deltas.row(first.pick).transpose();
-  d.goal_score = goal_net ? first.scores(first.pick) : -1.0;
+  d.goal_score = goal_net && !first.storage ? first.scores(first.pick) : -1.0;
   d.to_goal = goal_net && d.goal_score > 0.5;
+  d.fallback = first.storage;
   d.rollout_error = chosen.error;
   d.rollout_steps = static_cast<int>(chosen.steps.size());
 

@@ -12,16 +12,20 @@
 // first step of the rollout with the least final e (ties: the shorter one), with the placement
 // points and cost map of lines 34-38. The rollouts run in lockstep so that every network call
 // covers all of them at once. When no rollout has a first step, planner.storage_fallback (not in
-// the paper) moves a node to a free storage spot instead of giving up (Decision::fallback).
+// the paper) moves a node to a free storage spot instead of giving up (Decision::fallback);
+// planner.rollout_storage (not in the paper) does the same inside every rollout step that had
+// no free proposal, and the rollout goes on (an executed one is a Decision::fallback too).
 #include <functional>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "plan/collision_checker.h"
 #include "plan/model_bundle.h"
 #include "plan/planner_config.h"
 #include "plan/policy.h"
+#include "plan/storage_search.h"
 
 namespace nerp::plan {
 
@@ -47,10 +51,19 @@ class NerpPlanner : public Policy {
   const CollisionStats& collision_stats() const { return stats_; }
 
  private:
-  // The storage fallback: (node, δ) for the first node not at its goal, in the selector's
-  // order, with a storage spot free in the observed scene and clear of every other such node
-  // at its target, δ not refused by failed_before(node, δ); nullopt when there is none.
+  // A storage translation for node i of the scene whose node clouds are displaced by
+  // `offsets` (n, 3) from the observation `observed` (n, 6), `nodes` (n, 6) being that scene's
+  // graph: a spot free where everything stands and clear of every other node not at its goal
+  // standing at its target (`pending`: the nodes not at their goal; i itself is skipped),
+  // not refused by `reject`; nullopt when `search` finds none.
   // requires: checker_.set_scene() for this decision.
+  std::optional<Vec3> storage_move(const Mat& observed, const Mat& nodes, const Mat& offsets, int i,
+                                   const std::vector<int>& pending, const sim::TableSpec& table,
+                                   const StorageSearch& search, Rng& rng,
+                                   const std::function<bool(const Vec3&)>& reject);
+  // The storage fallback: (node, δ) for the first node not at its goal, in the selector's
+  // order, with a storage_move in the observed scene, δ not refused by failed_before(node, δ);
+  // nullopt when there is none. requires: checker_.set_scene() for this decision.
   std::optional<std::pair<int, Vec3>> storage_fallback(
       const Perceived& per, const sim::TableSpec& table, Rng& rng,
       const std::function<bool(int, const Vec3&)>& failed_before);

@@ -72,6 +72,14 @@ struct PlannerConfig {
   bool storage_fallback = false;
   int storage_candidates = 32;  // spots per batched storage query
   int storage_rounds = 4;       // queries per node before the next node is tried
+  // Not in the paper: the same storage search inside the rollouts. A rollout step whose every
+  // proposal was rejected stores a node of that rollout's imagined scene (the selector's order,
+  // clear of the other pending nodes' targets) instead of ending the rollout, so a rollout
+  // that starts by storing an occupant can be compared with the others by its final e. In a
+  // cycle of occupied goals (A on B's target, B on C's, C on A's) every goal move collides; the
+  // only rollouts that survived were small nudges of one node toward its blocked goal, chosen
+  // again and again until the budget ran out. false = the rollout ends there (the paper).
+  bool rollout_storage = false;
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
   // (0.28 s vs 1.9 s per decision at load 7 on 2 cores).

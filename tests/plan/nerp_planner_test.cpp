@@ -674,5 +674,50 @@ TEST(NerpPlanner, StorageFallbackStoresABlockerWhenEveryProposalCollides) {
   EXPECT_LT(p.error(), 1e-5);
 }
 
+// rollout_storage: a swap (nodes 0 and 1 on each other's targets) beside node 2, whose goal is
+// free, with deterministic proposals (always the goal move). Every rollout can only move node
+// 2 first and is stuck after it, so the paper's planner imagines one step; with the storage
+// search inside the rollouts a rollout goes on (node 2, storage, goal, goal) and ends solved,
+// and the episode takes exactly those four actions without a collision.
+TEST(NerpPlanner, RolloutStorageLetsARolloutGoOnPastAStuckStep) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived start = hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}, {0, 0.15f, 0}},
+                                    {{0.1f, 0, 0}, {-0.1f, 0, 0}, {0, -0.15f, 0}});
+  ScriptedModel model;
+  test::GeometricCollision collision(0.01f);
+  PlannerConfig cfg = swap_config();
+  cfg.proposals = ProposalMode::kDeterministic;
+  {
+    NerpPlanner paper(cfg, model, &collision);
+    Rng rng(4);
+    const Decision d = paper.decide(context(start, table, 6), rng);
+    EXPECT_EQ(d.node, 2);
+    EXPECT_EQ(d.rollout_steps, 1);
+    EXPECT_NEAR(d.rollout_error, 0.4, 1e-5);  // nodes 0 and 1 still 20 cm off
+  }
+  cfg.rollout_storage = true;
+  NerpPlanner planner(cfg, model, &collision);
+  Perceived p = start;
+  Rng rng(4);
+  std::vector<Decision> done;
+  for (int h = 6; h > 0 && done.size() < 8; --h) {
+    const Decision d = planner.decide(context(p, table, h), rng);
+    if (d.stop) break;
+    ASSERT_GE(d.node, 0) << d.reason;
+    if (done.empty()) {
+      EXPECT_EQ(d.rollout_steps, 4);
+      EXPECT_LT(d.rollout_error, 1e-5);
+    }
+    EXPECT_GE(clearance(p, d.node, d.delta), 0.01f) << "step " << done.size();
+    apply(p, d);
+    done.push_back(d);
+  }
+  ASSERT_EQ(done.size(), 4u);
+  int stored = 0;
+  for (const Decision& d : done) stored += d.fallback ? 1 : 0;
+  EXPECT_EQ(stored, 1);  // one storage move (from a rollout), three goal moves
+  EXPECT_LT(p.error(), 1e-5);
+}
+
 }  // namespace
 }  // namespace nerp::plan
