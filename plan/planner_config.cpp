@@ -37,7 +37,9 @@ PlannerConfig PlannerConfig::from_config(const Config& s) {
   c.storage_fallback = s.get_bool("storage_fallback", c.storage_fallback);
   c.storage_candidates = s.get_int("storage_candidates", c.storage_candidates, 1, 65536);
   c.storage_rounds = s.get_int("storage_rounds", c.storage_rounds, 1, 1000);
-  c.rollout_storage = s.get_bool("rollout_storage", c.rollout_storage);
+  // Read only when given, so that resolved eval configs (and their fingerprints) from before
+  // the key keep matching: their recorded episodes stay valid for --resume.
+  if (s.has("rollout_storage")) c.rollout_storage = s.get_bool("rollout_storage", false);
   c.threads = s.get_int("threads", c.threads, 0, 256);
   return c;
 }

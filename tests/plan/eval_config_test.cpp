@@ -135,6 +135,18 @@ TEST(EvalConfig, ExecutorIsCheckedAndOptional) {
   EXPECT_NE(p3.resolved.find("panda"), std::string::npos);  // defaults recorded once used
 }
 
+// planner.rollout_storage came after evaluations were recorded: a config without it keeps
+// its resolved dump (and so its fingerprint and episodes); given, it is read and validated.
+TEST(EvalConfig, RolloutStorageIsOptional) {
+  const EvalConfig t1 = EvalConfig::load(config_file("table1"), {});
+  EXPECT_EQ(t1.resolved.find("rollout_storage"), std::string::npos);
+  EXPECT_FALSE(method(t1, "nerp").planner.rollout_storage);
+  const EvalConfig on = EvalConfig::load(config_file("table1"), {"planner.rollout_storage=true"});
+  EXPECT_TRUE(method(on, "nerp").planner.rollout_storage);
+  EXPECT_NE(on.fingerprint, t1.fingerprint);
+  EXPECT_THROW(EvalConfig::load(config_file("table1"), {"planner.rollout_storage=often"}), Error);
+}
+
 TEST(EvalConfig, BadInputNamesTheKey) {
   auto message = [](const std::vector<std::string>& ov) {
     try {
