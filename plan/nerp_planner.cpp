@@ -499,6 +499,10 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
   d.goal_score = goal_net && !first.storage ? first.scores(first.pick) : -1.0;
   d.to_goal = goal_net && d.goal_score > 0.5;
   d.fallback = first.storage;
+  if (first.storage)
+    d.reason =
+        "rollout storage: the winning rollout stored this node where every proposal of "
+        "its first step was rejected";
   d.rollout_error = chosen.error;
   d.rollout_steps = static_cast<int>(chosen.steps.size());
 

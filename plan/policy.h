@@ -62,8 +62,9 @@ struct Decision {
   int rollouts = 0;
   int rollout_steps = 0;  // length of the chosen rollout (imagined steps)
   std::string reason;     // why there is no action (stop, or every proposal rejected)
-  // A storage move the planner's fallback search found after the rollouts found none
-  // (planner.storage_fallback); `reason` then says why.
+  // A storage move from the planner's storage search instead of a δ-proposal: found after the
+  // rollouts found none (planner.storage_fallback), or the winning rollout's first step
+  // (planner.rollout_storage; proposals is then that one move); `reason` then says which.
   bool fallback = false;
   DecisionTiming timing;
 };

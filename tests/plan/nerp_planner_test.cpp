@@ -714,7 +714,12 @@ TEST(NerpPlanner, RolloutStorageLetsARolloutGoOnPastAStuckStep) {
   }
   ASSERT_EQ(done.size(), 4u);
   int stored = 0;
-  for (const Decision& d : done) stored += d.fallback ? 1 : 0;
+  for (const Decision& d : done)
+    if (d.fallback) {
+      ++stored;
+      EXPECT_NE(d.reason.find("rollout storage"), std::string::npos) << d.reason;
+      EXPECT_EQ(d.proposals.rows(), 1);
+    }
   EXPECT_EQ(stored, 1);  // one storage move (from a rollout), three goal moves
   EXPECT_LT(p.error(), 1e-5);
 }
