@@ -91,7 +91,8 @@ void write_results_chart(const EvalSummary& s, const std::string& png_path) {
     const std::string v = std::to_string(t);
     text(img, v, {x - text_width(v) / 2, y1 + 18});
   }
-  for (const ChartBar& b : l.bars) {
+  for (std::size_t i = 0; i < l.bars.size(); ++i) {
+    const ChartBar& b = l.bars[i];
     const int top = b.centre_y - l.bar_height / 2;
     text(img, b.label, {l.plot_left - kMargin - text_width(b.label), b.centre_y + 5});
     if (b.episodes == 0) {
@@ -109,7 +110,7 @@ void write_results_chart(const EvalSummary& s, const std::string& png_path) {
       text(img, fmt2(b.percent) + " +- " + fmt2(b.std_percent), {l.plot_right + 8, b.centre_y + 5});
     }
     if (b.paper_x) {
-      const ResultRow& r = s.rows[static_cast<std::size_t>(&b - l.bars.data())];
+      const ResultRow& r = s.rows[i];  // bars are the rows, in order
       const int lo = l.x_of(r.paper->success_mean - r.paper->success_std),
                 hi = l.x_of(r.paper->success_mean + r.paper->success_std);
       cv::line(img, {lo, top - 3}, {hi, top - 3}, ink, 1);
