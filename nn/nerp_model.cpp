@@ -38,8 +38,28 @@ NerpModel<T>::NerpModel(const NerpNetConfig& config, Rng& init_rng)
 }
 
 template <typename T>
+ag::Var<T> NerpModel<T>::encoder_input(const GraphBatch& batch, const ag::Var<T>& x) const {
+  if (config_.coordinate_scale <= 0) return x;
+  NERP_CHECK_SHAPE(x.cols() == 6 && x.rows() == batch.num_nodes(),
+                   "encode: x " + shape_str(x.value()) + " is not (" +
+                       std::to_string(batch.num_nodes()) + ", 6)");
+  MatT<T> v = x.value();
+  const T inv = T(1) / static_cast<T>(config_.coordinate_scale);
+  for (std::int32_t g = 0; g < batch.num_graphs(); ++g) {
+    auto rows = v.middleRows(batch.node_offset[g], batch.graph_size(g));  // (n, 6)
+    for (int axis = 0; axis < 2; ++axis) {  // x and y of p_t and p_T share one centre
+      const T c = (rows.col(axis).sum() + rows.col(axis + 3).sum()) / T(2 * rows.rows());
+      rows.col(axis).array() -= c;
+      rows.col(axis + 3).array() -= c;
+    }
+    rows *= inv;
+  }
+  return ag::Var<T>(std::move(v));  // node features are data: no gradient flows into them
+}
+
+template <typename T>
 ag::Var<T> NerpModel<T>::encode(const GraphBatch& batch, const ag::Var<T>& x) const {
-  return encoder_.forward(batch, x);
+  return encoder_.forward(batch, encoder_input(batch, x));
 }
 
 template <typename T>
@@ -47,17 +67,40 @@ ag::Var<T> NerpModel<T>::selector_logits(const ag::Var<T>& z) const {
   return selector_.forward(z);
 }
 
+namespace {
+
+// v_rows (B, 6) -> d (B, 3) = p_T - p_t of each row's node.
 template <typename T>
-ag::Var<T> NerpModel<T>::propose(const ag::Var<T>& z_rows, bool stochastic, Rng& rng) const {
-  return delta_.forward(z_rows, stochastic, rng);
+MatT<T> node_offsets(const MatT<T>& v_rows, Index rows, const char* what) {
+  NERP_CHECK_SHAPE(v_rows.rows() == rows && v_rows.cols() == 6,
+                   std::string(what) + ": v_rows " + shape_str(v_rows) + ", expected (" +
+                       std::to_string(rows) + ", 6)");
+  return v_rows.rightCols(3) - v_rows.leftCols(3);
+}
+
+}  // namespace
+
+template <typename T>
+ag::Var<T> NerpModel<T>::propose(const ag::Var<T>& z_rows, const MatT<T>& v_rows, bool stochastic,
+                                 Rng& rng) const {
+  ag::Var<T> out = delta_.forward(z_rows, stochastic, rng);  // (B, 3) in units of s
+  const auto unit = static_cast<T>(config_.delta_unit());
+  if (unit != T(1)) out = ag::scale(out, unit);
+  if (!config_.relative_delta) return out;
+  return ag::add(out, ag::Var<T>(node_offsets(v_rows, z_rows.rows(), "propose")));
 }
 
 template <typename T>
-ag::Var<T> NerpModel<T>::goal_logits(const ag::Var<T>& z_rows, const ag::Var<T>& delta) const {
+ag::Var<T> NerpModel<T>::goal_logits(const ag::Var<T>& z_rows, const MatT<T>& v_rows,
+                                     const ag::Var<T>& delta) const {
   NERP_CHECK_SHAPE(delta.cols() == 3 && delta.rows() == z_rows.rows(),
                    "goal_logits: delta " + shape_str(delta.value()) + " does not match z " +
                        shape_str(z_rows.value()) + " (expected (B, 3))");
-  return goal_.forward(ag::concat_cols<T>({z_rows, delta}));
+  if (!config_.reads_nodes()) return goal_.forward(ag::concat_cols<T>({z_rows, delta}));
+  MatT<T> d = delta.value();  // δ is data here (the planner's proposals, the expert's label)
+  if (config_.relative_delta) d -= node_offsets(v_rows, z_rows.rows(), "goal_logits");
+  d /= static_cast<T>(config_.delta_unit());
+  return goal_.forward(ag::concat_cols<T>({z_rows, ag::Var<T>(std::move(d))}));
 }
 
 template <typename T>
@@ -90,13 +133,15 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   out.selector_logits = selector_logits(z);
   out.selector = ag::bce_with_logits(out.selector_logits, y, &w);
   const ag::Var<T> z_sel = ag::gather_rows(z, rows);  // (G, hidden): the mask operator M
+  MatT<T> v_sel(g_count, 6);                          // (G, 6): V of the selected nodes
+  for (std::int32_t g = 0; g < g_count; ++g) v_sel.row(g) = x.value().row(rows[g]);
   const ag::Var<T> delta_bar(targets.delta);
   const bool stochastic = this->is_training();
-  out.delta_pred = propose(z_sel, stochastic, rng);
+  out.delta_pred = propose(z_sel, v_sel, stochastic, rng);
   out.delta = ag::mean(ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar)));
   const auto m = static_cast<std::int32_t>(targets.extra_graph.size());
   if (m == 0) {
-    out.goal_logits = goal_logits(z_sel, delta_bar);
+    out.goal_logits = goal_logits(z_sel, v_sel, delta_bar);
     out.goal = ag::bce_with_logits(out.goal_logits, targets.goal);
   } else {
     NERP_CHECK_SHAPE(targets.extra_delta.rows() == m && targets.extra_delta.cols() == 3 &&
@@ -117,7 +162,10 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
     MatT<T> deltas(g_count + m, 3), labels(g_count + m, 1);  // (G + M, 3), (G + M, 1)
     deltas << targets.delta, targets.extra_delta;
     labels << targets.goal, targets.extra_goal;
-    const ag::Var<T> all = goal_logits(ag::gather_rows(z_sel, goal_rows), ag::Var<T>(deltas));
+    MatT<T> v_all(g_count + m, 6);  // (G + M, 6)
+    for (std::int32_t k = 0; k < g_count + m; ++k) v_all.row(k) = v_sel.row(goal_rows[k]);
+    const ag::Var<T> all =
+        goal_logits(ag::gather_rows(z_sel, goal_rows), v_all, ag::Var<T>(deltas));
     goal_rows.resize(static_cast<std::size_t>(g_count));  // 0..G-1: the expert's rows
     out.goal_logits = ag::gather_rows(all, goal_rows);
     out.goal = ag::bce_with_logits(all, labels);

@@ -16,6 +16,21 @@ struct NerpNetConfig {
   std::vector<int> delta_hidden{512, 384, 256, 128};
   std::vector<int> goal_hidden{512, 256};
   double delta_dropout = 0.5;  // after the first three δ-proposal layers; 0 = the ablation
+  // Not in the paper (0 and false are the paper's network; docs/design.md §networks):
+  //  coordinate_scale s > 0: encode() sees every graph in scene-centred, scaled coordinates,
+  //    V' = (V - c) / s with c the mean x, y of the graph's p_t and p_T (z is not shifted), so
+  //    the inputs are O(1) and do not depend on where the scene sits on the table; δ-proposal
+  //    outputs and goal-net δ inputs are in units of s as well.
+  //  relative_delta: π_Ω predicts the move relative to the node's own offset d_i = p_T - p_t,
+  //    δ = d_i + s π_Ω(z_i), and r_Ψ sees (δ - d_i) / s. A goal move is then a small residual
+  //    (the partial-view bias) instead of a metre-scale output the MLP must reproduce to a
+  //    millimetre; storage moves are a large residual. Eq. 9 is unchanged: the loss is still
+  //    ||δ - δ̄|| on the returned δ.
+  double coordinate_scale = 0;
+  bool relative_delta = false;
+
+  double delta_unit() const { return coordinate_scale > 0 ? coordinate_scale : 1.0; }
+  bool reads_nodes() const { return coordinate_scale > 0 || relative_delta; }
 };
 
 // Supervision for one batch: one expert step per graph.
@@ -53,11 +68,17 @@ class NerpModel : public Module<T> {
   ag::Var<T> encode(const GraphBatch& batch, const ag::Var<T>& x) const;
   // z (N, hidden) -> selection logits (N, 1)
   ag::Var<T> selector_logits(const ag::Var<T>& z) const;
-  // z_rows (B, hidden) -> δ (B, 3). With `stochastic`, each row gets its own dropout mask
-  // (training, and the planner's B replicas).
-  ag::Var<T> propose(const ag::Var<T>& z_rows, bool stochastic, Rng& rng) const;
-  // z_rows (B, hidden), delta (B, 3) -> goal logits (B, 1)
-  ag::Var<T> goal_logits(const ag::Var<T>& z_rows, const ag::Var<T>& delta) const;
+  // z_rows (B, hidden), v_rows (B, 6) the node features V_i = [p_t, p_T] of each row's node
+  // (read only with relative_delta) -> δ (B, 3), metres. With `stochastic`, each row gets its
+  // own dropout mask (training, and the planner's B replicas).
+  ag::Var<T> propose(const ag::Var<T>& z_rows, const MatT<T>& v_rows, bool stochastic,
+                     Rng& rng) const;
+  // z_rows (B, hidden), v_rows (B, 6) as propose, delta (B, 3) metres -> goal logits (B, 1)
+  ag::Var<T> goal_logits(const ag::Var<T>& z_rows, const MatT<T>& v_rows,
+                         const ag::Var<T>& delta) const;
+  // x (num_nodes, 6) -> the encoder's input: x itself, or scene-centred and scaled
+  // (coordinate_scale > 0).
+  ag::Var<T> encoder_input(const GraphBatch& batch, const ag::Var<T>& x) const;
 
   // The joint objective (eq. 9) on a batch; dropout draws from `rng` when in train mode.
   NerpLoss<T> loss(const GraphBatch& batch, const ag::Var<T>& x, const NerpTargets<T>& targets,

@@ -27,14 +27,15 @@ Mat NerpModelAdapter::selector_logits(const Mat& z) const {
   return model_.selector_logits(ag::Var<float>(z)).value();
 }
 
-Mat NerpModelAdapter::propose(const Mat& z_rows, bool stochastic, Rng& rng) const {
+Mat NerpModelAdapter::propose(const Mat& z_rows, const Mat& v_rows, bool stochastic,
+                              Rng& rng) const {
   const ag::NoGradGuard no_grad;
-  return model_.propose(ag::Var<float>(z_rows), stochastic, rng).value();
+  return model_.propose(ag::Var<float>(z_rows), v_rows, stochastic, rng).value();
 }
 
-Mat NerpModelAdapter::goal_logits(const Mat& z_rows, const Mat& delta) const {
+Mat NerpModelAdapter::goal_logits(const Mat& z_rows, const Mat& v_rows, const Mat& delta) const {
   const ag::NoGradGuard no_grad;
-  return model_.goal_logits(ag::Var<float>(z_rows), ag::Var<float>(delta)).value();
+  return model_.goal_logits(ag::Var<float>(z_rows), v_rows, ag::Var<float>(delta)).value();
 }
 
 namespace {

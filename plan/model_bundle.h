@@ -28,10 +28,12 @@ class PlannerModel {
   virtual Mat encode(const Mat& nodes, int graphs) const = 0;
   // z (N, hidden) -> (N, 1) selection logits (sigmoid: the paper's ρ).
   virtual Mat selector_logits(const Mat& z) const = 0;
-  // z_rows (B, hidden) -> δ (B, 3). stochastic: every row its own dropout mask from rng.
-  virtual Mat propose(const Mat& z_rows, bool stochastic, Rng& rng) const = 0;
-  // z_rows (B, hidden), delta (B, 3) -> (B, 1) goal logits (sigmoid: r_Ψ's score).
-  virtual Mat goal_logits(const Mat& z_rows, const Mat& delta) const = 0;
+  // z_rows (B, hidden), v_rows (B, 6) the node features V of each row's node -> δ (B, 3).
+  // stochastic: every row its own dropout mask from rng.
+  virtual Mat propose(const Mat& z_rows, const Mat& v_rows, bool stochastic, Rng& rng) const = 0;
+  // z_rows (B, hidden), v_rows (B, 6), delta (B, 3) -> (B, 1) goal logits (sigmoid: r_Ψ's
+  // score).
+  virtual Mat goal_logits(const Mat& z_rows, const Mat& v_rows, const Mat& delta) const = 0;
 };
 
 // PlannerModel over a trained nn::NerpModel (in eval mode; dropout only where asked).
@@ -40,8 +42,8 @@ class NerpModelAdapter : public PlannerModel {
   explicit NerpModelAdapter(const nn::NerpModel<float>& model) : model_(model) {}
   Mat encode(const Mat& nodes, int graphs) const override;
   Mat selector_logits(const Mat& z) const override;
-  Mat propose(const Mat& z_rows, bool stochastic, Rng& rng) const override;
-  Mat goal_logits(const Mat& z_rows, const Mat& delta) const override;
+  Mat propose(const Mat& z_rows, const Mat& v_rows, bool stochastic, Rng& rng) const override;
+  Mat goal_logits(const Mat& z_rows, const Mat& v_rows, const Mat& delta) const override;
 
  private:
   const nn::NerpModel<float>& model_;

@@ -268,6 +268,7 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
       const auto P = static_cast<Index>(pending.size());
       std::vector<Attempt> at(static_cast<std::size_t>(P));
       Mat zrows(P * B, hidden);  // B replicas of each pending rollout's z_i
+      Mat vrows(P * B, 6);       // ... and of its node features V_i (the nets' frame of δ)
       for (Index k = 0; k < P; ++k) {
         const Index a = pending[static_cast<std::size_t>(k)];
         Attempt& x = at[static_cast<std::size_t>(k)];
@@ -276,9 +277,10 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
         x.node = sample_node(config_.selector == SelectorMode::kModel ? &logits : nullptr, a * n,
                              node_errors(rr.nodes), tol, config_.skip_nodes_at_goal, r);
         zrows.middleRows(k * B, B) = z.row(a * n + x.node).replicate(B, 1);
+        vrows.middleRows(k * B, B) = rr.nodes.row(x.node).replicate(B, 1);
       }
       t0 = Clock::now();
-      Mat deltas = model_.propose(zrows, stochastic, r);  // (P * B, 3)
+      Mat deltas = model_.propose(zrows, vrows, stochastic, r);  // (P * B, 3)
       // Objects stay on the table (the executor settles them): a predicted dz would only make
       // the imagined cloud float or sink into the table. Expert moves have dz = 0.
       deltas.col(2).setZero();
@@ -296,7 +298,7 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
       Mat goal_logit;  // (P * B, 1)
       if (goal_net) {
         t0 = Clock::now();
-        goal_logit = model_.goal_logits(zrows, deltas);
+        goal_logit = model_.goal_logits(zrows, vrows, deltas);
         tm.goal += since(t0);
       }
       for (Index k = 0; k < P; ++k) {

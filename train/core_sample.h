@@ -13,6 +13,8 @@ struct CoreSample {
   Vec3 delta = Vec3::Zero();  // the expert's translation δ̄ of that object
   float goal = 0;             // y_r: 1 for a goal move, 0 for a storage move
   std::int64_t problem = 0;   // source problem (validation is split by problem, not by step)
+  std::int32_t step = 0;      // the expert step this sample is
+  std::vector<std::int32_t> objects;  // (n) scene object of each node's current segment
 };
 
 }  // namespace nerp::train

@@ -12,6 +12,8 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   c.model.delta_hidden = m.get_int_list("delta_hidden", c.model.delta_hidden, 1, 8192);
   c.model.goal_hidden = m.get_int_list("goal_hidden", c.model.goal_hidden, 1, 8192);
   c.model.delta_dropout = m.get_double("delta_dropout", c.model.delta_dropout, 0.0, 0.95);
+  c.model.coordinate_scale = m.get_double("coordinate_scale", c.model.coordinate_scale, 0.0, 100.0);
+  c.model.relative_delta = m.get_bool("relative_delta", c.model.relative_delta);
   NERP_CHECK(!c.model.delta_hidden.empty(),
              cfg.file() + ": model.delta_hidden: expected at least one hidden layer");
 
@@ -27,6 +29,12 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   gn.positive_radius = d.get_double("goal_positive_radius", gn.positive_radius, 0.0, 10.0);
   c.samples.alignment = parse_sample_alignment(
       d.get_string("alignment", "oracle", {"oracle", "features"}), "data.alignment");
+  c.samples.node_position.kind =
+      d.get_string("node_position", "centroid", {"centroid", "top"}) == "top"
+          ? graph::NodePosition::Kind::kTop
+          : graph::NodePosition::Kind::kCentroid;
+  c.samples.node_position.top_band =
+      d.get_double("top_band", c.samples.node_position.top_band, 0.0, 1.0);
   const Config f = d.section("features");
   graph::AlignmentParams& a = c.samples.features;
   a.max_cost = f.get_double("max_cost", a.max_cost, 1e-9, 1.0);

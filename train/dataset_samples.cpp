@@ -12,19 +12,6 @@
 namespace nerp::train {
 namespace {
 
-// Centroid (table frame) of object j's resampled cloud in one view.
-Vec3 centroid(const sim::Observation& obs, int j) {
-  const Index per = obs.xyz.rows() / obs.num_objects();
-  return obs.xyz.middleRows(j * per, per).colwise().mean().transpose();
-}
-
-// Instance id -> centroid of that object in one view.
-std::map<std::int32_t, Vec3> centroids(const sim::Observation& obs) {
-  std::map<std::int32_t, Vec3> out;
-  for (int j = 0; j < obs.num_objects(); ++j) out[obs.instance_ids[j]] = centroid(obs, j);
-  return out;
-}
-
 // Object j's stored cloud as a segment (instance_id kept for scoring only): what the planner's
 // segmentation would hand to the alignment.
 graph::Segment segment_of(const sim::Observation& obs, int j) {
@@ -38,6 +25,19 @@ graph::Segment segment_of(const sim::Observation& obs, int j) {
   return s;
 }
 
+// Where the planner's perception puts object j of one view (table frame): its stored cloud's
+// centroid or top (SampleOptions::node_position, as episode.perception.node_position).
+Vec3 position(const sim::Observation& obs, int j, const graph::NodePosition& at) {
+  return at.of(segment_of(obs, j));
+}
+
+// Instance id -> position of that object in one view.
+std::map<std::int32_t, Vec3> positions(const sim::Observation& obs, const graph::NodePosition& at) {
+  std::map<std::int32_t, Vec3> out;
+  for (int j = 0; j < obs.num_objects(); ++j) out[obs.instance_ids[j]] = position(obs, j, at);
+  return out;
+}
+
 std::vector<graph::ObjectDescriptor> describe_all(const sim::Observation& obs,
                                                   const graph::ObjectDescriptorParams& params) {
   std::vector<graph::ObjectDescriptor> out;
@@ -46,10 +46,13 @@ std::vector<graph::ObjectDescriptor> describe_all(const sim::Observation& obs,
   return out;
 }
 
-CoreSample labelled(const sim::Problem& problem, std::size_t k, Mat nodes, std::int32_t selected) {
+CoreSample labelled(const sim::Problem& problem, std::size_t k, Mat nodes, std::int32_t selected,
+                    std::vector<std::int32_t> objects) {
   CoreSample s;
   s.nodes = std::move(nodes);
   s.selected = selected;
+  s.step = static_cast<std::int32_t>(k);
+  s.objects = std::move(objects);
   s.delta = problem.steps[k].translation.cast<float>();
   s.goal = problem.steps[k].to_goal ? 1.0f : 0.0f;
   s.problem = problem.index;
@@ -83,14 +86,14 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
   const bool features = options.alignment == SampleAlignment::kFeatures;
   if (features) options.features.validate();
   const sim::Observation& target_view = problem.observations[1];
-  const auto target = centroids(target_view);
+  const auto target = positions(target_view, options.node_position);
   // The target's descriptors are the same for every step.
   const std::vector<graph::ObjectDescriptor> target_desc =
       features ? describe_all(target_view, options.features.descriptor)
                : std::vector<graph::ObjectDescriptor>{};
   for (std::size_t k = 0; k < steps; ++k) {
     const sim::Observation& view = problem.observations[k == 0 ? 0 : 2 + (k - 1)];
-    const auto now = centroids(view);
+    const auto now = positions(view, options.node_position);
     const std::int32_t moved = problem.steps[k].object + 1;  // instance id of the moved object
     if (!now.count(moved) || !target.count(moved)) {
       stats.unseen_moved += 1;
@@ -106,7 +109,9 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
         nodes.block<1, 3>(static_cast<Index>(i), 3) = target.at(ids[i]).transpose();
       }
       const auto sel = std::find(ids.begin(), ids.end(), moved) - ids.begin();
-      out.push_back(labelled(problem, k, std::move(nodes), static_cast<std::int32_t>(sel)));
+      for (std::int32_t& id : ids) id -= 1;  // instance id k + 1 is scene object k
+      out.push_back(
+          labelled(problem, k, std::move(nodes), static_cast<std::int32_t>(sel), std::move(ids)));
       stats.samples += 1;
       continue;
     }
@@ -114,13 +119,17 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
                                             target_desc, options.features);
     Mat nodes(static_cast<Index>(a.matches.size()), 6);  // (n, 6) in match order
     std::int32_t selected = -1;
+    std::vector<std::int32_t> objects(a.matches.size());
     bool moved_mismatched = false;
     std::int64_t mismatched = 0;
     for (std::size_t i = 0; i < a.matches.size(); ++i) {
       const auto [c, t] = a.matches[i];
       const std::int32_t id_now = view.instance_ids[c], id_target = target_view.instance_ids[t];
-      nodes.block<1, 3>(static_cast<Index>(i), 0) = centroid(view, c).transpose();
-      nodes.block<1, 3>(static_cast<Index>(i), 3) = centroid(target_view, t).transpose();
+      nodes.block<1, 3>(static_cast<Index>(i), 0) =
+          position(view, c, options.node_position).transpose();
+      nodes.block<1, 3>(static_cast<Index>(i), 3) =
+          position(target_view, t, options.node_position).transpose();
+      objects[i] = id_now - 1;
       if (id_now != id_target) mismatched += 1;
       if (id_now == moved) {
         selected = static_cast<std::int32_t>(i);
@@ -132,7 +141,7 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
     } else if (moved_mismatched) {
       stats.mismatched_moved += 1;
     } else {
-      out.push_back(labelled(problem, k, std::move(nodes), selected));
+      out.push_back(labelled(problem, k, std::move(nodes), selected, std::move(objects)));
       stats.samples += 1;
       stats.mismatched_nodes += mismatched;
     }

@@ -4,8 +4,9 @@
 //
 // For expert step k of a successful problem: the current view is the one before the step
 // (the initial view for k = 0, else the view after step k - 1), the target view is the
-// problem's target view. V_i is [centroid now, centroid in the target]. Labels: the moved
-// object's node, the expert's translation δ̄, and y_r = 1 for a goal move, 0 for a storage move.
+// problem's target view. V_i is [position now, position in the target] (centroid or top). Labels:
+// the moved object's node, the expert's translation δ̄, and y_r = 1 for a goal move, 0 for a storage
+// move.
 //
 // Which current object is which target object (SampleOptions::alignment):
 //  - oracle:   the renderer's instance ids; nodes are the objects seen in both views, in id order;
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "graph/alignment.h"
+#include "graph/scene_graph.h"
 #include "sim/dataset_problem.h"
 #include "train/core_sample.h"
 
@@ -34,6 +36,9 @@ std::string to_string(SampleAlignment a);
 struct SampleOptions {
   SampleAlignment alignment = SampleAlignment::kOracle;
   graph::AlignmentParams features;  // used by kFeatures
+  // p_t, p_T of a node as the planner's perception places them (data.node_position,
+  // data.top_band; episode.perception.node_position): centroid (the paper's) or top.
+  graph::NodePosition node_position;
 };
 
 struct SampleStats {

@@ -104,10 +104,88 @@ TEST(NerpModel, ProposalsDifferPerReplicaOnlyWithDropout) {
   for (Index i = 0; i < 8; ++i) z_row(0, i) = rng.uniform(-1, 1);
   const Var<double> replicas(z_row.replicate(6, 1));  // B = 6 copies of one embedding
   Rng drop(5);
-  const MatD stochastic = model.propose(replicas, true, drop).value();
-  const MatD deterministic = model.propose(replicas, false, drop).value();
+  const MatD v = MatD::Zero(6, 6);  // node features: read only with relative_delta
+  const MatD stochastic = model.propose(replicas, v, true, drop).value();
+  const MatD deterministic = model.propose(replicas, v, false, drop).value();
   EXPECT_FALSE(stochastic.row(0).isApprox(stochastic.row(1)));
   for (int b = 1; b < 6; ++b) EXPECT_TRUE(deterministic.row(b) == deterministic.row(0));
+}
+
+nn::NerpNetConfig scaled_relative_config() {
+  nn::NerpNetConfig c = test::small_config();
+  c.coordinate_scale = 0.1;
+  c.relative_delta = true;
+  return c;
+}
+
+TEST(NerpModel, ScaledRelativeLossGradientsMatchFiniteDifferences) {
+  Rng rng(11);
+  Rng init = rng.split("init");
+  nn::NerpModel<double> model(scaled_relative_config(), init);
+  model.train();
+  const std::vector<int> counts{4, 1, 2, 3};
+  const auto batch = nn::GraphBatch::build(counts);
+  auto targets = random_targets(rng, counts);
+  std::vector<Var<double>> inputs;
+  for (const auto& p : model.named_parameters()) inputs.push_back(*p.var);
+  const Var<double> x(random_features(rng, batch.num_nodes()));
+  auto f = [&](std::vector<Var<double>>&) {
+    Rng mask(77);
+    return model.loss(batch, x, targets, mask).total;
+  };
+  const auto res = ag::gradcheck(f, inputs, 1e-6, 1e-5, 1e-8);
+  EXPECT_TRUE(res.ok) << res.report;
+}
+
+// Scene-centred inputs: moving the whole scene on the table changes nothing the nets output
+// (δ is a difference of positions, so it is unchanged too).
+TEST(NerpModel, ScaledModelIsInvariantToSceneTranslation) {
+  Rng rng(12);
+  Rng init = rng.split("init");
+  nn::NerpModel<double> model(scaled_relative_config(), init);
+  const auto batch = nn::GraphBatch::build({4, 3});
+  const MatD x = random_features(rng, 7);
+  MatD shifted = x;
+  for (Index i = 0; i < 4; ++i)
+    shifted.row(i) += (Eigen::Matrix<double, 1, 6>() << 0.2, -0.1, 0, 0.2, -0.1, 0).finished();
+  for (Index i = 4; i < 7; ++i)
+    shifted.row(i) += (Eigen::Matrix<double, 1, 6>() << -0.3, 0.05, 0, -0.3, 0.05, 0).finished();
+  const MatD z = model.encode(batch, Var<double>(x)).value();
+  const MatD zs = model.encode(batch, Var<double>(shifted)).value();
+  EXPECT_TRUE(zs.isApprox(z, 1e-10));
+  Rng r0(1), r1(1);
+  const MatD d = model.propose(Var<double>(z), x, false, r0).value();
+  const MatD ds = model.propose(Var<double>(zs), shifted, false, r1).value();
+  EXPECT_TRUE(ds.isApprox(d, 1e-10));
+  const MatD g = model.goal_logits(Var<double>(z), x, Var<double>(d)).value();
+  const MatD gs = model.goal_logits(Var<double>(zs), shifted, Var<double>(ds)).value();
+  EXPECT_TRUE(gs.isApprox(g, 1e-10));
+  // Without the scaling the paper's network sees absolute coordinates.
+  nn::NerpModel<double> paper(test::small_config(), init);
+  EXPECT_FALSE(paper.encode(batch, Var<double>(shifted))
+                   .value()
+                   .isApprox(paper.encode(batch, Var<double>(x)).value(), 1e-6));
+}
+
+// relative_delta: a δ head that outputs 0 proposes exactly the node's own p_T - p_t, and the
+// goal net sees that move as residual 0 whatever the node's offset.
+TEST(NerpModel, RelativeDeltaIsTheNodeOffsetPlusTheHeadsResidual) {
+  Rng rng(13);
+  Rng init = rng.split("init");
+  nn::NerpModel<double> model(scaled_relative_config(), init);
+  for (const auto& p : model.named_parameters())
+    if (p.name.rfind("delta.layers.4.", 0) == 0) p.var->mutable_value().setZero();
+  const MatD v = random_features(rng, 3);
+  const MatD z = MatD::Random(3, 8);
+  Rng r(2);
+  const MatD d = model.propose(Var<double>(z), v, true, r).value();
+  EXPECT_TRUE(d.isApprox(v.rightCols(3) - v.leftCols(3), 1e-12));
+  const MatD same = model.goal_logits(Var<double>(z), v, Var<double>(d)).value();
+  MatD v2 = v;
+  v2.rightCols(3).array() += 0.1;  // another target: the same residual 0 for its own offset
+  const MatD d2 = v2.rightCols(3) - v2.leftCols(3);
+  EXPECT_TRUE(model.goal_logits(Var<double>(z), v2, Var<double>(d2)).value().isApprox(same, 1e-12));
+  EXPECT_FALSE(model.goal_logits(Var<double>(z), v2, Var<double>(d)).value().isApprox(same, 1e-6));
 }
 
 TEST(NerpModel, BadTargetsAreRejected) {

@@ -106,13 +106,13 @@ TEST(NerpPlanner, CollidingProposalsAreNeverExecuted) {
   // best. With the collision net the planner picks a free one; without it, a colliding one.
   class Greedy : public ScriptedModel {
    public:
-    Mat propose(const Mat& z, bool, Rng&) const override {
+    Mat propose(const Mat& z, const Mat&, bool, Rng&) const override {
       Mat d(z.rows(), 3);
       for (Index b = 0; b < z.rows(); ++b)
         d.row(b) << (b % 4 == 3 ? -0.15f : 0.1f + 0.002f * (b % 8)), 0.0f, 0.0f;  // +x: onto node 1
       return d;
     }
-    Mat goal_logits(const Mat& z, const Mat& delta) const override {
+    Mat goal_logits(const Mat& z, const Mat&, const Mat& delta) const override {
       Mat out(z.rows(), 1);
       for (Index b = 0; b < z.rows(); ++b) out(b, 0) = delta(b, 0) > 0 ? 5.0f : -5.0f;
       return out;
@@ -211,7 +211,7 @@ TEST(NerpPlanner, ExecutesTheFirstStepOfTheLeastErrorRollout) {
   // the first proposal of its own B, and the executed one must be the closest to the goal.
   class Random : public ScriptedModel {
    public:
-    Mat propose(const Mat& z, bool, Rng& rng) const override {
+    Mat propose(const Mat& z, const Mat&, bool, Rng& rng) const override {
       Mat d(z.rows(), 3);
       for (Index b = 0; b < z.rows(); ++b)
         d.row(b) << static_cast<float>(rng.uniform(-0.2, 0.2)),
@@ -219,7 +219,9 @@ TEST(NerpPlanner, ExecutesTheFirstStepOfTheLeastErrorRollout) {
       last_proposals = d;
       return d;
     }
-    Mat goal_logits(const Mat& z, const Mat&) const override { return Mat::Zero(z.rows(), 1); }
+    Mat goal_logits(const Mat& z, const Mat&, const Mat&) const override {
+      return Mat::Zero(z.rows(), 1);
+    }
   };
   const sim::TableSpec table{2.0, 2.0, 0.04};
   const Perceived p = hand_made({{0, 0, 0}}, {{0.1f, 0.05f, 0}});
@@ -270,7 +272,7 @@ TEST(NerpPlanner, ReportsWhenEveryProposalIsRejected) {
   // Every proposal leaves the table.
   class OffTable : public ScriptedModel {
    public:
-    Mat propose(const Mat& z, bool, Rng&) const override {
+    Mat propose(const Mat& z, const Mat&, bool, Rng&) const override {
       proposals_made += static_cast<int>(z.rows());
       return Mat::Constant(z.rows(), 3, 2.0f);
     }
@@ -473,13 +475,13 @@ TEST(ModelBundle, LoadsRunFoldersF16TooAndNamesBadTensors) {
 TEST(NerpPlanner, GoalSnapExecutesTheObservedGoalTranslation) {
   class OffByTwoCm : public ScriptedModel {
    public:
-    Mat propose(const Mat& z, bool, Rng&) const override {
+    Mat propose(const Mat& z, const Mat&, bool, Rng&) const override {
       Mat d(z.rows(), 3);
       for (Index b = 0; b < z.rows(); ++b)
         d.row(b) = z.block<1, 3>(b, 3) - z.block<1, 3>(b, 0) + Vec3(0.02f, 0, 0).transpose();
       return d;
     }
-    Mat goal_logits(const Mat& z, const Mat& delta) const override {
+    Mat goal_logits(const Mat& z, const Mat&, const Mat& delta) const override {
       Mat out(z.rows(), 1);
       for (Index b = 0; b < z.rows(); ++b)
         out(b, 0) = (z.block<1, 3>(b, 0) + delta.row(b) - z.block<1, 3>(b, 3)).norm() < 0.03f
@@ -563,7 +565,7 @@ TEST(NerpPlanner, DoesNotRepeatAMoveThatFailedInExecution) {
 TEST(NerpPlanner, SnappedProposalsAreCollisionChecked) {
   class NearGoal : public ScriptedModel {  // every proposal 7 cm short of p_T - p_t
    public:
-    Mat propose(const Mat& z, bool, Rng&) const override {
+    Mat propose(const Mat& z, const Mat&, bool, Rng&) const override {
       Mat d(z.rows(), 3);
       for (Index b = 0; b < z.rows(); ++b)
         d.row(b) = z.block<1, 3>(b, 3) - z.block<1, 3>(b, 0) - Vec3(0.07f, 0, 0).transpose();

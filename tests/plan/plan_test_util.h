@@ -100,7 +100,7 @@ class ScriptedModel : public PlannerModel {
       out(i, 0) = (z.block<1, 3>(i, 0) - z.block<1, 3>(i, 3)).norm() > 0.003f ? 0.0f : -20.0f;
     return out;
   }
-  Mat propose(const Mat& z, bool stochastic, Rng& rng) const override {
+  Mat propose(const Mat& z, const Mat&, bool stochastic, Rng& rng) const override {
     Mat d(z.rows(), 3);
     for (Index b = 0; b < z.rows(); ++b) {
       const Vec3 goal = (z.block<1, 3>(b, 3) - z.block<1, 3>(b, 0)).transpose();
@@ -115,7 +115,7 @@ class ScriptedModel : public PlannerModel {
     last_proposals = d;
     return d;
   }
-  Mat goal_logits(const Mat& z, const Mat& delta) const override {
+  Mat goal_logits(const Mat& z, const Mat&, const Mat& delta) const override {
     Mat out(z.rows(), 1);
     for (Index b = 0; b < z.rows(); ++b)
       out(b, 0) = (z.block<1, 3>(b, 0) + delta.row(b) - z.block<1, 3>(b, 3)).norm() < 0.005f

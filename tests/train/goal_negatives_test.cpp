@@ -102,8 +102,11 @@ TEST(GoalNegatives, GoalLossIsTheMeanOverAllGoalRows) {
   const Var<double> z = model.encode(batch, x);
   std::vector<std::int32_t> rows;
   for (std::int32_t g : extra.extra_graph) rows.push_back(batch.node_offset[g] + plain.selected[g]);
+  MatD v(static_cast<Index>(rows.size()), 6);  // V of each extra row's node
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    v.row(static_cast<Index>(k)) = x.value().row(rows[k]);
   const MatD logits =
-      model.goal_logits(ag::gather_rows(z, rows), Var<double>(extra.extra_delta)).value();
+      model.goal_logits(ag::gather_rows(z, rows), v, Var<double>(extra.extra_delta)).value();
   double extra_sum = 0;
   for (Index k = 0; k < logits.rows(); ++k) {
     const double p = 1 / (1 + std::exp(-logits(k, 0))), y = extra.extra_goal(k, 0);

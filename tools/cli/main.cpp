@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   nerp::cli::register_plan(app);
   nerp::cli::register_eval(app);
   nerp::cli::register_export(app);
+  nerp::cli::register_eval_nets(app);
   nerp::cli::register_bench_plan(*app.get_subcommand("bench"));
   nerp::cli::register_bench_train(*app.get_subcommand("bench"));
   nerp::cli::register_bench_align(*app.get_subcommand("bench"));

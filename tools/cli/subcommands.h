@@ -19,6 +19,7 @@ void register_train(CLI::App& app);
 void register_plan(CLI::App& app);
 void register_eval(CLI::App& app);
 void register_export(CLI::App& app);
+void register_eval_nets(CLI::App& app);
 // Add `plan`, `train` and `align` under the `bench` subcommand.
 void register_bench_plan(CLI::App& bench);
 void register_bench_train(CLI::App& bench);
