@@ -138,7 +138,16 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   const ag::Var<T> delta_bar(targets.delta);
   const bool stochastic = this->is_training();
   out.delta_pred = propose(z_sel, v_sel, stochastic, rng);
-  out.delta = ag::mean(ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar)));
+  const ag::Var<T> errors = ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar));  // (G, 1)
+  if (config_.storage_delta_weight == 1.0) {
+    out.delta = ag::mean(errors);
+  } else {  // Σ_g w_g e_g / Σ_g w_g, w = 1 for goal moves, storage_delta_weight for storage
+    MatT<T> w = MatT<T>::Ones(g_count, 1);
+    for (std::int32_t g = 0; g < g_count; ++g)
+      if (targets.goal(g, 0) < T(0.5)) w(g, 0) = static_cast<T>(config_.storage_delta_weight);
+    w /= w.sum();
+    out.delta = ag::sum(ag::mul(errors, ag::Var<T>(std::move(w))));
+  }
   const auto m = static_cast<std::int32_t>(targets.extra_graph.size());
   if (m == 0) {
     out.goal_logits = goal_logits(z_sel, v_sel, delta_bar);

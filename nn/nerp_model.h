@@ -28,6 +28,11 @@ struct NerpNetConfig {
   //    ||δ - δ̄|| on the returned δ.
   double coordinate_scale = 0;
   bool relative_delta = false;
+  // Eq. 6's mean over graphs weights storage moves by this (1 = the paper's plain mean). With
+  // relative_delta most samples (goal moves) are fit by a zero residual, and every sample's
+  // ||δ - δ̄|| pulls with a unit gradient, so a heavier weight keeps the storage moves from
+  // being given up for a head that outputs nothing (and whose dropout then varies nothing).
+  double storage_delta_weight = 1.0;
 
   double delta_unit() const { return coordinate_scale > 0 ? coordinate_scale : 1.0; }
   bool reads_nodes() const { return coordinate_scale > 0 || relative_delta; }

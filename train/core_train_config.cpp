@@ -14,6 +14,8 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   c.model.delta_dropout = m.get_double("delta_dropout", c.model.delta_dropout, 0.0, 0.95);
   c.model.coordinate_scale = m.get_double("coordinate_scale", c.model.coordinate_scale, 0.0, 100.0);
   c.model.relative_delta = m.get_bool("relative_delta", c.model.relative_delta);
+  c.model.storage_delta_weight =
+      m.get_double("storage_delta_weight", c.model.storage_delta_weight, 1e-3, 1e3);
   NERP_CHECK(!c.model.delta_hidden.empty(),
              cfg.file() + ": model.delta_hidden: expected at least one hidden layer");
 
