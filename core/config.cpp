@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <set>
@@ -291,6 +292,67 @@ std::vector<To> narrow(const std::vector<std::int64_t>& v) {
   return std::vector<To>(v.begin(), v.end());  // already range-checked against To's bounds
 }
 
+// The file's map with its `base:` chain merged in: the child's keys first (in its order) and
+// winning, maps merged recursively, then what only the base has. `chain` holds the files being
+// loaded (outermost first, canonical paths) for the cycle error.
+YAML::Node load_with_base(const std::string& path, std::vector<std::string>& chain) {
+  namespace fs = std::filesystem;
+  const std::string canon = fs::weakly_canonical(fs::absolute(path)).string();
+  if (std::find(chain.begin(), chain.end(), canon) != chain.end()) {
+    std::string cycle;
+    for (const std::string& f : chain) cycle += f + " -> ";
+    throw Error(path + ": base: the base files form a cycle: " + cycle + canon);
+  }
+  YAML::Node root = parse_map(read_file(path), path);
+  const YAML::Node base = static_cast<const YAML::Node&>(root)["base"];
+  if (!base.IsDefined()) return root;
+  const std::string key = path + ": base";
+  const std::string form = "expected a file name or {file: <name>, sections: [<section>, ...]}";
+  std::string file;
+  std::vector<std::string> sections;
+  bool all_sections = true;
+  if (base.IsScalar()) {
+    file = base.Scalar();
+  } else if (base.IsMap()) {
+    for (const auto& kv : base) {
+      const std::string k = kv.first.Scalar();
+      if (k == "file" && kv.second.IsScalar()) {
+        file = kv.second.Scalar();
+      } else if (k == "sections" && kv.second.IsSequence()) {
+        all_sections = false;
+        for (const auto& item : kv.second) {
+          if (!item.IsScalar()) throw Error(key + ".sections: " + form);
+          sections.push_back(item.Scalar());
+        }
+      } else {
+        throw Error(key + "." + k + ": " + form);
+      }
+    }
+  }
+  if (file.empty()) throw Error(key + ": " + form + ", got " + describe(base));
+  // Relative to the including file, so that a config means the same from every directory.
+  const fs::path target =
+      fs::path(file).is_absolute() ? fs::path(file) : fs::path(path).parent_path() / file;
+  if (!fs::is_regular_file(target))
+    throw Error(key + ": no such file '" + target.string() + "' (relative to " + path + ")");
+  chain.push_back(canon);
+  YAML::Node parent = load_with_base(target.string(), chain);
+  chain.pop_back();
+  if (!all_sections) {
+    YAML::Node kept(YAML::NodeType::Map);
+    for (const std::string& sec : sections) {
+      const YAML::Node n = static_cast<const YAML::Node&>(parent)[sec];
+      if (!n.IsDefined())
+        throw Error(key + ".sections: '" + sec + "' is not a key of " + target.string());
+      kept[sec] = n;
+    }
+    parent = kept;
+  }
+  root.remove("base");
+  merge_missing(root, parent);
+  return root;
+}
+
 }  // namespace
 
 // ---- Config ---------------------------------------------------------------------------------
@@ -304,7 +366,11 @@ Config::Config(std::shared_ptr<State> state, std::string prefix)
     : state_(std::move(state)), prefix_(std::move(prefix)) {}
 
 Config Config::load(const std::string& path) {
-  return parse(read_file(path), path);
+  Config c;
+  c.state_->file = path;
+  std::vector<std::string> chain;
+  c.state_->root = load_with_base(path, chain);
+  return c;
 }
 
 Config Config::parse(const std::string& yaml, const std::string& name) {

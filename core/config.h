@@ -35,10 +35,19 @@ class Config {
   // An empty configuration (every getter returns its default), named "<empty>" in messages.
   Config();
 
-  // Parses a YAML file.
+  // Parses a YAML file. A top-level `base:` key inherits another config file (as Hydra's
+  // defaults do), so that a setting has one source of truth:
+  //   base: ../plan/nerp.yaml                       # the whole file
+  //   base: {file: ../plan/nerp.yaml, sections: [planner, episode]}   # only these keys
+  // The path is relative to the including file; bases may have bases. The result is the base's
+  // map with this file's merged over it: maps merge key by key (recursively), anything else
+  // (scalars, lists) in this file replaces the base's value; this file's keys come first in
+  // dump(), in its order, then the keys only the base has. `base` itself is not a key of the
+  // result (dump() writes the resolved configuration). Messages name this file.
   //   requires: the file's top level is a map (or the file is empty).
   //   throws:   nerp::Error "<path>: cannot open: ..." or "<path>:<line>:<col>: invalid YAML: ..."
-  //             (also for duplicate keys and non-scalar keys).
+  //             (also for duplicate keys and non-scalar keys); "<path>: base: ..." for a
+  //             malformed base, a missing base file, a section the base lacks, or a cycle.
   static Config load(const std::string& path);
   // Parses YAML text; `name` stands in for the file name in messages.
   static Config parse(const std::string& yaml, const std::string& name = "<string>");

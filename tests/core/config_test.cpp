@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "core/atomic_file.h"
 #include "test_util.h"
@@ -265,6 +266,69 @@ TEST(Config, DumpRoundTripsWithOverridesAndDefaults) {
   EXPECT_EQ(d.dump(), text);
   // A section dumps its own keys.
   EXPECT_EQ(Config::parse(c.section("model").dump()).require_int("encoder.hidden"), 512);
+}
+
+// ---- base: inheritance (issue 14, one source of truth per setting) ---------------------------
+
+TEST(ConfigBase, TheChildWinsAndMapsMergeRecursively) {
+  test::ScratchDir dir;
+  std::filesystem::create_directories(dir.path() / "plan");
+  atomic_write(dir.file("plan/base.yaml"),
+               "seed: 1\nplanner:\n  n: 16\n  eps: 0.15\n  list: [1, 2]\nepisode:\n  h: 2k\n");
+  atomic_write(dir.file("child.yaml"),
+               "base: plan/base.yaml\ntable: t1\nplanner:\n  eps: 0.5\n  list: [3]\n");
+  const Config c = Config::load(dir.file("child.yaml"));
+  EXPECT_EQ(c.get_string("table", ""), "t1");
+  EXPECT_EQ(c.get_int("seed", 0), 1);                                  // only in the base
+  EXPECT_EQ(c.get_int("planner.n", 0), 16);                            // merged map, base's key
+  EXPECT_DOUBLE_EQ(c.get_double("planner.eps", 0), 0.5);               // the child wins
+  EXPECT_EQ(c.get_int_list("planner.list", {}), std::vector<int>{3});  // lists are replaced
+  EXPECT_EQ(c.get_string("episode.h", ""), "2k");
+  EXPECT_FALSE(c.has("base"));
+  c.check_unknown_keys();
+  // The child's keys first, in its order, then what only the base has.
+  EXPECT_EQ(c.dump(),
+            "table: t1\nplanner:\n  eps: 0.5\n  list: [3]\n  n: 16\nseed: 1\nepisode:\n  h: 2k\n");
+}
+
+TEST(ConfigBase, SectionsPicksKeysAndBasesChain) {
+  test::ScratchDir dir;
+  atomic_write(dir.file("a.yaml"), "x: 1\ny: {k: 2}\n");
+  atomic_write(dir.file("b.yaml"), "base: a.yaml\ny: {j: 3}\nseed: 9\n");
+  atomic_write(dir.file("c.yaml"), "base: {file: b.yaml, sections: [y]}\nz: 4\n");
+  const Config c = Config::load(dir.file("c.yaml"));
+  EXPECT_EQ(c.get_int("y.k", 0), 2);  // from a.yaml, through b.yaml
+  EXPECT_EQ(c.get_int("y.j", 0), 3);
+  EXPECT_FALSE(c.has("seed"));  // b.yaml's, not asked for
+  EXPECT_FALSE(c.has("x"));
+  // An unknown key inherited from a base is reported like one in the file.
+  atomic_write(dir.file("d.yaml"), "base: b.yaml\n");
+  const Config d = Config::load(dir.file("d.yaml"));
+  (void)d.get_int("x", 0);
+  (void)d.get_int("y.k", 0);
+  (void)d.get_int("y.j", 0);
+  EXPECT_ERROR_HAS(d.check_unknown_keys(), dir.file("d.yaml"), "unknown key 'seed'");
+}
+
+TEST(ConfigBase, MissingFilesCyclesAndBadFormsNameTheFile) {
+  test::ScratchDir dir;
+  atomic_write(dir.file("missing.yaml"), "base: nowhere.yaml\n");
+  EXPECT_ERROR_HAS(Config::load(dir.file("missing.yaml")), dir.file("missing.yaml") + ": base",
+                   "no such file", "nowhere.yaml");
+  atomic_write(dir.file("p.yaml"), "base: q.yaml\n");
+  atomic_write(dir.file("q.yaml"), "base: p.yaml\n");
+  EXPECT_ERROR_HAS(Config::load(dir.file("p.yaml")), "base: the base files form a cycle",
+                   "p.yaml -> ", "q.yaml -> ");
+  atomic_write(dir.file("self.yaml"), "base: self.yaml\n");
+  EXPECT_ERROR_HAS(Config::load(dir.file("self.yaml")), "cycle");
+  atomic_write(dir.file("list.yaml"), "base: [a.yaml]\n");
+  EXPECT_ERROR_HAS(Config::load(dir.file("list.yaml")), dir.file("list.yaml") + ": base",
+                   "expected a file name");
+  atomic_write(dir.file("a.yaml"), "x: 1\n");
+  atomic_write(dir.file("sec.yaml"), "base: {file: a.yaml, sections: [planner]}\n");
+  EXPECT_ERROR_HAS(Config::load(dir.file("sec.yaml")), "base.sections: 'planner' is not a key");
+  atomic_write(dir.file("typo.yaml"), "base: {file: a.yaml, sectoins: [x]}\n");
+  EXPECT_ERROR_HAS(Config::load(dir.file("typo.yaml")), "base.sectoins");
 }
 
 }  // namespace
