@@ -24,6 +24,9 @@ HeuristicParams HeuristicParams::from_config(const Config& c) {
   p.collision_threshold = c.get_double("collision_threshold", p.collision_threshold, 0, 1);
   p.collision_margin = c.get_double("collision_margin", p.collision_margin, 0, 1);
   p.table_margin = c.get_double("table_margin", p.table_margin, -1, 1);
+  if (c.has("failed_move_radius"))
+    p.failed_move_radius = c.get_double("failed_move_radius", p.failed_move_radius, 0.0, 10.0);
+  if (c.has("no_action_retry")) p.no_action_retry = c.get_bool("no_action_retry", false);
   return p;
 }
 
@@ -49,6 +52,15 @@ std::vector<float> CloudGapPairModel::probabilities(const std::vector<CloudPair>
   return out;
 }
 
+MoveFilter failed_move_filter(const HeuristicParams& p, const DecisionContext& ctx,
+                              const Mat& nodes) {
+  if (p.failed_move_radius <= 0 || !ctx.failed_moves || ctx.failed_moves->empty()) return {};
+  return [&p, &ctx, &nodes](int node, const Vec3& delta) {
+    return repeats_failed_move(ctx.failed_moves, nodes.block<1, 3>(node, 0).transpose(), delta,
+                               p.failed_move_radius);
+  };
+}
+
 double imagined_error(const Mat& nodes, const Mat& offsets) {
   double e = 0;
   for (Index j = 0; j < nodes.rows(); ++j)
@@ -59,7 +71,8 @@ double imagined_error(const Mat& nodes, const Mat& offsets) {
 std::optional<HeuristicStep> heuristic_step(const Mat& nodes, const Mat& offsets, int i,
                                             const CollisionChecker& checker,
                                             const sim::TableSpec& table, const HeuristicParams& p,
-                                            Rng& rng, CollisionStats* stats) {
+                                            Rng& rng, CollisionStats* stats,
+                                            const MoveFilter& refuse) {
   const int n = static_cast<int>(nodes.rows());
   NERP_CHECK_SHAPE(
       nodes.cols() == 6 && offsets.rows() == n && offsets.cols() == 3 && checker.num_nodes() == n,
@@ -86,15 +99,20 @@ std::optional<HeuristicStep> heuristic_step(const Mat& nodes, const Mat& offsets
   std::vector<int> occupants;
   for (std::size_t k = 0; k < others.size(); ++k)
     if (hit[k]) occupants.push_back(others[k]);
-  if (occupants.empty()) return HeuristicStep{i, to_goal, true};
+  if (occupants.empty()) {
+    if (refuse && refuse(i, to_goal)) return std::nullopt;
+    return HeuristicStep{i, to_goal, true};
+  }
 
   // Storage for a random occupant j: clear of everything where it stands and of i at its
   // target.
   const int j = occupants[rng.below(occupants.size())];
   const Mat i_at_goal = only_node(offsets, i, goal_offset);
-  const std::optional<Vec3> d =
-      find_storage(nodes, offsets, j, {&offsets, &i_at_goal}, checker, table,
-                   {p.storage_candidates, p.storage_rounds}, rng, stats);
+  const std::optional<Vec3> d = find_storage(
+      nodes, offsets, j, {&offsets, &i_at_goal}, checker, table,
+      {p.storage_candidates, p.storage_rounds}, rng, stats,
+      refuse ? std::function<bool(const Vec3&)>([&](const Vec3& delta) { return refuse(j, delta); })
+             : std::function<bool(const Vec3&)>());
   if (!d) return std::nullopt;
   return HeuristicStep{j, *d, false};
 }
@@ -139,10 +157,11 @@ Decision HeuristicPolicy::decide(const DecisionContext& ctx, Rng& rng) {
       if (dist < best) best = dist, i = k;
     }
   }
+  const MoveFilter refuse = failed_move_filter(params_, ctx, nodes);
   while (!pending.empty()) {
     if (i < 0) i = pending[rng.below(pending.size())];
     const std::optional<HeuristicStep> step =
-        heuristic_step(nodes, offsets, i, checker_, *ctx.table, params_, rng, &stats);
+        heuristic_step(nodes, offsets, i, checker_, *ctx.table, params_, rng, &stats, refuse);
     if (step) {
       if (step->to_goal)
         picked_target_.reset();
@@ -158,9 +177,9 @@ Decision HeuristicPolicy::decide(const DecisionContext& ctx, Rng& rng) {
     i = -1;
   }
   picked_target_.reset();
-  d.stop = true;
   d.reason = "no storage placement survived for any occupant";
   d.timing.collision = stats.seconds;
+  d.stop = !params_.no_action_retry;  // else no action (node -1): the runner asks again
   return finish(d);
 }
 

@@ -13,6 +13,7 @@
 //
 // heuristic_step() is that rule for one object of a (possibly imagined) scene; the random
 // baseline (plan/baseline_random.h) calls it inside its rollouts.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,9 +33,23 @@ struct HeuristicParams {
   double collision_threshold = 0.5;
   double collision_margin = 0.02;
   double table_margin = 0.005;
+  // What NeRP's planner gets that is not learned, for the "matched" baselines (issue 15); both
+  // off by default (the paper's baselines, today's behaviour):
+  // failed_move_radius > 0: a move that failed in execution since the scene last changed is
+  // not tried again (repeats_failed_move, as planner.failed_move_radius): a goal move that
+  // repeats one leaves the object out for this decision, a storage spot that repeats one is
+  // not drawn. In the random baseline it applies to a rollout's first step (the real one).
+  double failed_move_radius = 0;
+  // true: when no object can be moved, answer "no action" (node -1) instead of stopping, as
+  // NeRP's planner does when every proposal was rejected: the episode runner counts a failed
+  // step that costs no budget and asks again (new random storage draws), up to
+  // episode.max_failed_executions in a row.
+  bool no_action_retry = false;
 
   // Keys: goal_tolerance, storage_candidates, storage_rounds, collision_threshold,
-  // collision_margin, table_margin. Throws nerp::Error "<file>: <key>: ...".
+  // collision_margin, table_margin, failed_move_radius, no_action_retry (the last two read only
+  // when given, so that configs without them keep their fingerprint). Throws nerp::Error
+  // "<file>: <key>: ...".
   static HeuristicParams from_config(const Config& section);
 };
 
@@ -59,17 +74,30 @@ struct HeuristicStep {
   bool to_goal = false;       // false: a storage move of i's occupant
 };
 
+// A move (node, δ) the caller refuses (e.g. one that failed in execution); empty: none.
+using MoveFilter = std::function<bool(int node, const Vec3& delta)>;
+
 // The heuristic rule for node i of an imagined scene: node j currently sits at its observed
 // cloud + offsets(j) (centroid nodes(j, 0:3) + offsets(j)); targets are nodes(j, 3:6).
 //   requires: checker.set_scene() with the observed node clouds; nodes (n, 6), offsets (n, 3),
 //             0 <= i < n.
-//   ensures:  i's goal move when its target is free; else a storage move of one occupant;
-//             nullopt when no storage placement survived. Deterministic given rng's state.
+//   ensures:  i's goal move when its target is free (and `refuse` does not refuse it); else a
+//             storage move of one occupant (a spot `refuse` does not refuse); nullopt when i's
+//             goal move is refused or no storage placement survived. Deterministic given rng's
+//             state.
 std::optional<HeuristicStep> heuristic_step(const Mat& nodes, const Mat& offsets, int i,
                                             const CollisionChecker& checker,
                                             const sim::TableSpec& table,
                                             const HeuristicParams& params, Rng& rng,
-                                            CollisionStats* stats = nullptr);
+                                            CollisionStats* stats = nullptr,
+                                            const MoveFilter& refuse = {});
+
+// The matched baselines' failed-move memory for the real step (offsets zero): refuses a move
+// of node j from its observed centroid nodes(j, 0:3) that repeats one of ctx.failed_moves.
+// Empty when params.failed_move_radius is 0 or nothing failed. requires: ctx and nodes (n, 6)
+// outlive the filter.
+MoveFilter failed_move_filter(const HeuristicParams& params, const DecisionContext& ctx,
+                              const Mat& nodes);
 
 // Σ_j ||p_t,j + offsets(j) - p_T,j||: Algorithm 1's e for an imagined scene. nodes (n, 6),
 // offsets (n, 3).

@@ -59,6 +59,7 @@ Decision RandomRolloutPolicy::decide(const DecisionContext& ctx, Rng& rng) {
   checker_.set_scene(per.clouds, *ctx.table, rng);
   CollisionStats stats;
   const int horizon = std::max(1, ctx.horizon_left);
+  const MoveFilter refuse = failed_move_filter(hp, ctx, nodes);  // the real step only
   std::vector<Rollout> rollouts(static_cast<std::size_t>(params_.n_rollouts));
   for (Rollout& r : rollouts) {
     Mat offsets = Mat::Zero(n, 3);
@@ -68,7 +69,8 @@ Decision RandomRolloutPolicy::decide(const DecisionContext& ctx, Rng& rng) {
       // A random object; one whose goal cannot be freed is dropped for this step.
       while (!step && !pending.empty()) {
         const std::size_t k = rng.below(pending.size());
-        step = heuristic_step(nodes, offsets, pending[k], checker_, *ctx.table, hp, rng, &stats);
+        step = heuristic_step(nodes, offsets, pending[k], checker_, *ctx.table, hp, rng, &stats,
+                              t == 0 ? refuse : MoveFilter());
         if (!step) pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(k));
       }
       if (!step) break;
@@ -87,7 +89,7 @@ Decision RandomRolloutPolicy::decide(const DecisionContext& ctx, Rng& rng) {
   d.rollouts = params_.n_rollouts;
   d.timing.collision = stats.seconds;
   if (!best->first) {
-    d.stop = true;
+    d.stop = !hp.no_action_retry;  // else no action (node -1): the runner asks again
     d.reason = "no rollout found a move (no storage placement survived)";
     return finish(d);
   }

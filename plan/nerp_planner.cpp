@@ -219,13 +219,8 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
 
   // The real step does not repeat a move that failed since the scene last changed.
   auto failed_before = [&](int node, const Vec3& delta) {
-    if (config_.failed_move_radius <= 0 || !ctx.failed_moves) return false;
-    const Vec3 from = per.graph.nodes.block<1, 3>(node, 0).transpose();
-    for (const FailedMove& f : *ctx.failed_moves)
-      if ((from - f.from).head<2>().norm() < 0.02f &&
-          (from + delta - f.to).head<2>().norm() < config_.failed_move_radius)
-        return true;
-    return false;
+    return repeats_failed_move(ctx.failed_moves, per.graph.nodes.block<1, 3>(node, 0).transpose(),
+                               delta, config_.failed_move_radius);
   };
 
   std::vector<Rollout> ro(static_cast<std::size_t>(R));

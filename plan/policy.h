@@ -24,6 +24,20 @@ struct FailedMove {
   Vec3 to = Vec3::Zero();    // from + delta
 };
 
+// Whether moving the node observed at `from` by `delta` repeats one of `failed` (null: none):
+// the same object (its node within 2 cm of where it was) sent within `radius` (table plane) of
+// the failed destination. After a failed execution the world is as it was, so that move would
+// fail again. radius <= 0: never. Shared by the NeRP planner and the matched baselines
+// (planner.failed_move_radius, settings.failed_move_radius).
+inline bool repeats_failed_move(const std::vector<FailedMove>* failed, const Vec3& from,
+                                const Vec3& delta, double radius) {
+  if (radius <= 0 || !failed) return false;
+  for (const FailedMove& f : *failed)
+    if ((from - f.from).head<2>().norm() < 0.02f && (from + delta - f.to).head<2>().norm() < radius)
+      return true;
+  return false;
+}
+
 // What a policy may look at for one decision.
 struct DecisionContext {
   const Perceived* perceived = nullptr;   // this view's graph and clouds (perception policies)

@@ -107,6 +107,47 @@ TEST(BaselineHeuristic, WithoutACollisionTestItWalksIntoTheOccupant) {
   EXPECT_FALSE(r.success[0]);
 }
 
+// The matched settings (issue 15): with NeRP's failed-move memory a blind heuristic does not
+// walk into the same occupant twice, and with no-action retries it does not give up when
+// nothing is left to try: the runner counts the no-action steps until max_failed_executions.
+TEST(BaselineHeuristic, MatchedFailedMoveMemoryAndNoActionRetries) {
+  HeuristicParams p;
+  p.failed_move_radius = 0.03;
+  p.no_action_retry = true;
+  HeuristicPolicy blind(p, nullptr);
+  const EpisodeResult r = run(blind, 0);
+  ASSERT_EQ(r.steps.size(), 3u);
+  // Both goal moves are tried once each (the targets are occupied), never the same one twice.
+  EXPECT_FALSE(r.steps[0].execution.ok);
+  EXPECT_FALSE(r.steps[1].execution.ok);
+  EXPECT_NE(r.steps[0].decision.node, r.steps[1].decision.node);
+  // Then nothing is left: no action instead of a stop, and the episode ends on the failures.
+  EXPECT_EQ(r.steps[2].decision.node, -1);
+  EXPECT_FALSE(r.stopped_by_policy);
+  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_EQ(r.failure_modes.at("no action"), 1);
+  // Without retries the same memory ends the episode with the policy's stop.
+  p.no_action_retry = false;
+  HeuristicPolicy stops(p, nullptr);
+  const EpisodeResult s = run(stops, 0);
+  EXPECT_EQ(s.steps.size(), 2u);
+  EXPECT_TRUE(s.stopped_by_policy);
+}
+
+TEST(BaselineRandom, MatchedFailedMoveMemoryAndNoActionRetries) {
+  RandomRolloutParams p;
+  p.n_rollouts = 16;
+  p.heuristic.failed_move_radius = 0.03;
+  p.heuristic.no_action_retry = true;
+  RandomRolloutPolicy blind(p, nullptr);
+  const EpisodeResult r = run(blind, 0);
+  ASSERT_EQ(r.steps.size(), 3u);
+  EXPECT_NE(r.steps[0].decision.node, r.steps[1].decision.node);
+  EXPECT_EQ(r.steps[2].decision.node, -1);
+  EXPECT_EQ(r.steps[2].decision.rollouts, 16);
+  EXPECT_EQ(r.end_reason, "failed executions");
+}
+
 TEST(BaselineRandom, SolvesTheSwapWithRollouts) {
   const CloudGapPairModel gap(0.005);
   RandomRolloutParams p;
