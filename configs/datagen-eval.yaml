@@ -4,6 +4,8 @@
 # evaluation. Make the sets with (the object count per set as an override):
 #   nerp datagen --config configs/datagen-eval.yaml --out runs/eval/objects-5
 #   nerp datagen --config configs/datagen-eval.yaml --out runs/eval/objects-3 scene.num_objects=3
+# These are TEST problems: run only to report, after every choice was made on the validation
+# problems of configs/datagen-val.yaml (this generator, another seed).
 seed: 1000            # problem i's randomness is Rng(seed).split(i)
 problems: 500         # generator indices 0..problems-1 (scenes the sampler cannot make are skipped)
 

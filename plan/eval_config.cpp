@@ -91,6 +91,7 @@ MethodSpec read_method(const Config& root, const std::string& name, const std::s
       break;
     case PolicyKind::kNerp:
       s.model = substitute(m.require_string("model"), runs);
+      if (m.has("train")) s.train = substitute(m.get_string("train", ""), runs);
       s.planner_overrides = m.get_string_list("planner_overrides", {});
       s.planner = read_with_overrides(root, "planner", s.planner_overrides,
                                       key + ".planner_overrides", PlannerConfig::from_config);
@@ -157,6 +158,8 @@ EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::stri
     p.data = substitute(s.require_string("data"), c.runs);
     p.datagen = substitute(s.get_string("datagen", ""), c.runs);
     p.paper = s.get_string("paper", "");
+    // Read only when given, so that configs without it keep their fingerprint.
+    if (s.has("split")) p.split = s.get_string("split", "", {"validation", "test"});
     c.problem_sets.push_back(p);
   }
   NERP_CHECK(!c.problem_sets.empty(), where(path, "problem_sets") + ": expected at least one");
@@ -191,14 +194,56 @@ EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::stri
   return c;
 }
 
+namespace {
+
+// The node with every map's keys in sorted order, recursively: a fingerprint compares what a
+// configuration says, not the order its files (and `base:` chains) list it in.
+YAML::Node sorted_keys(const YAML::Node& n) {
+  if (n.IsMap()) {
+    std::vector<std::string> keys;
+    for (const auto& kv : n) keys.push_back(kv.first.Scalar());
+    std::sort(keys.begin(), keys.end());
+    YAML::Node out(YAML::NodeType::Map);
+    for (const std::string& k : keys) out[k] = sorted_keys(n[k]);
+    return out;
+  }
+  if (n.IsSequence()) {
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (const auto& item : n) out.push_back(sorted_keys(item));
+    return out;
+  }
+  return YAML::Clone(n);
+}
+
+}  // namespace
+
 std::string eval_fingerprint(const std::string& yaml) {
   YAML::Node fp = YAML::Load(yaml);
   fp.remove("problems");
   fp.remove("only");
   fp.remove("seeds");
   YAML::Emitter e;
-  e << fp;
+  e << sorted_keys(fp);
   return e.c_str();
+}
+
+bool same_evaluation(const std::string& recorded, const std::string& fingerprint) {
+  YAML::Node a = YAML::Load(eval_fingerprint(recorded));
+  YAML::Node b = YAML::Load(eval_fingerprint(fingerprint));
+  // Episodes are keyed by method name: a method only one side has changes no recorded episode.
+  for (YAML::Node* x : {&a, &b}) {
+    const YAML::Node other = x == &a ? b : a;
+    YAML::Node methods = (*x)["methods"];
+    if (!methods.IsMap() || !other["methods"].IsMap()) continue;
+    std::vector<std::string> drop;
+    for (const auto& kv : methods)
+      if (!other["methods"][kv.first.Scalar()].IsDefined()) drop.push_back(kv.first.Scalar());
+    for (const std::string& k : drop) methods.remove(k);
+  }
+  YAML::Emitter ea, eb;
+  ea << a;
+  eb << b;
+  return std::string(ea.c_str()) == eb.c_str();
 }
 
 }  // namespace nerp::plan

@@ -49,6 +49,10 @@ struct ProblemSetSpec {
   std::string data;     // dataset folder ({runs} substituted)
   std::string datagen;  // the command that makes it (for the error when it is missing)
   std::string paper;    // row key in the paper's table (Table II: the object count), or ""
+  // "validation" or "test" when the config says (key `split`), else "": the dataset's
+  // manifest says (`split` in configs/datagen-val.yaml), and a set that says nothing is a test
+  // set. The harness refuses sets of different splits drawn with one datagen seed.
+  std::string split;
 };
 
 struct MethodSpec {
@@ -57,6 +61,10 @@ struct MethodSpec {
   PolicyKind kind = PolicyKind::kExpert;
   std::string paper;  // row key in the paper's table ("expert", "nerp", "no_dropout", ...)
   std::string model;  // nerp: the core-model run folder
+  // nerp: the command that makes `model` when it does not exist yet (key `train`, e.g. the
+  // no-dropout ablation's `nerp train --config configs/train/nerp-no-dropout.yaml ...`), shown
+  // in the error; "" when not given.
+  std::string train;
   // nerp, heuristic, random: a collision-net run folder, or "geometric" (CloudGapPairModel) or
   // "none" (no collision test). nerp with planner collision: none ignores it.
   std::string collision = "none";
@@ -102,6 +110,13 @@ struct EvalConfig {
 
 // A resolved eval config (or an older fingerprint) without `problems`, `only` and `seeds`, the
 // keys a resumed evaluation may change. Throws YAML errors on text that is not YAML.
+// Map keys are sorted, so the order in which files (and `base:` chains) list keys does not matter.
 std::string eval_fingerprint(const std::string& yaml);
+
+// Whether episodes recorded under fingerprint `recorded` (a folder's eval.json, possibly of an
+// older format) mean the same as under `fingerprint`: equal after eval_fingerprint(), except
+// for methods that only one of them has (rows are keyed by method name, so a method added to a
+// config later, e.g. nerp_paper, leaves the recorded episodes valid).
+bool same_evaluation(const std::string& recorded, const std::string& fingerprint);
 
 }  // namespace nerp::plan

@@ -27,6 +27,7 @@
 #include "plan/panda_executor.h"
 #include "plan/teleport_executor.h"
 #include "sim/dataset_reader.h"
+#include "sim/sha256.h"
 
 namespace nerp::plan {
 namespace fs = std::filesystem;
@@ -56,9 +57,119 @@ std::vector<EvalProblem> load_problem_set(const ProblemSetSpec& set, std::int64_
     e.index = p.index;
     e.scene = std::move(p.scene);
     e.camera_pose = p.observations.front().camera_pose;
+    e.min_moves = sim::min_moves_lower_bound(sim::target_spot_owners(e.scene));
     out.push_back(std::move(e));
   }
   return out;
+}
+
+namespace {
+
+// Whether instantiate() gives the method the pair collision model its `collision` names.
+bool uses_collision_model(const MethodSpec& m) {
+  return m.kind == PolicyKind::kHeuristic || m.kind == PolicyKind::kRandom ||
+         (m.kind == PolicyKind::kNerp && m.planner.collision == CollisionMode::kNet);
+}
+
+}  // namespace
+
+std::string method_model_hash(const MethodSpec& m) {
+  std::string listing;
+  if (m.kind == PolicyKind::kNerp) listing += "core " + model_folder_hash(m.model) + "\n";
+  if (!uses_collision_model(m) || m.collision == "none")
+    listing += "collision none\n";
+  else if (m.collision == "geometric")
+    listing += "collision geometric " + std::to_string(m.geometric_gap) + "\n";
+  else
+    listing += "collision " + model_folder_hash(m.collision) + "\n";
+  sim::Sha256 h;
+  h.update(listing.data(), listing.size());
+  return h.hex_digest();
+}
+
+std::vector<std::string> provenance_differences(const std::string& eval_json,
+                                                const std::vector<EpisodeRecord>& records,
+                                                const Provenance& now) {
+  std::vector<std::string> out;
+  const json had = eval_json.empty() ? json::object() : json::parse(eval_json, nullptr, false);
+  if (had.is_object() && !had.empty()) {
+    // Folders from before provenance have only the creating build's nerp_version.
+    const json prov = had.value("provenance", json::object());
+    const std::string version =
+        prov.value("nerp_version", had.value("nerp_version", std::string("unrecorded")));
+    if (version != now.nerp_version)
+      out.push_back("nerp version: recorded '" + version + "', this build '" + now.nerp_version +
+                    "'");
+    const json models = prov.value("models", json());
+    if (!records.empty() && !models.is_object())
+      out.push_back("model hashes: not recorded (a folder from before they were)");
+    if (models.is_object())
+      for (const auto& [method, hash] : now.model_hashes)
+        if (models.contains(method) && models[method].get<std::string>() != hash)
+          out.push_back("models of method " + method + ": recorded " +
+                        models[method].get<std::string>().substr(0, 12) + ", now " +
+                        hash.substr(0, 12));
+  }
+  // The records themselves (episodes copied in from another folder carry their own).
+  std::map<std::string, int> other_version, other_models;
+  for (const EpisodeRecord& r : records) {
+    const auto h = now.model_hashes.find(r.method);
+    if (h == now.model_hashes.end()) continue;
+    if (!r.nerp_version.empty() && r.nerp_version != now.nerp_version)
+      other_version[r.nerp_version] += 1;
+    if (!r.model_hash.empty() && r.model_hash != h->second) other_models[r.method] += 1;
+  }
+  for (const auto& [v, n] : other_version)
+    out.push_back(std::to_string(n) + " recorded episodes made by '" + v + "'");
+  for (const auto& [m, n] : other_models)
+    out.push_back(std::to_string(n) + " recorded episodes of method " + m +
+                  " made with other model files");
+  return out;
+}
+
+void check_model_folders(const EvalConfig& c) {
+  for (const MethodSpec& m : c.methods) {
+    const std::string key = where(c.file, "methods." + m.name);
+    if (m.kind == PolicyKind::kNerp && !fs::is_directory(m.model))
+      throw Error(key + ".model: " + m.model + ": no such model folder" +
+                  (m.train.empty() ? std::string(" (a nerp train run or nerp export folder)")
+                                   : "; make it with:\n  " + m.train));
+    if (uses_collision_model(m) && m.collision != "none" && m.collision != "geometric" &&
+        !fs::is_directory(m.collision))
+      throw Error(key + ".collision: " + m.collision +
+                  ": no such collision-net folder (a run or export folder, geometric or none)");
+  }
+}
+
+std::string manifest_split(const sim::DatasetManifest& manifest) {
+  if (manifest.config.empty()) return "";
+  const Config c = Config::parse(manifest.config, "manifest config");
+  return c.has("split") ? c.get_string("split", "") : "";
+}
+
+void check_splits(const EvalConfig& c, const std::vector<sim::DatasetManifest>& manifests) {
+  NERP_CHECK(manifests.size() == c.problem_sets.size(),
+             "check_splits: " + std::to_string(manifests.size()) + " manifests for " +
+                 std::to_string(c.problem_sets.size()) + " problem sets");
+  std::vector<std::string> split;
+  for (std::size_t k = 0; k < manifests.size(); ++k) {
+    const ProblemSetSpec& s = c.problem_sets[k];
+    const std::string recorded = manifest_split(manifests[k]);
+    NERP_CHECK(s.split.empty() || recorded.empty() || s.split == recorded,
+               where(c.file, "problem_sets." + s.name + ".split") + ": '" + s.split + "', but " +
+                   s.data + " was generated as a " + recorded + " set (its manifest.json)");
+    split.push_back(!s.split.empty() ? s.split : !recorded.empty() ? recorded : "test");
+  }
+  for (std::size_t a = 0; a < manifests.size(); ++a)
+    for (std::size_t b = 0; b < manifests.size(); ++b)
+      NERP_CHECK(!(split[a] == "validation" && split[b] != "validation" &&
+                   manifests[a].seed == manifests[b].seed),
+                 c.file + ": problem_sets." + c.problem_sets[a].name + ".data and problem_sets." +
+                     c.problem_sets[b].name + ".data: the validation set " +
+                     c.problem_sets[a].data + " and the " + split[b] + " set " +
+                     c.problem_sets[b].data + " share datagen seed " +
+                     std::to_string(manifests[a].seed) +
+                     "; make the validation set with configs/datagen-val.yaml (its own seed)");
 }
 
 namespace {
@@ -171,25 +282,64 @@ void check_folder(const EvalConfig& c, const EvalOptions& o, std::size_t recorde
     throw Error(o.out_dir + ": holds an evaluation already (" + std::to_string(recorded) +
                 " episodes recorded); pass --resume to continue it, or use another --out");
   // Normalised: folders written before seeds could change kept them in the fingerprint.
-  if (eval_fingerprint(had["fingerprint"].get<std::string>()) != c.fingerprint)
+  if (!same_evaluation(had["fingerprint"].get<std::string>(), c.fingerprint))
     throw Error(meta.string() + ": this folder holds an evaluation of another configuration (" +
                 had.value("config_file", std::string("?")) +
-                "); only `problems`, `seeds` and `only` may change on --resume. Use another --out");
+                "); only `problems`, `seeds`, `only` and methods the folder does not hold may "
+                "change on --resume. Use another --out");
 }
 
-void claim_folder(const EvalConfig& c, const EvalOptions& o) {
+// Refuses (without allow_version_change) to add episodes of this build and these models to
+// episodes of others.
+void check_provenance(const EvalOptions& o, const std::vector<std::string>& differences) {
+  if (differences.empty() || o.allow_version_change) return;
+  std::string list;
+  for (const std::string& d : differences) list += "\n  - " + d;
+  throw Error(
+      (fs::path(o.out_dir) / "eval.json").string() +
+      ": the recorded episodes were made by another build or with other model files:" + list +
+      "\nResuming would mix them in one table. Use another --out for a fresh evaluation, "
+      "or pass --allow-version-change to continue deliberately (the change is recorded "
+      "in eval.json, and every episode keeps its own nerp_version and model_hash).");
+}
+
+// RUN/eval.json: written once the inputs are known to be good; on resume the provenance gains
+// the methods new to the folder, and an allowed change is appended to "changes".
+void claim_folder(const EvalConfig& c, const EvalOptions& o, const Provenance& now,
+                  const std::vector<std::string>& differences, std::size_t recorded) {
   const fs::path meta = fs::path(o.out_dir) / "eval.json";
-  if (fs::exists(meta)) return;
   json j;
-  j["nerp_version"] = version_string();
-  j["config_file"] = c.file;
-  j["fingerprint"] = c.fingerprint;
-  atomic_write(meta.string(), j.dump(2) + "\n");
+  if (fs::exists(meta)) {
+    j = json::parse(read_file(meta.string()));
+  } else {
+    j["nerp_version"] = version_string();
+    j["config_file"] = c.file;
+    j["fingerprint"] = c.fingerprint;
+  }
+  const json before = j;
+  json prov = j.value("provenance", json::object());
+  // A folder from before provenance: what it knew is the creating build.
+  if (!prov.contains("nerp_version"))
+    prov["nerp_version"] = j.value("nerp_version", std::string("unrecorded"));
+  if (!differences.empty()) {
+    j["changes"].push_back({{"allowed_by", "--allow-version-change"},
+                            {"episodes_recorded_before", recorded},
+                            {"from", prov},
+                            {"differences", differences}});
+  }
+  prov["nerp_version"] = now.nerp_version;
+  for (const auto& [method, hash] : now.model_hashes) prov["models"][method] = hash;
+  j["provenance"] = prov;
+  if (j != before || !fs::exists(meta)) atomic_write(meta.string(), j.dump(2) + "\n");
 }
 
 EpisodeRecord make_record(const ProblemSetSpec& set, const MethodSpec& m, std::uint64_t seed,
-                          const EvalProblem& p, const std::vector<double>& thresholds) {
+                          const EvalProblem& p, const std::vector<double>& thresholds,
+                          const Provenance& prov) {
   EpisodeRecord r;
+  r.nerp_version = prov.nerp_version;
+  r.model_hash = prov.model_hashes.at(m.name);
+  r.min_moves = p.min_moves;
   r.problem_set = set.name;
   r.method = m.name;
   r.seed = seed;
@@ -229,7 +379,8 @@ std::string executors_used(const EvalConfig& c) {
 }
 
 std::string preamble(const EvalConfig& c, const EvalReport& rep,
-                     const std::vector<sim::DatasetManifest>& manifests) {
+                     const std::vector<sim::DatasetManifest>& manifests,
+                     const std::vector<EpisodeRecord>& records) {
   std::string seeds;
   for (const std::uint64_t s : c.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
   std::string sets;
@@ -249,12 +400,22 @@ std::string preamble(const EvalConfig& c, const EvalReport& rep,
       "distance of the objects to their targets, metres) over the episodes successful at " +
       mm(primary) +
       "; ± is the standard deviation over the seeds (Steps sd (episodes): over the "
-      "successful episodes, as the paper's ± on steps appears to be). Time per decision "
-      "includes perception.\n";
+      "successful episodes, as the paper's ± on steps appears to be); the 95% interval is "
+      "Wilson's, from the successful episodes of all seeds pooled, and is the one to judge a "
+      "difference between rows by. Time per decision includes perception.\n";
   if (rep.episodes_reused + rep.episodes_run < rep.episodes_total)
     out += "\n**Incomplete:** " + std::to_string(rep.episodes_reused + rep.episodes_run) + " of " +
            std::to_string(rep.episodes_total) +
            " episodes recorded; rerun with --resume to finish.\n";
+  // Only after an explicit --allow-version-change can a folder hold several.
+  std::map<std::string, int> builds;
+  for (const EpisodeRecord& r : records)
+    builds[r.nerp_version.empty() ? "unrecorded" : r.nerp_version] += 1;
+  if (builds.size() > 1) {
+    out += "\n**Mixed builds:** the episodes come from";
+    for (const auto& [v, n] : builds) out += " " + v + " (" + std::to_string(n) + ")";
+    out += "; see eval.json `changes`.\n";
+  }
   return out;
 }
 
@@ -265,8 +426,9 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   NERP_CHECK(!o.out_dir.empty(), "run_evaluation: no output folder");
   const auto t0 = std::chrono::steady_clock::now();
   const std::string log_path = (fs::path(o.out_dir) / "episodes.jsonl").string();
-  const std::size_t recorded_before = fs::exists(log_path) ? EpisodeLog::read(log_path).size() : 0;
-  check_folder(c, o, recorded_before);
+  const std::vector<EpisodeRecord> recorded =
+      fs::exists(log_path) ? EpisodeLog::read(log_path) : std::vector<EpisodeRecord>{};
+  check_folder(c, o, recorded.size());
 
   // Everything that can fail on bad input, before any work: datasets, then networks.
   std::vector<std::vector<EvalProblem>> problems;
@@ -280,14 +442,27 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
       logging::warn(s.data, ": rendered at ", had.width, "x", had.height, " fx ", had.fx,
                     ", the evaluation renders ", want.width, "x", want.height, " fx ", want.fx);
   }
+  check_splits(c, manifests);
+  check_model_folders(c);
   const int jobs = o.jobs;
   configure_runtime(jobs > 1 ? 1 : 0);
   std::vector<std::vector<std::unique_ptr<MethodInstance>>> workers(static_cast<std::size_t>(jobs));
   for (auto& w : workers)
     for (const MethodSpec& m : c.methods) w.push_back(instantiate(m));
 
+  Provenance now;
+  now.nerp_version = version_string();
+  for (const MethodSpec& m : c.methods) now.model_hashes[m.name] = method_model_hash(m);
+  const fs::path meta_path = fs::path(o.out_dir) / "eval.json";
+  const std::vector<std::string> differences = provenance_differences(
+      fs::exists(meta_path) ? read_file(meta_path.string()) : "", recorded, now);
+  check_provenance(o, differences);
+  if (!differences.empty())
+    logging::warn(o.out_dir,
+                  ": resuming across a version or model change (--allow-version-change)");
+
   fs::create_directories(o.out_dir);
-  claim_folder(c, o);
+  claim_folder(c, o, now, differences, recorded.size());
   EpisodeLog log(log_path);
   EvalReport rep;
   rep.torn_lines = log.torn_lines();
@@ -335,7 +510,7 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
         const ProblemSetSpec& set = c.problem_sets[w.set];
         const MethodSpec& m = c.methods[w.method];
         const EvalProblem& p = problems[w.set][w.problem];
-        EpisodeRecord r = make_record(set, m, w.seed, p, c.episode.thresholds);
+        EpisodeRecord r = make_record(set, m, w.seed, p, c.episode.thresholds, now);
         const auto e0 = std::chrono::steady_clock::now();
         try {
           Rng rng = Rng(w.seed).split(static_cast<std::uint64_t>(p.index));
@@ -406,18 +581,21 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   meta["seconds_this_run"] = rep.seconds;
   meta["problem_sets"] = json::array();
   for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
-    meta["problem_sets"].push_back({{"name", c.problem_sets[s].name},
-                                    {"data", c.problem_sets[s].data},
-                                    {"datagen_seed", manifests[s].seed},
-                                    {"datagen_version", manifests[s].nerp_version},
-                                    {"num_objects", manifests[s].num_objects},
-                                    {"first_problem", problems[s].front().index},
-                                    {"last_problem", problems[s].back().index}});
+    meta["problem_sets"].push_back(
+        {{"name", c.problem_sets[s].name},
+         {"data", c.problem_sets[s].data},
+         {"datagen_seed", manifests[s].seed},
+         {"split",
+          c.problem_sets[s].split.empty() ? manifest_split(manifests[s]) : c.problem_sets[s].split},
+         {"datagen_version", manifests[s].nerp_version},
+         {"num_objects", manifests[s].num_objects},
+         {"first_problem", problems[s].front().index},
+         {"last_problem", problems[s].back().index}});
   const fs::path dir(o.out_dir);
   atomic_write((dir / "results.json").string(), results_json(rep.summary, meta.dump()));
   atomic_write((dir / "results.csv").string(), results_csv(rep.summary));
   atomic_write((dir / "results.md").string(),
-               results_markdown(rep.summary, preamble(c, rep, manifests)));
+               results_markdown(rep.summary, preamble(c, rep, manifests, records)));
   write_results_chart(rep.summary, (dir / "results.png").string());
   return rep;
 }

@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@
 #include "plan/eval_record.h"
 #include "plan/eval_tables.h"
 #include "plan/policy.h"
+#include "sim/dataset_manifest.h"
 #include "sim/scene.h"
 
 namespace nerp::plan {
@@ -37,6 +39,7 @@ namespace nerp::plan {
 struct EvalProblem {
   std::int64_t index = 0;  // generator index in the dataset
   sim::SceneSpec scene;
+  int min_moves = 0;  // sim::min_moves_lower_bound of the scene's spot permutation
   Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity();  // of its initial view
 };
 
@@ -44,6 +47,24 @@ struct EvalProblem {
 //   throws: nerp::Error naming the folder and the `nerp datagen` command that makes it when the
 //           folder is missing, or the count it holds when it has fewer problems.
 std::vector<EvalProblem> load_problem_set(const ProblemSetSpec& set, std::int64_t count);
+
+// A dataset's split as its datagen config recorded it ("train", "validation", "test"), "" when
+// the config did not say.
+std::string manifest_split(const sim::DatasetManifest& manifest);
+
+// The validation/test separation of issue 15: every set's split is its spec's `split`, else
+// its manifest's, else "test".
+//   requires: manifests[k] is the manifest of config.problem_sets[k].
+//   throws: nerp::Error "<config file>: problem_sets.<name>.split: ..." when a spec's split
+//           contradicts its manifest's, and "<config file>: problem_sets.<a>.data and
+//           problem_sets.<b>.data: ..." when a validation set and a test set were drawn with
+//           the same datagen seed (the test problems would be tuned on).
+void check_splits(const EvalConfig& config, const std::vector<sim::DatasetManifest>& manifests);
+
+// Every model folder the methods name exists, before any network is loaded.
+//   throws: nerp::Error "<config file>: methods.<name>.model: <folder>: no such model folder"
+//           (with the method's `train` command when it has one), the same for `collision`.
+void check_model_folders(const EvalConfig& config);
 
 // A method's policy with the networks it owns (loaded from the run folders).
 class MethodInstance {
@@ -61,10 +82,35 @@ std::unique_ptr<Executor> make_executor(const EvalConfig& config, const MethodSp
 //   throws: nerp::Error naming the run folder when a model cannot be loaded.
 std::unique_ptr<MethodInstance> instantiate(const MethodSpec& method);
 
+// What the episodes of a method were made with: SHA-256 over the lines "core <hash>" and
+// "collision <hash>" (model_folder_hash of each folder the method loads; "geometric <gap>" or
+// "none" for what it does not load). The expert loads nothing and has a constant hash.
+//   throws: nerp::Error naming a model folder that is missing or incomplete.
+std::string method_model_hash(const MethodSpec& method);
+
+// The build and the models of an evaluation (RUN/eval.json "provenance"); every episode record
+// carries the same two fields.
+struct Provenance {
+  std::string nerp_version;                         // version_string()
+  std::map<std::string, std::string> model_hashes;  // method name -> method_model_hash
+};
+
+// How the recorded episodes and RUN/eval.json (parsed; may be empty for a fresh folder) differ
+// from `now`: one line per difference ("nerp version: ...", "models of method nerp: ..."), empty
+// when nothing does. Only methods of `now` are compared; records without provenance (older
+// logs) are judged by eval.json's.
+std::vector<std::string> provenance_differences(const std::string& eval_json,
+                                                const std::vector<EpisodeRecord>& records,
+                                                const Provenance& now);
+
 struct EvalOptions {
   std::string out_dir;
   int jobs = 1;         // worker threads
   bool resume = false;  // continue the evaluation recorded in out_dir
+  // Resume although the recorded episodes were made by another build or with other model files
+  // (provenance_differences); without it such a resume is refused. The change is recorded in
+  // eval.json ("changes"), and every episode keeps its own version and model hash.
+  bool allow_version_change = false;
   bool progress_bar = true;
 };
 

@@ -67,6 +67,9 @@ std::string EpisodeRecord::to_json_line() const {
   j["decision_seconds"] = decision_seconds;
   j["seconds"] = seconds;
   if (!error.empty()) j["error"] = error;
+  if (!nerp_version.empty()) j["nerp_version"] = nerp_version;
+  if (!model_hash.empty()) j["model_hash"] = model_hash;
+  if (min_moves >= 0) j["min_moves"] = min_moves;
   return j.dump();
 }
 
@@ -94,6 +97,10 @@ EpisodeRecord EpisodeRecord::from_json_line(const std::string& line, const std::
     r.decision_seconds = j.at("decision_seconds").get<std::vector<double>>();
     r.seconds = j.at("seconds").get<double>();
     r.error = j.value("error", std::string());
+    // Absent in older logs.
+    r.nerp_version = j.value("nerp_version", std::string());
+    r.model_hash = j.value("model_hash", std::string());
+    r.min_moves = j.value("min_moves", -1);
   } catch (const json::exception& e) {
     throw Error(what + ": not an episode record: " + e.what());
   }

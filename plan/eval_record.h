@@ -34,6 +34,12 @@ struct EpisodeRecord {
   std::vector<double> decision_seconds;  // every decision, perception included
   double seconds = 0;                    // the whole episode, wall clock
   std::string error;                     // non-empty: the episode threw (counted as a failure)
+  // Provenance: the build that ran it (version_string(): version and git commit) and
+  // method_model_hash() of its method's model folders. "" in logs older than these fields.
+  std::string nerp_version, model_hash;
+  // sim::min_moves_lower_bound() of the problem: no plan solves it in fewer moves. -1 in logs
+  // older than the field.
+  int min_moves = -1;
 
   // What identifies an episode across runs.
   using Key = std::tuple<std::string, std::string, std::uint64_t, std::int64_t>;

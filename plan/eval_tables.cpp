@@ -74,6 +74,18 @@ MeanStd mean_std(const std::vector<double>& values) {
   return m;
 }
 
+Interval wilson_interval(int successes, int trials, double z) {
+  NERP_CHECK(trials >= 0 && successes >= 0 && successes <= trials && z > 0,
+             "wilson_interval: " + std::to_string(successes) + " successes of " +
+                 std::to_string(trials) + " trials");
+  if (trials == 0) return {};
+  const double n = trials, p = successes / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+  // Clamped: at p = 0 or 1 rounding may step a hair outside [0, 1].
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
 std::optional<PaperRow> paper_row(const std::string& table, const std::string& key) {
   // Tables I-III of the paper, as printed (success in percent, final error as printed).
   static const std::map<std::string, std::map<std::string, PaperRow>> rows = {
@@ -126,8 +138,9 @@ EvalSummary summarize(const std::vector<EpisodeRecord>& records, const std::vect
                                                  ") was recorded with other success thresholds");
       by_seed[r.seed].push_back(&r);
     }
-    std::vector<double> pooled_steps, pooled_error;
+    std::vector<double> pooled_steps, pooled_error, bounds, over_bound;
     std::vector<std::vector<double>> rate(T);
+    row.successes.assign(T, 0);
     std::vector<double> seed_steps, seed_error, seed_time;
     for (const auto& [seed, eps] : by_seed) {
       SeedMetrics m;
@@ -142,13 +155,19 @@ EvalSummary summarize(const std::vector<EpisodeRecord>& records, const std::vect
         for (const auto& [mode, n] : e->failure_modes) row.failure_modes[mode] += n;
         for (std::size_t k = 0; k < T; ++k) wins[k] += e->success[k] ? 1 : 0;
         times.insert(times.end(), e->decision_seconds.begin(), e->decision_seconds.end());
+        if (e->min_moves >= 0) bounds.push_back(e->min_moves);
         if (!e->success[static_cast<std::size_t>(primary)]) continue;
         steps.push_back(e->actions);
         error.push_back(e->final_error);
+        if (e->min_moves > 0) {
+          over_bound.push_back(static_cast<double>(e->actions) / e->min_moves);
+          row.successes_at_bound += e->actions <= e->min_moves ? 1 : 0;
+        }
       }
       for (std::size_t k = 0; k < T; ++k) {
         m.success_rate.push_back(static_cast<double>(wins[k]) / m.episodes);
         rate[k].push_back(m.success_rate.back());
+        row.successes[k] += wins[k];
       }
       m.successes = static_cast<int>(steps.size());
       m.steps = mean_of(steps);
@@ -164,7 +183,12 @@ EvalSummary summarize(const std::vector<EpisodeRecord>& records, const std::vect
       row.errors += m.errors;
       row.seeds.push_back(std::move(m));
     }
-    for (std::size_t k = 0; k < T; ++k) row.success_rate.push_back(mean_std(rate[k]));
+    for (std::size_t k = 0; k < T; ++k) {
+      row.success_rate.push_back(mean_std(rate[k]));
+      row.wilson.push_back(wilson_interval(row.successes[k], row.episodes));
+    }
+    row.min_moves = mean_std(bounds);
+    row.steps_over_bound = mean_std(over_bound);
     row.steps = mean_std(seed_steps);
     row.final_error = mean_std(seed_error);
     row.decision_seconds = mean_std(seed_time);
@@ -200,6 +224,8 @@ std::string results_json(const EvalSummary& s, const std::string& meta_json) {
     for (std::size_t k = 0; k < s.thresholds.size(); ++k) {
       json x = ms_json(r.success_rate[k]);
       x["threshold"] = s.thresholds[k];
+      x["successes"] = r.successes[k];
+      x["wilson95"] = {r.wilson[k].lo, r.wilson[k].hi};
       row["success_rate"].push_back(x);
     }
     row["steps"] = ms_json(r.steps);
@@ -207,6 +233,9 @@ std::string results_json(const EvalSummary& s, const std::string& meta_json) {
     row["decision_seconds"] = ms_json(r.decision_seconds);
     row["steps_over_episodes"] = ms_json(r.steps_spread);
     row["final_error_over_episodes"] = ms_json(r.error_spread);
+    row["min_moves"] = ms_json(r.min_moves);
+    row["steps_over_min_moves"] = ms_json(r.steps_over_bound);
+    row["successes_at_min_moves"] = r.successes_at_bound;
     row["per_seed"] = json::array();
     for (const SeedMetrics& m : r.seeds)
       row["per_seed"].push_back({{"seed", m.seed},
@@ -234,7 +263,9 @@ std::string results_csv(const EvalSummary& s) {
     o << ",success_" << num(t) << "_mean,success_" << num(t) << "_std";
   o << ",steps_mean,steps_std,steps_episode_std,final_error_mean,final_error_std,"
        "final_error_episode_std,decision_seconds_mean,decision_seconds_std,out_of_budget,"
-       "failed_executions,failure_modes,paper_success,paper_steps,paper_final_error\n";
+       "failed_executions,failure_modes,paper_success,paper_steps,paper_final_error,"
+       "successes,wilson95_lo,wilson95_hi,min_moves_mean,steps_over_min_moves_mean,"
+       "successes_at_min_moves\n";
   for (const ResultRow& r : s.rows) {
     o << csv_field(r.spec.problem_set) << ',' << csv_field(r.spec.method) << ','
       << csv_field(r.spec.label) << ',' << r.episodes << ',' << r.errors << ',' << r.seeds.size();
@@ -258,6 +289,10 @@ std::string results_csv(const EvalSummary& s) {
         << num(r.paper->error_mean);
     else
       o << ",,,";
+    const auto P = static_cast<std::size_t>(s.primary);
+    o << ',' << r.successes[P] << ',' << num(r.wilson[P].lo) << ',' << num(r.wilson[P].hi) << ','
+      << (r.min_moves.n ? num(r.min_moves.mean) : "") << ','
+      << (r.steps_over_bound.n ? num(r.steps_over_bound.mean) : "") << ',' << r.successes_at_bound;
     o << '\n';
   }
   return o.str();
@@ -271,13 +306,13 @@ std::string results_markdown(const EvalSummary& s, const std::string& preamble) 
   std::ostringstream o;
   o << "# " << s.title << "\n\n" << preamble;
   if (!preamble.empty() && preamble.back() != '\n') o << '\n';
-  o << "\n| Method | Episodes | Success rate " << primary << " (%) ↑ | Planning steps ↓ "
-    << "| Final error (m) ↓ |";
+  o << "\n| Method | Episodes | Success rate " << primary << " (%) ↑ | 95% interval (%) "
+    << "| Planning steps ↓ | Final error (m) ↓ |";
   for (std::size_t k = 0; k < s.thresholds.size(); ++k)
     if (k != P) o << " Success " << radius_name(s.thresholds[k]) << " (%) |";
   o << " Steps sd (episodes) | Time / decision (s) |";
   if (any_paper) o << " Paper: success (%) | Paper: steps | Paper: final error |";
-  o << "\n|---|---:|---:|---:|---:|";
+  o << "\n|---|---:|---:|---:|---:|---:|";
   for (std::size_t k = 0; k + 1 < s.thresholds.size(); ++k) o << "---:|";
   o << "---:|---:|";
   if (any_paper) o << "---:|---:|---:|";
@@ -285,8 +320,10 @@ std::string results_markdown(const EvalSummary& s, const std::string& preamble) 
   for (const ResultRow& r : s.rows) {
     o << "| " << r.spec.label << " | " << r.episodes;
     if (r.errors) o << " (" << r.errors << " errors)";
-    o << " | " << pm(r.success_rate[P], "%.2f", 100) << " | " << pm(r.steps, "%.2f") << " | "
-      << pm(r.final_error, "%.4f") << " |";
+    o << " | " << pm(r.success_rate[P], "%.2f", 100) << " | "
+      << (r.episodes ? fmt("%.2f", 100 * r.wilson[P].lo) + " – " + fmt("%.2f", 100 * r.wilson[P].hi)
+                     : "—")
+      << " | " << pm(r.steps, "%.2f") << " | " << pm(r.final_error, "%.4f") << " |";
     for (std::size_t k = 0; k < s.thresholds.size(); ++k)
       if (k != P) o << ' ' << pm(r.success_rate[k], "%.2f", 100) << " |";
     o << ' ' << (r.steps_spread.n ? fmt("%.2f", r.steps_spread.std) : "—") << " | "
@@ -301,6 +338,20 @@ std::string results_markdown(const EvalSummary& s, const std::string& preamble) 
         o << " — | — | — |";
     }
     o << '\n';
+  }
+  const bool any_bound = std::any_of(s.rows.begin(), s.rows.end(),
+                                     [](const ResultRow& r) { return r.min_moves.n > 0; });
+  if (any_bound) {
+    o << "\nSteps against the optimum: a problem needs at least its objects not at their goal "
+         "plus one storage move per cycle of its spot permutation (the lower bound); steps / "
+         "bound and how many reach it over the episodes successful at "
+      << primary << ":\n\n"
+      << "| Method | Lower bound (moves) | Steps / bound | Successes at the bound |\n"
+      << "|---|---:|---:|---:|\n";
+    for (const ResultRow& r : s.rows)
+      o << "| " << r.spec.label << " | " << (r.min_moves.n ? fmt("%.2f", r.min_moves.mean) : "—")
+        << " | " << (r.steps_over_bound.n ? fmt("%.3f", r.steps_over_bound.mean) : "—") << " | "
+        << r.successes_at_bound << " of " << r.successes[P] << " |\n";
   }
   const std::vector<std::string> modes = failure_mode_columns(s);
   if (!modes.empty()) {

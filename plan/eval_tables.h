@@ -25,6 +25,16 @@ struct MeanStd {
 // requires nothing; NaN values are skipped.
 MeanStd mean_std(const std::vector<double>& values);
 
+// Wilson's score interval for a success probability from `successes` of `trials` Bernoulli
+// trials: the 95% interval (z = 1.96) reported beside the std over seeds, since three seeds'
+// std says little about how far a rate is from another (issue 15). Better than the normal
+// approximation near 0 and 1, where the rates of the tables live.
+//   requires: 0 <= successes <= trials, z > 0. ensures: 0 <= lo <= hi <= 1; [0, 1] for no trials.
+struct Interval {
+  double lo = 0, hi = 1;
+};
+Interval wilson_interval(int successes, int trials, double z = 1.959963984540054);
+
 struct PaperRow {                    // one row of the paper's table: mean and ± as printed
   double success_mean, success_std;  // percent
   double steps_mean, steps_std;
@@ -58,6 +68,14 @@ struct ResultRow {
   std::vector<MeanStd> success_rate;             // per threshold, over seeds, in [0, 1]
   MeanStd steps, final_error, decision_seconds;  // over seeds
   MeanStd steps_spread, error_spread;            // over the successful episodes of all seeds
+  // Per threshold, pooled over the seeds: successful episodes and their Wilson 95% interval.
+  std::vector<int> successes;
+  std::vector<Interval> wilson;
+  // Steps against the optimum (EpisodeRecord::min_moves; records without it are left out):
+  // the bound over all episodes; steps / bound and how many reached the bound (steps ==
+  // bound) over the episodes successful at the primary radius.
+  MeanStd min_moves, steps_over_bound;
+  int successes_at_bound = 0;
   std::optional<PaperRow> paper;
 };
 

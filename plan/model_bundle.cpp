@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "nn/graph_batch.h"
 #include "nn/state_dict.h"
+#include "sim/sha256.h"
 #include "train/collision_train_config.h"
 #include "train/core_train_config.h"
 
@@ -52,6 +53,16 @@ std::pair<std::string, std::string> run_files(const std::string& run_dir, const 
 }
 
 }  // namespace
+
+std::string model_folder_hash(const std::string& run_dir) {
+  const auto [config, weights] = run_files(run_dir, "model");
+  std::string listing;
+  for (const std::string& f : {config, weights})
+    listing += fs::path(f).filename().string() + " " + sim::sha256_file(f) + "\n";
+  sim::Sha256 h;
+  h.update(listing.data(), listing.size());
+  return h.hex_digest();
+}
 
 LoadedCoreModel load_core_model(const std::string& run_dir) {
   const auto [config_path, weights] = run_files(run_dir, "core-model");

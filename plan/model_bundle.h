@@ -66,6 +66,13 @@ struct LoadedCollisionNet {
 LoadedCoreModel load_core_model(const std::string& run_dir);
 LoadedCollisionNet load_collision_net(const std::string& run_dir);
 
+// SHA-256 (64 hex digits) over the files the loaders above read from a run or export folder,
+// config.yaml and model.safetensors: the digest of "<name> <sha256 of the file>\n" for each, in
+// that order. A training run's other files (checkpoints, metrics) change as it trains without
+// changing the model, so they are left out. The evaluation records it per episode.
+//   throws: nerp::Error naming the folder as the loaders do when a file is missing.
+std::string model_folder_hash(const std::string& run_dir);
+
 // The trained networks a NeRP planner runs on, with the adapters it calls. Not movable once
 // the adapters exist (they point into the loaded models): hold it by unique_ptr.
 struct ModelBundle {

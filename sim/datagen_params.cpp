@@ -30,6 +30,7 @@ DatagenParams DatagenParams::from_config(const Config& root) {
   DatagenParams p;
   p.seed = static_cast<std::uint64_t>(root.get_int64("seed", 0, 0));
   p.problems = root.get_int64("problems", 7000, 1, 100'000'000);
+  if (root.has("split")) p.split = root.get_string("split", "", {"train", "validation", "test"});
 
   const Config dg = root.section("datagen");
   p.problems_per_shard = dg.get_int("problems_per_shard", 250, 1, 100'000);

@@ -26,6 +26,12 @@ struct DatagenParams {
   // true: a new random pose for every view (harder; DESIGN.md section 4).
   bool new_pose_per_observation = false;
   std::string families = "train";  // which family list scenes draw from: train | held_out
+  // What the set is for: "train", "validation" (every tuning decision is made on it) or "test"
+  // (run only to report); "" when the config does not say (older sets: test). Kept in the
+  // manifest's resolved config, where `nerp eval` reads it to refuse a validation and a test
+  // set drawn with one seed. Read only when given, so that configs without it keep their
+  // manifests (and datasets) byte for byte.
+  std::string split;
 
   // Number of shards: ceil(problems / problems_per_shard).
   std::int64_t num_shards() const;

@@ -2,6 +2,15 @@
 # random baselines on 500 unseen 5-object problems, 3 evaluation seeds.
 #   nerp datagen --config configs/datagen-eval.yaml --out runs/eval/objects-5
 #   nerp eval --config configs/eval/table1.yaml --out runs/eval-table1 --jobs 2
+# The planner, the episode around every decision (perception, camera, horizon, success radii)
+# and the executors are configs/plan/nerp.yaml's, inherited (core/config.h `base:`) so that
+# each setting has one source of truth; its `seed` and `executor` are `nerp plan`'s own. NeRP
+# methods change the planner with planner_overrides, any method its episode with
+# episode_overrides; a key below changes it for every method.
+base:
+  file: ../plan/nerp.yaml
+  sections: [planner, episode, teleport, panda]
+
 table: table1
 runs: runs                   # substituted for {runs} below: runs=/work/runs on the command line
 problems: 500                # the first N problems of every set; problems=50 for a quick run
@@ -35,6 +44,17 @@ methods:
     paper: nerp
     model: models/default/core            # core-model folder: nerp train run or nerp export (the shipped one)
     collision: models/default/collision   # collision-net run/export folder | geometric | none
+  # Algorithm 1 as the paper gives it: the six switches of configs/plan/nerp.yaml that are not
+  # in the paper, off (configs/eval/table3-paper.yaml lists the rules that remain, and why).
+  nerp_paper:
+    label: NeRP, the paper's Algorithm 1
+    policy: nerp
+    paper: nerp
+    model: models/default/core
+    collision: models/default/collision
+    planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
+                        storage_fallback=false]
+    episode_overrides: [perception.node_position=centroid, perception.registration.enabled=false]
   nerp_panda:                # the same planner, every move carried out by the simulated Panda
     label: NeRP (ours), Panda executor
     policy: nerp
@@ -67,94 +87,40 @@ methods:
       collision_threshold: 0.5
       collision_margin: 0.02
       table_margin: 0.005
+  # The baselines matched to what NeRP's planner gets that is not its learned part (issue 15):
+  # the planner's collision threshold eps (planner.collision_threshold), its failed-move memory
+  # (planner.failed_move_radius), no action instead of giving up when nothing can be moved (the
+  # runner asks again, up to episode.max_failed_executions in a row, as it does for the
+  # planner), and for the random one the planner's rollouts (planner.n_rollouts).
+  heuristic_matched:
+    label: Classical (heuristic), matched to NeRP's planner
+    policy: heuristic
+    collision: models/default/collision
+    settings:
+      goal_tolerance: 0.003
+      storage_candidates: 32
+      storage_rounds: 4
+      collision_threshold: 0.15  # planner.collision_threshold
+      collision_margin: 0.02
+      table_margin: 0.005
+      failed_move_radius: 0.03   # planner.failed_move_radius
+      no_action_retry: true
+  random_matched:
+    label: Classical (random), matched to NeRP's planner
+    policy: random
+    collision: models/default/collision
+    settings:
+      n_rollouts: 16             # planner.n_rollouts
+      goal_tolerance: 0.003
+      storage_candidates: 16
+      storage_rounds: 4
+      collision_threshold: 0.15  # planner.collision_threshold
+      collision_margin: 0.02
+      table_margin: 0.005
+      failed_move_radius: 0.03   # planner.failed_move_radius
+      no_action_retry: true
 
-# --- shared by every method -------------------------------------------------------------
-# NeRP's planner (as configs/plan/nerp.yaml; NeRP methods change it with planner_overrides).
-# `threads` is ignored: with --jobs > 1 every worker runs its GEMMs on one thread.
+# --- what this evaluation changes in configs/plan/nerp.yaml --------------------------------
 planner:
-  n_rollouts: 16
-  num_proposals: 16
-  stop_tolerance: 0.003
-  selector: model            # model | random
-  goal: model                # model | random
-  proposals: stochastic      # stochastic | deterministic
-  collision: net             # net | none
-  collision_check: best_first
-  collision_chunk: 2
-  collision_threshold: 0.15
-  collision_margin: 0.02
-  collision_points: 0
-  table_margin: 0.005
-  resample_tries: 3
-  placement_k: 8
-  placement_radius: 0.05
-  goal_snap_radius: 0.10     # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
-  skip_nodes_at_goal: true   # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
-  failed_move_radius: 0.03   # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
-  storage_fallback: true     # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
-  storage_candidates: 32
-  storage_rounds: 4
-  threads: 0
-
-# The simulated episode around every decision (plan/episode.h), as configs/plan/nerp.yaml.
-episode:
-  horizon: 2k                # 2k (simulation) | k+1 (the paper's real-robot budget)
-  max_failed_executions: 3
-  thresholds: [0.005, 0.01, 0.02]
-  new_pose_per_observation: false
-  render_scale: 0.5          # as the datasets were rendered (configs/datagen-eval.yaml)
-  perception:
-    segmentation:
-      method: pcl            # pcl | oracle
-      oracle_min_points: 1
-    alignment: features      # features | oracle
-    node_position: top       # not in the paper (configs/plan/nerp.yaml); centroid = its ComputeMean
-    registration:            # not in the paper (configs/plan/nerp.yaml): p_T - p_t as both views agree
-      enabled: true
-    features:
-      max_cost: 0.5
-  camera:
-    width: 640
-    height: 480
-    fx: 600
-    fy: 600
-    cx: 319.5
-    cy: 239.5
-    distance: [0.7, 1.1]
-    elevation_deg: [40, 75]
-    azimuth_deg: [-180, 180]
-    look_at_jitter: 0.05
-    noise:
-      sigma_const: 0.0
-      sigma_quad: 0.0
-      dropout: 0.0
-
-# The executor, as configs/plan/nerp.yaml: released 2 mm above its resting height. Dropped from
-# 3 cm, objects bounce, walk and tip: the model-based expert then solved 50% instead of 100% of
-# 50 five-object problems at 5 mm (configs/eval/table1.yaml, only=[expert]).
-teleport:
-  drop_height: 0.002
-  max_time: 2.0
-  max_rest_height: 0.005
-
-# The Panda executor of the methods with executor: panda (plan/panda_executor.h), as
-# configs/plan/nerp.yaml. Failures (no grasp, no ik, collision, drop, timeout, placement) give
-# the horizon back; results.md counts them per method ("Execution failures").
-panda:
-  robot:                     # base_x, base_y, base_yaw_deg fix the base (table frame); without
-    base_offset: 0.2         # them it stands this far outside the middle of a long table edge
-                           # (80 random moves: 0.05 m 34 ok / 27 no ik, 0.2 m 59 ok / 4 no ik)
-  grasp:                     # plan/grasp.h GraspParams
-    margin: 0.005            # opening = object width + 2 margin <= 0.08 (0.01: most objects too wide)
-    rim_grasps: true         # hollow objects (bowls, mugs) by the rim when no ordinary grasp fits
-  approach_height: 0.1       # pre-grasp / pre-place this far above
-  lift_height: 0.15          # carry the object with its bottom this high above the table
-  waypoint_tolerance: 0.005  # MPPI reached a waypoint (TCP position, metres)
-  max_control_steps: 400     # per motion segment; more is a timeout
-  arm_clearance: 0.01        # the arm closer than this to the scene costs / fails
-  collision_threshold: 0.5   # u_xi probability above which the held object collides
-  collision_margin: 0.02     # bounding spheres farther apart skip the net
-  max_placements: 8          # placement points (Algorithm 1 lines 34-38) tried, cheapest first
-  mppi:
-    samples: 64              # K
-    horizon: 16              # T
+  threads: 0                 # ignored (with --jobs > 1 every worker runs its GEMMs on one thread);
+                             # 0 as before the inheritance, so recorded evaluations still resume

@@ -3,6 +3,15 @@
 # only on the real robot (V-C); there is no paper table to compare with.
 #   nerp datagen --config configs/datagen-eval-unseen.yaml --out runs/eval/unseen-5
 #   nerp eval --config configs/eval/unseen.yaml --out runs/eval-unseen --jobs 2
+# The planner, the episode around every decision (perception, camera, horizon, success radii)
+# and the executor are configs/plan/nerp.yaml's, inherited (core/config.h `base:`) so that
+# each setting has one source of truth; its `seed` and `executor` are `nerp plan`'s own. NeRP
+# methods change the planner with planner_overrides, any method its episode with
+# episode_overrides; a key below changes it for every method.
+base:
+  file: ../plan/nerp.yaml
+  sections: [planner, episode, teleport]
+
 table: unseen
 runs: runs                   # substituted for {runs} below: runs=/work/runs on the command line
 problems: 500                # the first N problems of every set; problems=50 for a quick run
@@ -62,71 +71,7 @@ methods:
       collision_margin: 0.02
       table_margin: 0.005
 
-# --- shared by every method -------------------------------------------------------------
-# NeRP's planner (as configs/plan/nerp.yaml; NeRP methods change it with planner_overrides).
-# `threads` is ignored: with --jobs > 1 every worker runs its GEMMs on one thread.
+# --- what this evaluation changes in configs/plan/nerp.yaml --------------------------------
 planner:
-  n_rollouts: 16
-  num_proposals: 16
-  stop_tolerance: 0.003
-  selector: model            # model | random
-  goal: model                # model | random
-  proposals: stochastic      # stochastic | deterministic
-  collision: net             # net | none
-  collision_check: best_first
-  collision_chunk: 2
-  collision_threshold: 0.15
-  collision_margin: 0.02
-  collision_points: 0
-  table_margin: 0.005
-  resample_tries: 3
-  placement_k: 8
-  placement_radius: 0.05
-  goal_snap_radius: 0.10     # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
-  skip_nodes_at_goal: true   # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
-  failed_move_radius: 0.03   # not in the paper (configs/plan/nerp.yaml); 0 = the paper's planner
-  storage_fallback: true     # not in the paper (configs/plan/nerp.yaml); false = the paper's planner
-  storage_candidates: 32
-  storage_rounds: 4
-  threads: 0
-
-# The simulated episode around every decision (plan/episode.h), as configs/plan/nerp.yaml.
-episode:
-  horizon: 2k                # 2k (simulation) | k+1 (the paper's real-robot budget)
-  max_failed_executions: 3
-  thresholds: [0.005, 0.01, 0.02]
-  new_pose_per_observation: false
-  render_scale: 0.5          # as the datasets were rendered (configs/datagen-eval.yaml)
-  perception:
-    segmentation:
-      method: pcl            # pcl | oracle
-      oracle_min_points: 1
-    alignment: features      # features | oracle
-    node_position: top       # not in the paper (configs/plan/nerp.yaml); centroid = its ComputeMean
-    registration:            # not in the paper (configs/plan/nerp.yaml): p_T - p_t as both views agree
-      enabled: true
-    features:
-      max_cost: 0.5
-  camera:
-    width: 640
-    height: 480
-    fx: 600
-    fy: 600
-    cx: 319.5
-    cy: 239.5
-    distance: [0.7, 1.1]
-    elevation_deg: [40, 75]
-    azimuth_deg: [-180, 180]
-    look_at_jitter: 0.05
-    noise:
-      sigma_const: 0.0
-      sigma_quad: 0.0
-      dropout: 0.0
-
-# The executor, as configs/plan/nerp.yaml: released 2 mm above its resting height. Dropped from
-# 3 cm, objects bounce, walk and tip: the model-based expert then solved 50% instead of 100% of
-# 50 five-object problems at 5 mm (configs/eval/table1.yaml, only=[expert]).
-teleport:
-  drop_height: 0.002
-  max_time: 2.0
-  max_rest_height: 0.005
+  threads: 0                 # ignored (with --jobs > 1 every worker runs its GEMMs on one thread);
+                             # 0 as before the inheritance, so recorded evaluations still resume

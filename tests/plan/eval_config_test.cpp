@@ -31,6 +31,31 @@ TEST(EvalConfig, EveryShippedConfigLoads) {
   }
 }
 
+// The eval configs inherit configs/plan/nerp.yaml (base:) instead of copying it; they must
+// resolve to what the copies did, or recorded evaluations would stop resuming.
+TEST(EvalConfig, InheritedConfigsResolveAsTheirCopiesDid) {
+  for (const char* name : {"table1", "table2", "table3", "unseen"}) {
+    const EvalConfig now = EvalConfig::load(config_file(name), {});
+    const EvalConfig before = EvalConfig::load(
+        std::string(NERP_TEST_DATA) + "/eval-configs-55ef537/" + name + ".yaml", {});
+    EXPECT_TRUE(same_evaluation(before.fingerprint, now.fingerprint)) << name;
+    EXPECT_TRUE(same_evaluation(now.fingerprint, before.fingerprint)) << name;
+    // Not vacuous: a changed planner key is another evaluation.
+    EXPECT_FALSE(same_evaluation(
+        before.fingerprint,
+        EvalConfig::load(config_file(name), {"planner.stop_tolerance=0.004"}).fingerprint))
+        << name;
+  }
+  // Key order does not matter; a method one side lacks does not either, a changed one does.
+  EXPECT_EQ(eval_fingerprint("b: 1\na: {y: 2, x: 3}\n"),
+            eval_fingerprint("a: {x: 3, y: 2}\nb: 1\n"));
+  EXPECT_TRUE(
+      same_evaluation("m: 1\nmethods: {a: {p: 1}}\n", "m: 1\nmethods: {a: {p: 1}, b: {p: 2}}\n"));
+  EXPECT_FALSE(
+      same_evaluation("m: 1\nmethods: {a: {p: 1}}\n", "m: 1\nmethods: {a: {p: 3}, b: {p: 2}}\n"));
+  EXPECT_FALSE(same_evaluation("m: 1\nmethods: {a: {p: 1}}\n", "m: 2\nmethods: {a: {p: 1}}\n"));
+}
+
 TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
   const EvalConfig c = EvalConfig::load(config_file("table1"),
                                         {"problems=50", "runs=/data/runs", "only=[expert,random]"});
@@ -41,7 +66,8 @@ TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
   EXPECT_EQ(c.methods[1].collision, "models/default/collision");  // the shipped model
   EXPECT_EQ(c.problem_sets[0].data, "/data/runs/eval/objects-5");
   const EvalConfig all = EvalConfig::load(config_file("table1"), {});
-  EXPECT_EQ(all.methods.size(), 5u);  // and NeRP once more with the Panda executor
+  // and NeRP in paper mode, NeRP with the Panda executor, and the two matched baselines
+  EXPECT_EQ(all.methods.size(), 8u);
   // problems, seeds and only do not change what an episode means; a planner key does.
   EXPECT_EQ(c.fingerprint,
             EvalConfig::load(config_file("table1"), {"runs=/data/runs"}).fingerprint);
@@ -63,6 +89,72 @@ TEST(EvalConfig, TableThreeAblationSwitches) {
   const EvalConfig o = EvalConfig::load(config_file("table3"), {"planner.n_rollouts=9"});
   EXPECT_EQ(method(o, "no_goal").planner.n_rollouts, 9);
   EXPECT_EQ(method(o, "nerp").planner.goal, GoalMode::kModel);
+}
+
+// Paper mode is Algorithm 1 as the paper gives it: the six switches that are not in the paper
+// off; shipped mode has them on (configs/plan/nerp.yaml).
+void expect_mode(const MethodSpec& m, bool paper) {
+  SCOPED_TRACE(m.name + (paper ? ": paper mode" : ": shipped mode"));
+  EXPECT_EQ(m.planner.goal_snap_radius > 0, !paper);
+  EXPECT_EQ(m.planner.skip_nodes_at_goal, !paper);
+  EXPECT_EQ(m.planner.failed_move_radius > 0, !paper);
+  EXPECT_EQ(m.planner.storage_fallback, !paper);
+  EXPECT_EQ(m.episode.perception.node_position.kind,
+            paper ? graph::NodePosition::Kind::kCentroid : graph::NodePosition::Kind::kTop);
+  EXPECT_EQ(m.episode.perception.registration.enabled, !paper);
+}
+
+TEST(EvalConfig, PaperModeRowsRunAlgorithmOneAsThePaperGivesIt) {
+  const EvalConfig t1 = EvalConfig::load(config_file("table1"), {});
+  expect_mode(method(t1, "nerp_paper"), true);
+  expect_mode(method(t1, "nerp"), false);
+  EXPECT_EQ(method(t1, "nerp_paper").model, method(t1, "nerp").model);
+  EXPECT_EQ(method(t1, "nerp_paper").planner.n_rollouts, method(t1, "nerp").planner.n_rollouts);
+
+  const EvalConfig t3 = EvalConfig::load(config_file("table3-paper"), {"runs=/data/runs"});
+  ASSERT_EQ(t3.methods.size(), 10u);
+  for (const MethodSpec& m : t3.methods) {
+    const bool paper = m.name.size() > 6 && m.name.substr(m.name.size() - 6) == "_paper";
+    expect_mode(m, paper);
+  }
+  for (const std::string mode : {"", "_paper"}) {
+    EXPECT_EQ(method(t3, "nerp" + mode).planner.proposals, ProposalMode::kStochastic);
+    EXPECT_EQ(method(t3, "no_selector" + mode).planner.selector, SelectorMode::kRandom);
+    EXPECT_EQ(method(t3, "no_goal" + mode).planner.goal, GoalMode::kRandom);
+    // w/o dropout: the model trained without it; the dropout model run deterministically is
+    // a row of its own.
+    const MethodSpec& nd = method(t3, "no_dropout" + mode);
+    EXPECT_EQ(nd.model, "/data/runs/nerp-no-dropout");
+    EXPECT_NE(nd.train.find("nerp train --config configs/train/nerp-no-dropout.yaml"),
+              std::string::npos);
+    EXPECT_EQ(nd.paper, "no_dropout");
+    const MethodSpec& det = method(t3, "deterministic" + mode);
+    EXPECT_EQ(det.model, method(t3, "nerp").model);
+    EXPECT_EQ(det.planner.proposals, ProposalMode::kDeterministic);
+    EXPECT_EQ(det.paper, "");  // not the paper's ablation: no paper numbers beside it
+  }
+}
+
+TEST(EvalConfig, MatchedBaselinesGetThePlannersNonLearnedSettings) {
+  const EvalConfig c = EvalConfig::load(config_file("table1"), {});
+  const PlannerConfig& planner = method(c, "nerp").planner;
+  const HeuristicParams& h = method(c, "heuristic_matched").heuristic;
+  const RandomRolloutParams& r = method(c, "random_matched").random;
+  for (const HeuristicParams* p : {&h, &r.heuristic}) {
+    EXPECT_DOUBLE_EQ(p->collision_threshold, planner.collision_threshold);
+    EXPECT_DOUBLE_EQ(p->failed_move_radius, planner.failed_move_radius);
+    EXPECT_DOUBLE_EQ(p->goal_tolerance, planner.stop_tolerance);
+    EXPECT_TRUE(p->no_action_retry);
+  }
+  EXPECT_EQ(r.n_rollouts, planner.n_rollouts);
+  EXPECT_EQ(method(c, "heuristic_matched").episode.max_failed_executions,
+            method(c, "nerp").episode.max_failed_executions);
+  // The unmatched rows keep the paper's baselines (today's behaviour).
+  const HeuristicParams& plain = method(c, "heuristic").heuristic;
+  EXPECT_EQ(plain.failed_move_radius, 0.0);
+  EXPECT_FALSE(plain.no_action_retry);
+  EXPECT_EQ(method(c, "random").random.n_rollouts, 4);
+  EXPECT_FALSE(method(c, "random").random.heuristic.no_action_retry);
 }
 
 TEST(EvalConfig, EpisodeOverridesChangeOneMethodOnly) {

@@ -14,8 +14,10 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/log.h"
 #include "core/progress.h"
 #include "plan/eval_harness.h"
+#include "plan/model_bundle.h"
 #include "sim/datagen_run.h"
 
 namespace nerp::plan {
@@ -90,11 +92,13 @@ EvalConfig tiny_config(const TempDir& where, const std::vector<std::string>& ove
   return EvalConfig::load(file, overrides);
 }
 
-EvalReport run(const EvalConfig& c, const std::string& out, int jobs, bool resume = false) {
+EvalReport run(const EvalConfig& c, const std::string& out, int jobs, bool resume = false,
+               bool allow_version_change = false) {
   EvalOptions o;
   o.out_dir = out;
   o.jobs = jobs;
   o.resume = resume;
+  o.allow_version_change = allow_version_change;
   o.progress_bar = false;
   return run_evaluation(c, o);
 }
@@ -199,6 +203,96 @@ TEST(EvalHarness, ResumeMayChangeProblemsAndMethodsButNotTheRest) {
   EXPECT_EQ(run(tiny_config(dir, {"problems=1"}), out, 1, true).episodes_run, 0);
   // Anything else is another evaluation.
   EXPECT_THROW(run(tiny_config(dir, {"episode.max_failed_executions=2"}), out, 1, true), Error);
+}
+
+TEST(EvalHarness, EpisodesCarryProvenanceAndResumeRefusesToMixBuildsOrModels) {
+  TempDir dir("provenance");
+  const std::string out = (dir.path / "out").string();
+  run(tiny_config(dir, {"problems=1"}), out, 1);
+  const std::vector<EpisodeRecord> recs = log_of(out);
+  ASSERT_EQ(recs.size(), 2u);
+  for (const EpisodeRecord& r : recs) {
+    EXPECT_EQ(r.nerp_version, version_string());
+    EXPECT_EQ(r.model_hash.size(), 64u);
+    // The tiny set's problems are 2-object swaps: 2 moves + 1 storage move.
+    EXPECT_EQ(r.min_moves, 3);
+  }
+  // The geometric collision test and the expert differ, so do their hashes.
+  EXPECT_NE(recs[0].model_hash, recs[1].model_hash);
+  const fs::path meta = fs::path(out) / "eval.json";
+  nlohmann::json j = nlohmann::json::parse(read_file(meta.string()));
+  EXPECT_EQ(j["provenance"]["nerp_version"], version_string());
+  EXPECT_EQ(j["provenance"]["models"]["heuristic"].get<std::string>().size(), 64u);
+
+  // Another build recorded the folder: refused, saying what differs and how to go on.
+  j["provenance"]["nerp_version"] = "nerp 0.0.1 (0ld0ld0)";
+  atomic_write(meta.string(), j.dump());
+  try {
+    run(tiny_config(dir), out, 1, true);
+    ADD_FAILURE() << "resume across builds accepted";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("nerp version: recorded 'nerp 0.0.1 (0ld0ld0)', this build '" +
+                       version_string() + "'"),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("--allow-version-change"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(log_of(out).size(), 2u);  // nothing ran
+  // Deliberately: runs, and eval.json records the change.
+  const EvalReport r = run(tiny_config(dir), out, 1, true, true);
+  EXPECT_EQ(r.episodes_run, 2);
+  j = nlohmann::json::parse(read_file(meta.string()));
+  ASSERT_EQ(j["changes"].size(), 1u);
+  EXPECT_EQ(j["changes"][0]["from"]["nerp_version"], "nerp 0.0.1 (0ld0ld0)");
+  EXPECT_EQ(j["changes"][0]["episodes_recorded_before"], 2);
+  EXPECT_EQ(j["provenance"]["nerp_version"], version_string());
+  // Now consistent again: a plain resume works.
+  EXPECT_EQ(run(tiny_config(dir), out, 1, true).episodes_run, 0);
+
+  // An episode copied in from a folder of other models is caught by its own hash.
+  const std::string log = (fs::path(out) / "episodes.jsonl").string();
+  EpisodeRecord copied = log_of(out).front();
+  copied.problem = 99;
+  copied.model_hash = std::string(64, '0');
+  {
+    std::ofstream f(log, std::ios::app);
+    f << copied.to_json_line() << "\n";
+  }
+  try {
+    run(tiny_config(dir), out, 1, true);
+    ADD_FAILURE() << "an episode of other models accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("1 recorded episodes of method " + copied.method +
+                                         " made with other model files"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(EvalHarness, ModelHashesCoverTheFilesTheLoadersRead) {
+  TempDir dir("hash");
+  fs::create_directories(dir.path / "m");
+  atomic_write((dir.path / "m" / "config.yaml").string(), "model: {}\n");
+  atomic_write((dir.path / "m" / "model.safetensors").string(), "weights");
+  const std::string h = model_folder_hash((dir.path / "m").string());
+  EXPECT_EQ(h.size(), 64u);
+  // Other files of a run folder (checkpoints, metrics) do not change it; the weights do.
+  atomic_write((dir.path / "m" / "metrics.csv").string(), "step,loss\n");
+  EXPECT_EQ(model_folder_hash((dir.path / "m").string()), h);
+  atomic_write((dir.path / "m" / "model.safetensors").string(), "weightz");
+  EXPECT_NE(model_folder_hash((dir.path / "m").string()), h);
+  EXPECT_THROW(model_folder_hash((dir.path / "none").string()), Error);
+  // A method's hash names the collision model it loads.
+  MethodSpec geo;
+  geo.kind = PolicyKind::kHeuristic;
+  geo.collision = "geometric";
+  MethodSpec none = geo;
+  none.collision = "none";
+  EXPECT_NE(method_model_hash(geo), method_model_hash(none));
+  MethodSpec net = geo;
+  net.collision = (dir.path / "m").string();
+  EXPECT_NE(method_model_hash(net), method_model_hash(geo));
 }
 
 TEST(EvalHarness, AnInterruptStopsCleanlyAndResumeFinishes) {

@@ -60,6 +60,26 @@ TEST(EpisodeRecord, RoundTripsThroughAJsonLine) {
   EXPECT_THROW(EpisodeRecord::from_json_line("not json", "x"), Error);
 }
 
+TEST(EpisodeRecord, CarriesProvenanceAndTheMoveBoundAndOldLinesStillParse) {
+  EpisodeRecord r = sample(4);
+  r.nerp_version = "nerp 0.1.0 (abc1234)";
+  r.model_hash = std::string(64, 'f');
+  r.min_moves = 7;
+  const EpisodeRecord back = EpisodeRecord::from_json_line(r.to_json_line(), "x");
+  EXPECT_EQ(back.nerp_version, "nerp 0.1.0 (abc1234)");
+  EXPECT_EQ(back.model_hash, r.model_hash);
+  EXPECT_EQ(back.min_moves, 7);
+  // A line written before the fields existed (sample() sets none of them).
+  const std::string old = sample(5).to_json_line();
+  EXPECT_EQ(old.find("nerp_version"), std::string::npos);
+  EXPECT_EQ(old.find("min_moves"), std::string::npos);
+  const EpisodeRecord legacy = EpisodeRecord::from_json_line(old, "old");
+  EXPECT_EQ(legacy.nerp_version, "");
+  EXPECT_EQ(legacy.model_hash, "");
+  EXPECT_EQ(legacy.min_moves, -1);
+  EXPECT_EQ(legacy.actions, 7);
+}
+
 TEST(EpisodeLog, AppendsAndReadsBack) {
   const fs::path p = temp_file("append");
   {

@@ -134,7 +134,9 @@ TEST(EvalTables, FilesCarryTheNumbersAndThePapersRows) {
   const std::string md = results_markdown(s, "preamble text");
   EXPECT_NE(md.find("# Table I"), std::string::npos);
   EXPECT_NE(md.find("preamble text"), std::string::npos);
-  EXPECT_NE(md.find("| Model-based expert | 8 | 37.50 ± 17.68 | 6.50 ± 2.12 |"), std::string::npos)
+  // 3 of 8 episodes at 5 mm: Wilson's 95% interval [13.68%, 69.43%] beside the seeds' std.
+  EXPECT_NE(md.find("| Model-based expert | 8 | 37.50 ± 17.68 | 13.68 – 69.43 | 6.50 ± 2.12 |"),
+            std::string::npos)
       << md;
   EXPECT_NE(md.find("90.67 ± 0.60"), std::string::npos);
   EXPECT_NE(md.find("68.20 ± 0.79"), std::string::npos);
@@ -146,6 +148,65 @@ TEST(EvalTables, FilesCarryTheNumbersAndThePapersRows) {
   const std::string js = results_json(s, R"({"nerp_version": "v"})");
   EXPECT_NE(js.find("\"nerp_version\": \"v\""), std::string::npos);
   EXPECT_NE(js.find("\"per_seed\""), std::string::npos);
+}
+
+TEST(EvalTables, WilsonIntervalsAgainstKnownValues) {
+  // 95/100: [0.888, 0.978] (Wilson 1927; e.g. Brown, Cai & DasGupta 2001).
+  const Interval a = wilson_interval(95, 100);
+  EXPECT_NEAR(a.lo, 0.88825, 5e-5);
+  EXPECT_NEAR(a.hi, 0.97846, 5e-5);
+  const Interval b = wilson_interval(3, 8);
+  EXPECT_NEAR(b.lo, 0.13684, 5e-5);
+  EXPECT_NEAR(b.hi, 0.69426, 5e-5);
+  // At the ends it stays inside [0, 1] and is not degenerate (unlike the normal approximation).
+  const Interval none = wilson_interval(0, 10), all = wilson_interval(10, 10);
+  EXPECT_DOUBLE_EQ(none.lo, 0);
+  EXPECT_NEAR(none.hi, 0.27753, 5e-5);
+  EXPECT_NEAR(all.lo, 0.72247, 5e-5);
+  EXPECT_LE(all.hi, 1.0);
+  EXPECT_NEAR(all.hi, 1.0, 1e-12);
+  // More episodes, a narrower interval around the same rate.
+  const Interval many = wilson_interval(950, 1000);
+  EXPECT_GT(many.lo, a.lo);
+  EXPECT_LT(many.hi, a.hi);
+  const Interval empty = wilson_interval(0, 0);
+  EXPECT_EQ(empty.lo, 0);
+  EXPECT_EQ(empty.hi, 1);
+  EXPECT_THROW(wilson_interval(3, 2), Error);
+  EXPECT_THROW(wilson_interval(-1, 2), Error);
+}
+
+TEST(EvalTables, RowsPoolEpisodeCountsForTheIntervalAndReportTheMoveBound) {
+  std::vector<EpisodeRecord> recs = two_seeds();
+  // Bounds for the expert's episodes: the 5 mm successes took 5 (bound 5), 7 (bound 6) and 9
+  // (bound 6) steps; one failure has a bound too, one record is old (no bound).
+  const int bound[] = {5, 6, 6, 7, 6, 6, -1, 7};
+  for (int k = 0; k < 8; ++k) recs[static_cast<std::size_t>(k)].min_moves = bound[k];
+  const std::vector<RowSpec> rows{{"objects-5", "expert", "Model-based expert", "expert"}};
+  const EvalSummary s = summarize(recs, rows, kRadii, 0, "table1", "Table I");
+  const ResultRow& r = s.rows[0];
+  EXPECT_EQ(r.successes, (std::vector<int>{3, 4, 5}));  // pooled over both seeds
+  EXPECT_NEAR(r.wilson[0].lo, wilson_interval(3, 8).lo, 1e-15);
+  EXPECT_NEAR(r.wilson[2].hi, wilson_interval(5, 8).hi, 1e-15);
+  EXPECT_EQ(r.min_moves.n, 7);
+  EXPECT_NEAR(r.min_moves.mean, (5 + 6 + 6 + 7 + 6 + 6 + 7) / 7.0, 1e-12);
+  // Successes: problem 0 seed 1 (5 / 5), seed 2 problems 0 and 1 (7 / 6, 9 / 6).
+  EXPECT_EQ(r.steps_over_bound.n, 3);
+  EXPECT_NEAR(r.steps_over_bound.mean, (1.0 + 7.0 / 6 + 9.0 / 6) / 3, 1e-12);
+  EXPECT_EQ(r.successes_at_bound, 1);
+  const std::string md = results_markdown(s, "");
+  EXPECT_NE(md.find("| Model-based expert | 6.14 | 1.222 | 1 of 3 |"), std::string::npos) << md;
+  const std::string js = results_json(s, "");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["rows"][0]["success_rate"][0]["successes"], 3);
+  EXPECT_NEAR(j["rows"][0]["success_rate"][0]["wilson95"][0].get<double>(), 0.13684, 5e-5);
+  EXPECT_EQ(j["rows"][0]["successes_at_min_moves"], 1);
+  EXPECT_NE(results_csv(s).find(",3,0.136844,0.694258,6.14286,1.22222,1\n"), std::string::npos)
+      << results_csv(s);
+  // Old logs without bounds: no table of them.
+  EXPECT_EQ(results_markdown(summarize(two_seeds(), rows, kRadii, 0, "table1", "T"), "")
+                .find("Steps against the optimum"),
+            std::string::npos);
 }
 
 TEST(EvalTables, PaperTablesTwoAndThree) {

@@ -14,7 +14,7 @@ void register_eval(CLI::App& app) {
   struct Args {
     std::string config, out;
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    bool resume = false, quiet = false;
+    bool resume = false, quiet = false, allow_version_change = false;
     std::vector<std::string> overrides;
   };
   auto a = std::make_shared<Args>();
@@ -34,8 +34,12 @@ void register_eval(CLI::App& app) {
       "eval.json.\n"
       "Episode (set, method, seed, problem) uses Rng(seed).split(problem), so results do not "
       "depend on --jobs. Ctrl-C stops cleanly; rerun with --resume to finish (recorded episodes "
-      "are skipped; `problems`, `seeds` and `only` may change on resume). A missing problem set "
-      "is reported with the `nerp datagen` command that makes it.\n"
+      "are skipped; `problems`, `seeds` and `only` may change on resume). Every episode records "
+      "the nerp version (git commit) and a SHA-256 of its method's model files; --resume "
+      "refuses to add episodes of another build or other models to a folder unless "
+      "--allow-version-change is given (recorded in eval.json). A missing problem set is "
+      "reported with the `nerp datagen` command that makes it; a validation set "
+      "(configs/datagen-val.yaml) and a test set of one datagen seed are refused.\n"
       "Examples:\n"
       "  nerp eval --config configs/eval/table1.yaml --out runs/eval-table1 runs=/work/runs\n"
       "  nerp eval --config configs/eval/table1.yaml --out runs/t1-small problems=50 "
@@ -49,6 +53,9 @@ void register_eval(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   c->add_flag("--resume", a->resume, "Continue the evaluation recorded in --out");
+  c->add_flag("--allow-version-change", a->allow_version_change,
+              "With --resume: continue although the recorded episodes were made by another nerp "
+              "build or with other model files (recorded in eval.json)");
   c->add_flag("-q,--quiet", a->quiet, "No progress bar");
   c->add_option("overrides", a->overrides,
                 "Config overrides key.sub=value, e.g. problems=50 seeds=[1,2,3] runs=/work/runs "
@@ -63,6 +70,7 @@ void register_eval(CLI::App& app) {
     opts.out_dir = a->out;
     opts.jobs = a->jobs;
     opts.resume = a->resume;
+    opts.allow_version_change = a->allow_version_change;
     opts.progress_bar = !a->quiet;
     const plan::EvalReport r = plan::run_evaluation(cfg, opts);
     std::printf("%s", plan::results_markdown(r.summary, "").c_str());

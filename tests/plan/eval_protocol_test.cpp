@@ -1,0 +1,146 @@
+// The evaluation protocol of issue 15: validation and test sets kept apart, provenance in every
+// episode record, Wilson intervals, and the lower bound on the moves of a problem.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "../core/test_util.h"
+#include "core/config.h"
+#include "core/error.h"
+#include "plan/eval_config.h"
+#include "plan/eval_harness.h"
+#include "sim/datagen_params.h"
+
+namespace nerp::plan {
+namespace {
+
+std::string source(const std::string& rel) {
+  return std::string(NERP_SOURCE_DIR) + "/" + rel;
+}
+
+using test::error_of;
+
+// ---- validation / test -----------------------------------------------------------------------
+
+TEST(EvalProtocol, TheValidationSetIsTheEvalGeneratorWithItsOwnSeed) {
+  const Config val = Config::load(source("configs/datagen-val.yaml"));
+  const Config test = Config::load(source("configs/datagen-eval.yaml"));
+  const sim::DatagenParams v = sim::DatagenParams::from_config(val);
+  const sim::DatagenParams t = sim::DatagenParams::from_config(test);
+  val.check_unknown_keys();
+  EXPECT_EQ(v.split, "validation");
+  EXPECT_EQ(t.split, "");  // the test set's manifest stays as it was
+  EXPECT_NE(v.seed, t.seed);
+  EXPECT_NE(v.seed, 0u);     // training
+  EXPECT_NE(v.seed, 2000u);  // the unseen-object test set (configs/datagen-eval-unseen.yaml)
+  EXPECT_EQ(v.scene.num_objects, 5);
+  EXPECT_EQ(v.problems, t.problems);
+  // The same generator: scene, objects, camera, rendering.
+  EXPECT_EQ(v.scene.families.size(), t.scene.families.size());
+  EXPECT_EQ(v.scene.table_size_x.lo, t.scene.table_size_x.lo);
+  EXPECT_EQ(v.scene.table_size_y.hi, t.scene.table_size_y.hi);
+  EXPECT_EQ(v.scene.min_gap, t.scene.min_gap);
+  EXPECT_EQ(v.points_per_object, t.points_per_object);
+  EXPECT_EQ(v.camera.width, t.camera.width);
+  EXPECT_EQ(v.camera.fx, t.camera.fx);
+  EXPECT_EQ(v.families, t.families);
+  EXPECT_EQ(v.expert.storage_attempts, t.expert.storage_attempts);
+  // The 2- and 8-object variants are overrides.
+  Config eight = Config::load(source("configs/datagen-val.yaml"));
+  eight.apply_override("scene.num_objects=8");
+  EXPECT_EQ(sim::DatagenParams::from_config(eight).scene.num_objects, 8);
+}
+
+sim::DatasetManifest manifest(std::uint64_t seed, const std::string& split) {
+  sim::DatasetManifest m;
+  m.seed = seed;
+  m.config =
+      "seed: " + std::to_string(seed) + "\n" + (split.empty() ? "" : "split: " + split + "\n");
+  return m;
+}
+
+EvalConfig two_sets(const std::string& a_split = "", const std::string& b_split = "") {
+  EvalConfig c;
+  c.file = "configs/eval/x.yaml";
+  c.problem_sets.resize(2);
+  c.problem_sets[0].name = "val";
+  c.problem_sets[0].data = "runs/val/objects-5";
+  c.problem_sets[0].split = a_split;
+  c.problem_sets[1].name = "test";
+  c.problem_sets[1].data = "runs/eval/objects-5";
+  c.problem_sets[1].split = b_split;
+  return c;
+}
+
+TEST(EvalProtocol, AValidationAndATestSetOfOneSeedAreRefused) {
+  EXPECT_EQ(manifest_split(manifest(3000, "validation")), "validation");
+  EXPECT_EQ(manifest_split(manifest(1000, "")), "");
+  // Different seeds: fine. Two test sets of one seed (the same set twice): fine.
+  check_splits(two_sets(), {manifest(3000, "validation"), manifest(1000, "")});
+  check_splits(two_sets(), {manifest(1000, ""), manifest(1000, "")});
+  // The manifest says validation, the other set (no split recorded) is a test set.
+  const std::string msg = error_of([] {
+    check_splits(two_sets(), {manifest(1000, "validation"), manifest(1000, "")});
+  });
+  for (const char* part : {"configs/eval/x.yaml", "problem_sets.val.data", "problem_sets.test.data",
+                           "share datagen seed 1000", "configs/datagen-val.yaml"})
+    EXPECT_NE(msg.find(part), std::string::npos) << msg << "\n  missing: " << part;
+  // The config may say it too (a set made before `split` existed).
+  EXPECT_NE(error_of([] {
+              check_splits(two_sets("validation"), {manifest(1000, ""), manifest(1000, "")});
+            }).find("share datagen seed"),
+            std::string::npos);
+  // ... but not contradict the manifest.
+  EXPECT_NE(error_of([] {
+              check_splits(two_sets("test"), {manifest(3000, "validation"), manifest(1000, "")});
+            })
+                .find("problem_sets.val.split: 'test', but runs/val/objects-5 was generated as a "
+                      "validation set"),
+            std::string::npos);
+}
+
+TEST(EvalProtocol, AnEvalConfigMayDeclareASplit) {
+  const EvalConfig c =
+      EvalConfig::load(source("configs/eval/table1.yaml"),
+                       {"problem_sets.objects-5.split=validation", "only=[expert]"});
+  EXPECT_EQ(c.problem_sets[0].split, "validation");
+  EXPECT_NE(error_of([] {
+              EvalConfig::load(source("configs/eval/table1.yaml"),
+                               {"problem_sets.objects-5.split=tuning"});
+            }).find("problem_sets.objects-5.split: expected one of"),
+            std::string::npos);
+  // Not given: not in the resolved config, so the fingerprint of the shipped config holds.
+  const EvalConfig plain = EvalConfig::load(source("configs/eval/table1.yaml"), {});
+  EXPECT_EQ(plain.problem_sets[0].split, "");
+  EXPECT_EQ(plain.resolved.find("\n    split: "), std::string::npos);
+  EXPECT_NE(c.resolved.find("\n    split: validation"), std::string::npos) << c.resolved;
+}
+
+// ---- the no-dropout model ---------------------------------------------------------------------
+
+TEST(EvalProtocol, AMissingNoDropoutModelNamesTheKeyTheFolderAndHowToMakeIt) {
+  const std::string file = source("configs/eval/table3-paper.yaml");
+  const EvalConfig c =
+      EvalConfig::load(file, {"runs=/nonexistent-runs", "only=[no_dropout_paper]"});
+  const std::string msg = error_of([&] { check_model_folders(c); });
+  for (const std::string& part : std::vector<std::string>{
+           file + ": methods.no_dropout_paper.model",
+           "/nonexistent-runs/nerp-no-dropout: no such model folder", "make it with:",
+           "nerp train --config configs/train/nerp-no-dropout.yaml --data "
+           "/nonexistent-runs/data --out /nonexistent-runs/nerp-no-dropout"})
+    EXPECT_NE(msg.find(part), std::string::npos) << msg << "\n  missing: " << part;
+  // The shipped models are there (the other rows; paths relative to the repository).
+  check_model_folders(EvalConfig::load(
+      file, {"only=[nerp_paper]", "methods.nerp_paper.model=" + source("models/default/core"),
+             "methods.nerp_paper.collision=" + source("models/default/collision")}));
+  // A missing collision net names its key too.
+  const EvalConfig bad =
+      EvalConfig::load(file, {"only=[nerp]", "methods.nerp.model=" + source("models/default/core"),
+                              "methods.nerp.collision=/nonexistent-runs/collision"});
+  EXPECT_NE(error_of([&] { check_model_folders(bad); }).find("methods.nerp.collision"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace nerp::plan
