@@ -246,4 +246,15 @@ bool same_evaluation(const std::string& recorded, const std::string& fingerprint
   return std::string(ea.c_str()) == eb.c_str();
 }
 
+std::string union_fingerprint(const std::string& recorded, const std::string& fingerprint) {
+  YAML::Node a = YAML::Load(eval_fingerprint(recorded));
+  YAML::Node b = YAML::Load(eval_fingerprint(fingerprint));
+  if (a["methods"].IsMap() && b["methods"].IsMap())
+    for (const auto& kv : a["methods"])
+      if (!b["methods"][kv.first.Scalar()].IsDefined()) b["methods"][kv.first.Scalar()] = kv.second;
+  YAML::Emitter e;
+  e << sorted_keys(b);
+  return e.c_str();
+}
+
 }  // namespace nerp::plan

@@ -119,4 +119,9 @@ std::string eval_fingerprint(const std::string& yaml);
 // config later, e.g. nerp_paper, leaves the recorded episodes valid).
 bool same_evaluation(const std::string& recorded, const std::string& fingerprint);
 
+// What a folder records after a resume that same_evaluation() allowed: `fingerprint` with the
+// methods only `recorded` has, so that a method's definition, once it has episodes, stays
+// fixed even while a later config leaves it out.
+std::string union_fingerprint(const std::string& recorded, const std::string& fingerprint);
+
 }  // namespace nerp::plan

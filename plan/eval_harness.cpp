@@ -311,6 +311,8 @@ void claim_folder(const EvalConfig& c, const EvalOptions& o, const Provenance& n
   json j;
   if (fs::exists(meta)) {
     j = json::parse(read_file(meta.string()));
+    // check_folder() found it the same evaluation; methods new to the folder are fixed now.
+    j["fingerprint"] = union_fingerprint(j["fingerprint"].get<std::string>(), c.fingerprint);
   } else {
     j["nerp_version"] = version_string();
     j["config_file"] = c.file;

@@ -54,6 +54,11 @@ TEST(EvalConfig, InheritedConfigsResolveAsTheirCopiesDid) {
   EXPECT_FALSE(
       same_evaluation("m: 1\nmethods: {a: {p: 1}}\n", "m: 1\nmethods: {a: {p: 3}, b: {p: 2}}\n"));
   EXPECT_FALSE(same_evaluation("m: 1\nmethods: {a: {p: 1}}\n", "m: 2\nmethods: {a: {p: 1}}\n"));
+  // A folder keeps every method it has seen, so a method left out later stays fixed.
+  const std::string u =
+      union_fingerprint("m: 1\nmethods: {a: {p: 1}}\n", "m: 1\nmethods: {b: {p: 2}}\n");
+  EXPECT_TRUE(same_evaluation(u, "m: 1\nmethods: {a: {p: 1}, b: {p: 2}}\n"));
+  EXPECT_FALSE(same_evaluation(u, "m: 1\nmethods: {a: {p: 5}}\n"));
 }
 
 TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {

@@ -186,6 +186,9 @@ TEST(EvalHarness, ResumeMayChangeProblemsAndMethodsButNotTheRest) {
   const EvalReport more = run(tiny_config(dir), out, 1, true);
   EXPECT_EQ(more.episodes_reused, 1);
   EXPECT_EQ(more.episodes_run, 3);
+  // The method new to the folder is fixed from now on: another definition of it is refused.
+  EXPECT_THROW(run(tiny_config(dir, {"methods.heuristic.geometric_gap=0.01"}), out, 1, true),
+               Error);
   // Fewer problems: the results cover only the problems asked for.
   const EvalReport fewer = run(tiny_config(dir, {"problems=1"}), out, 1, true);
   EXPECT_EQ(fewer.episodes_run, 0);
