@@ -52,7 +52,8 @@ methods:
     collision: models/default/collision
     planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
                         storage_fallback=false]
-    episode_overrides: [perception.node_position=centroid, perception.registration.enabled=false]
+    episode_overrides: &paper_episode [perception.node_position=centroid,
+                                       perception.registration.enabled=false]
   no_dropout_paper:
     label: w/o Dropout (paper mode)
     policy: nerp
@@ -62,7 +63,7 @@ methods:
     collision: models/default/collision
     planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
                         storage_fallback=false, proposals=deterministic]
-    episode_overrides: [perception.node_position=centroid, perception.registration.enabled=false]
+    episode_overrides: *paper_episode
   deterministic_paper:
     label: Dropout model, deterministic proposals (paper mode)
     policy: nerp
@@ -70,7 +71,7 @@ methods:
     collision: models/default/collision
     planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
                         storage_fallback=false, proposals=deterministic]
-    episode_overrides: [perception.node_position=centroid, perception.registration.enabled=false]
+    episode_overrides: *paper_episode
   no_selector_paper:
     label: w/o OS h_Φ (paper mode)
     policy: nerp
@@ -79,7 +80,7 @@ methods:
     collision: models/default/collision
     planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
                         storage_fallback=false, selector=random]
-    episode_overrides: [perception.node_position=centroid, perception.registration.enabled=false]
+    episode_overrides: *paper_episode
   no_goal_paper:
     label: w/o GS r_Ψ (paper mode)
     policy: nerp
@@ -88,7 +89,7 @@ methods:
     collision: models/default/collision
     planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
                         storage_fallback=false, goal=random]
-    episode_overrides: [perception.node_position=centroid, perception.registration.enabled=false]
+    episode_overrides: *paper_episode
   # --- shipped mode: configs/plan/nerp.yaml as it is ------------------------------------------
   nerp:
     label: NeRP (shipped)
