@@ -2,6 +2,8 @@
 // episode record, Wilson intervals, and the lower bound on the moves of a problem.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -115,6 +117,48 @@ TEST(EvalProtocol, AnEvalConfigMayDeclareASplit) {
   EXPECT_EQ(plain.problem_sets[0].split, "");
   EXPECT_EQ(plain.resolved.find("\n    split: "), std::string::npos);
   EXPECT_NE(c.resolved.find("\n    split: validation"), std::string::npos) << c.resolved;
+}
+
+// ---- provenance -------------------------------------------------------------------------------
+
+TEST(EvalProtocol, ProvenanceDifferencesNameWhatChanged) {
+  Provenance now;
+  now.nerp_version = "nerp 0.1.0 (new)";
+  now.model_hashes = {{"nerp", std::string(64, 'a')}, {"expert", std::string(64, 'e')}};
+  EpisodeRecord same;
+  same.method = "nerp";
+  same.nerp_version = now.nerp_version;
+  same.model_hash = now.model_hashes["nerp"];
+  auto eval_json = [](const std::string& version, char hash) {
+    nlohmann::json j;
+    j["provenance"]["nerp_version"] = version;
+    j["provenance"]["models"]["nerp"] = std::string(64, hash);
+    return j.dump();
+  };
+  // A fresh folder, or one of this build and these models: nothing.
+  EXPECT_TRUE(provenance_differences("", {}, now).empty());
+  EXPECT_TRUE(provenance_differences(eval_json(now.nerp_version, 'a'), {same}, now).empty());
+  // A folder from before provenance: its creating build, and no model hashes.
+  EpisodeRecord legacy;  // no fields
+  legacy.method = "nerp";
+  const std::vector<std::string> old = provenance_differences(
+      nlohmann::json{{"nerp_version", "nerp 0.1.0 (old)"}}.dump(), {legacy}, now);
+  ASSERT_EQ(old.size(), 2u);
+  EXPECT_EQ(old[0], "nerp version: recorded 'nerp 0.1.0 (old)', this build 'nerp 0.1.0 (new)'");
+  EXPECT_EQ(old[1], "model hashes: not recorded (a folder from before they were)");
+  // Other models in eval.json, and records of another build (e.g. copied in).
+  EpisodeRecord copied = same;
+  copied.nerp_version = "nerp 0.0.9 (older)";
+  const std::vector<std::string> d =
+      provenance_differences(eval_json(now.nerp_version, 'b'), {same, copied}, now);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0], "models of method nerp: recorded bbbbbbbbbbbb, now aaaaaaaaaaaa");
+  EXPECT_EQ(d[1], "1 recorded episodes made by 'nerp 0.0.9 (older)'");
+  // Methods this run does not ask for are not compared.
+  EpisodeRecord elsewhere = copied;
+  elsewhere.method = "random";
+  EXPECT_TRUE(
+      provenance_differences(eval_json(now.nerp_version, 'a'), {same, elsewhere}, now).empty());
 }
 
 // ---- the no-dropout model ---------------------------------------------------------------------
