@@ -4,13 +4,15 @@
 // folders, settings), how many problems, which evaluation seeds, and the episode around every
 // decision (perception, camera, horizon, success radii, executor).
 //
+//   base: {file: ../plan/nerp.yaml, sections: [planner, episode, teleport]}  # core/config.h
 //   runs: runs                      # substituted for "{runs}" in every path and command
 //   problems: 500                   # the first N problems of every set
 //   seeds: [1, 2, 3]
 //   table: table1                   # the paper's table printed beside ours (or none)
 //   only: []                        # method names to run (empty: all, in file order)
 //   problem_sets:
-//     objects-5: {data: "{runs}/eval/objects-5", datagen: "nerp datagen ... --out ..."}
+//     objects-5: {data: "{runs}/eval/objects-5", datagen: "nerp datagen ... --out ...",
+//                 split: validation}   # optional: else the dataset's manifest says (test)
 //   methods:
 //     expert: {label: Model-based expert, policy: expert, paper: expert}
 //     nerp:   {policy: nerp, model: "{runs}/nerp-default", collision: "{runs}/collision-default",
@@ -18,6 +20,7 @@
 //     heuristic: {policy: heuristic, collision: geometric, settings: {...},
 //                 episode_overrides: ["perception.segmentation.method=oracle"]}
 //     nerp_panda: {policy: nerp, ..., executor: panda}   # teleport (default) | panda
+//     no_dropout: {policy: nerp, model: "{runs}/nerp-no-dropout", train: "nerp train ..."}
 //   planner: {...}                  # configs/plan/nerp.yaml's planner section (NeRP methods)
 //   episode: {...}                  # plan/episode.h EpisodeParams
 //   teleport: {...}                 # plan/teleport_executor.h TeleportParams
