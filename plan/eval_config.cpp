@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "core/error.h"
 
@@ -57,6 +58,34 @@ auto read_with_overrides(const Config& root, const std::string& section,
   }
 }
 
+// settings: {match_planner: true} (issue 15's matched baselines): the heuristic rule gets what
+// NeRP's planner gets that is not learned, read from the shared planner section so that every
+// value has one source: its collision test (threshold eps, margin, table margin), its stop
+// tolerance as the goal tolerance, its storage search, its failed-move memory, and no action
+// instead of a stop when nothing can be moved (as the planner's rejected steps). nullopt
+// without the key; with it, no other key may be given (each would contradict the planner).
+std::optional<HeuristicParams> matched_to_planner(const Config& root, const Config& settings,
+                                                  const std::string& method) {
+  if (!settings.has("match_planner") || !settings.get_bool("match_planner", false))
+    return std::nullopt;
+  const std::string key = where(root.file(), "methods." + method + ".settings");
+  for (const std::string& k : map_keys(root, "methods." + method + ".settings"))
+    NERP_CHECK(k == "match_planner", key + "." + k +
+                                         ": set by match_planner from the planner section; "
+                                         "remove it, or match_planner");
+  const PlannerConfig p = read_with_overrides(root, "planner", {}, key, PlannerConfig::from_config);
+  HeuristicParams h;
+  h.goal_tolerance = p.stop_tolerance;
+  h.collision_threshold = p.collision_threshold;
+  h.collision_margin = p.collision_margin;
+  h.table_margin = p.table_margin;
+  h.storage_candidates = p.storage_candidates;
+  h.storage_rounds = p.storage_rounds;
+  h.failed_move_radius = p.failed_move_radius;
+  h.no_action_retry = true;
+  return h;
+}
+
 MethodSpec read_method(const Config& root, const std::string& name, const std::string& runs) {
   const Config m = root.section("methods").section(name);
   MethodSpec s;
@@ -84,10 +113,20 @@ MethodSpec read_method(const Config& root, const std::string& name, const std::s
       s.expert = ExpertPolicyParams::from_config(m.section("settings"));
       return s;
     case PolicyKind::kHeuristic:
-      s.heuristic = HeuristicParams::from_config(m.section("settings"));
+      if (const auto matched = matched_to_planner(root, m.section("settings"), name))
+        s.heuristic = *matched;
+      else
+        s.heuristic = HeuristicParams::from_config(m.section("settings"));
       break;
     case PolicyKind::kRandom:
-      s.random = RandomRolloutParams::from_config(m.section("settings"));
+      if (const auto matched = matched_to_planner(root, m.section("settings"), name)) {
+        s.random.heuristic = *matched;
+        s.random.n_rollouts =
+            read_with_overrides(root, "planner", {}, key + ".settings", PlannerConfig::from_config)
+                .n_rollouts;
+      } else {
+        s.random = RandomRolloutParams::from_config(m.section("settings"));
+      }
       break;
     case PolicyKind::kNerp:
       s.model = substitute(m.require_string("model"), runs);

@@ -88,37 +88,22 @@ methods:
       collision_margin: 0.02
       table_margin: 0.005
   # The baselines matched to what NeRP's planner gets that is not its learned part (issue 15):
-  # the planner's collision threshold eps (planner.collision_threshold), its failed-move memory
-  # (planner.failed_move_radius), no action instead of giving up when nothing can be moved (the
-  # runner asks again, up to episode.max_failed_executions in a row, as it does for the
-  # planner), and for the random one the planner's rollouts (planner.n_rollouts).
+  # match_planner reads from the planner section its collision test (eps = collision_threshold,
+  # collision_margin, table_margin), stop_tolerance as the goal tolerance, its storage search
+  # (storage_candidates, storage_rounds), its failed-move memory (failed_move_radius), and no
+  # action instead of giving up when nothing can be moved (the runner asks again, up to
+  # episode.max_failed_executions in a row, as for the planner); the random one also its
+  # n_rollouts.
   heuristic_matched:
     label: Classical (heuristic), matched to NeRP's planner
     policy: heuristic
     collision: models/default/collision
-    settings:
-      goal_tolerance: 0.003
-      storage_candidates: 32
-      storage_rounds: 4
-      collision_threshold: 0.15  # planner.collision_threshold
-      collision_margin: 0.02
-      table_margin: 0.005
-      failed_move_radius: 0.03   # planner.failed_move_radius
-      no_action_retry: true
+    settings: {match_planner: true}
   random_matched:
     label: Classical (random), matched to NeRP's planner
     policy: random
     collision: models/default/collision
-    settings:
-      n_rollouts: 16             # planner.n_rollouts
-      goal_tolerance: 0.003
-      storage_candidates: 16
-      storage_rounds: 4
-      collision_threshold: 0.15  # planner.collision_threshold
-      collision_margin: 0.02
-      table_margin: 0.005
-      failed_move_radius: 0.03   # planner.failed_move_radius
-      no_action_retry: true
+    settings: {match_planner: true}
 
 # --- what this evaluation changes in configs/plan/nerp.yaml --------------------------------
 planner:

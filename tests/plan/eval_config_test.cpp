@@ -154,6 +154,25 @@ TEST(EvalConfig, MatchedBaselinesGetThePlannersNonLearnedSettings) {
   EXPECT_EQ(r.n_rollouts, planner.n_rollouts);
   EXPECT_EQ(method(c, "heuristic_matched").episode.max_failed_executions,
             method(c, "nerp").episode.max_failed_executions);
+  EXPECT_EQ(h.storage_candidates, planner.storage_candidates);
+  EXPECT_EQ(r.heuristic.storage_rounds, planner.storage_rounds);
+  // One source: a planner key changes the matched rows with it.
+  const EvalConfig o = EvalConfig::load(
+      config_file("table1"), {"planner.collision_threshold=0.3", "planner.n_rollouts=8"});
+  EXPECT_DOUBLE_EQ(method(o, "heuristic_matched").heuristic.collision_threshold, 0.3);
+  EXPECT_EQ(method(o, "random_matched").random.n_rollouts, 8);
+  EXPECT_DOUBLE_EQ(method(o, "heuristic").heuristic.collision_threshold, 0.5);
+  // A setting beside match_planner would contradict it.
+  try {
+    EvalConfig::load(config_file("table1"),
+                     {"methods.random_matched.settings.collision_threshold=0.5"});
+    ADD_FAILURE() << "a setting beside match_planner accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("methods.random_matched.settings.collision_threshold: "
+                                         "set by match_planner"),
+              std::string::npos)
+        << e.what();
+  }
   // The unmatched rows keep the paper's baselines (today's behaviour).
   const HeuristicParams& plain = method(c, "heuristic").heuristic;
   EXPECT_EQ(plain.failed_move_radius, 0.0);
