@@ -101,9 +101,21 @@ MethodSpec read_method(const Config& root, const std::string& name, const std::s
   // (recorded episodes stay valid).
   if (m.has("executor")) s.executor = m.get_string("executor", s.executor, {"teleport", "panda"});
   const std::string key = where(root.file(), "methods." + name);
+  // Read only when given (fingerprints of configs without it hold).
+  if (m.has("mode"))
+    s.paper_mode = m.get_string("mode", "shipped", {"shipped", "paper"}) == "paper";
+  NERP_CHECK(!s.paper_mode || s.kind == PolicyKind::kNerp,
+             key + ".mode: paper is a mode of NeRP's planner (policy nerp), not of " + kind);
+  // Paper mode's overrides first, so that the method's own can still change any key.
+  auto with_mode = [&](const std::vector<std::string>& mode, const std::vector<std::string>& own) {
+    std::vector<std::string> all = s.paper_mode ? mode : std::vector<std::string>{};
+    all.insert(all.end(), own.begin(), own.end());
+    return all;
+  };
   s.episode_overrides = m.get_string_list("episode_overrides", {});
-  s.episode = read_with_overrides(root, "episode", s.episode_overrides, key + ".episode_overrides",
-                                  EpisodeParams::from_config);
+  s.episode = read_with_overrides(root, "episode",
+                                  with_mode(PaperMode::episode_overrides(), s.episode_overrides),
+                                  key + ".episode_overrides", EpisodeParams::from_config);
   switch (s.kind) {
     case PolicyKind::kExpert:
       // The Panda grasps from the observed cloud, which the model-based expert does not look at.
@@ -132,8 +144,9 @@ MethodSpec read_method(const Config& root, const std::string& name, const std::s
       s.model = substitute(m.require_string("model"), runs);
       if (m.has("train")) s.train = substitute(m.get_string("train", ""), runs);
       s.planner_overrides = m.get_string_list("planner_overrides", {});
-      s.planner = read_with_overrides(root, "planner", s.planner_overrides,
-                                      key + ".planner_overrides", PlannerConfig::from_config);
+      s.planner = read_with_overrides(
+          root, "planner", with_mode(PaperMode::planner_overrides(), s.planner_overrides),
+          key + ".planner_overrides", PlannerConfig::from_config);
       break;
   }
   s.collision = substitute(m.require_string("collision"), runs);

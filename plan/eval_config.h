@@ -72,7 +72,10 @@ struct MethodSpec {
   // "none" (no collision test). nerp with planner collision: none ignores it.
   std::string collision = "none";
   double geometric_gap = 0.005;  // collision: geometric
-  PlannerConfig planner;         // nerp: planner with this method's planner_overrides
+  // nerp, key `mode: paper` (default shipped): Algorithm 1 as the paper gives it, PaperMode's
+  // overrides (plan/planner_config.h) applied before the method's own.
+  bool paper_mode = false;
+  PlannerConfig planner;  // nerp: planner with (paper mode's and) this method's planner_overrides
   std::vector<std::string> planner_overrides;
   // The shared episode section with this method's episode_overrides (e.g. perception with
   // oracle segmentation for one row); the success thresholds cannot differ between rows.

@@ -75,4 +75,16 @@ PlanSettings PlanSettings::load(const std::string& path, const std::vector<std::
   return s;
 }
 
+const std::vector<std::string>& PaperMode::planner_overrides() {
+  static const std::vector<std::string> o{"goal_snap_radius=0", "skip_nodes_at_goal=false",
+                                          "failed_move_radius=0", "storage_fallback=false"};
+  return o;
+}
+
+const std::vector<std::string>& PaperMode::episode_overrides() {
+  static const std::vector<std::string> o{"perception.node_position=centroid",
+                                          "perception.registration.enabled=false"};
+  return o;
+}
+
 }  // namespace nerp::plan

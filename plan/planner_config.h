@@ -108,4 +108,14 @@ struct PlanSettings {
                            Config* resolved = nullptr);
 };
 
+// Algorithm 1 as the paper gives it ("paper mode", an eval method's `mode: paper`): the
+// overrides that turn off the six switches that are not in the paper, four of the planner
+// section (goal snap, skipping nodes at goal, failed-move memory, storage fallback) and two of
+// the episode's perception (top node positions, view registration). One list, so that every
+// paper-mode row means the same planner.
+struct PaperMode {
+  static const std::vector<std::string>& planner_overrides();  // relative to `planner`
+  static const std::vector<std::string>& episode_overrides();  // relative to `episode`
+};
+
 }  // namespace nerp::plan

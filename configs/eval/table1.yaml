@@ -52,9 +52,7 @@ methods:
     paper: nerp
     model: models/default/core
     collision: models/default/collision
-    planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
-                        storage_fallback=false]
-    episode_overrides: [perception.node_position=centroid, perception.registration.enabled=false]
+    mode: paper              # plan/planner_config.h PaperMode
   nerp_panda:                # the same planner, every move carried out by the simulated Panda
     label: NeRP (ours), Panda executor
     policy: nerp

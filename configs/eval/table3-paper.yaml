@@ -7,10 +7,11 @@
 # (tune on the validation set first: problem_sets.objects-5.data=runs/val/objects-5, made with
 # configs/datagen-val.yaml).
 #
-# Paper mode: the six switches of configs/plan/nerp.yaml that are not in the paper are off
-# (planner_overrides [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
-# storage_fallback=false], episode_overrides [perception.node_position=centroid,
-# perception.registration.enabled=false]). Rules that remain and are not lines of Algorithm 1:
+# Paper mode (`mode: paper`, plan/planner_config.h PaperMode): the six switches of
+# configs/plan/nerp.yaml that are not in the paper are off, as if the row had planner_overrides
+# [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0, storage_fallback=false]
+# and episode_overrides [perception.node_position=centroid, perception.registration.enabled=
+# false] before its own. Rules that remain and are not lines of Algorithm 1:
 # - stop_tolerance 3 mm: the planner stops when every node's observed ||p_t - p_T|| is below it.
 #   The algorithm only ends when h = 0; without a stop a solved scene would spend the rest of the
 #   budget on moves (the paper's "without r_Psi ... without terminating" implies a stop).
@@ -50,10 +51,7 @@ methods:
     paper: nerp
     model: models/default/core
     collision: models/default/collision
-    planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
-                        storage_fallback=false]
-    episode_overrides: &paper_episode [perception.node_position=centroid,
-                                       perception.registration.enabled=false]
+    mode: paper
   no_dropout_paper:
     label: w/o Dropout (paper mode)
     policy: nerp
@@ -61,35 +59,31 @@ methods:
     model: "{runs}/nerp-no-dropout"
     train: "nerp train --config configs/train/nerp-no-dropout.yaml --data {runs}/data --out {runs}/nerp-no-dropout"
     collision: models/default/collision
-    planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
-                        storage_fallback=false, proposals=deterministic]
-    episode_overrides: *paper_episode
+    mode: paper
+    planner_overrides: [proposals=deterministic]
   deterministic_paper:
     label: Dropout model, deterministic proposals (paper mode)
     policy: nerp
     model: models/default/core
     collision: models/default/collision
-    planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
-                        storage_fallback=false, proposals=deterministic]
-    episode_overrides: *paper_episode
+    mode: paper
+    planner_overrides: [proposals=deterministic]
   no_selector_paper:
     label: w/o OS h_Φ (paper mode)
     policy: nerp
     paper: no_selector
     model: models/default/core
     collision: models/default/collision
-    planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
-                        storage_fallback=false, selector=random]
-    episode_overrides: *paper_episode
+    mode: paper
+    planner_overrides: [selector=random]
   no_goal_paper:
     label: w/o GS r_Ψ (paper mode)
     policy: nerp
     paper: no_goal
     model: models/default/core
     collision: models/default/collision
-    planner_overrides: [goal_snap_radius=0, skip_nodes_at_goal=false, failed_move_radius=0,
-                        storage_fallback=false, goal=random]
-    episode_overrides: *paper_episode
+    mode: paper
+    planner_overrides: [goal=random]
   # --- shipped mode: configs/plan/nerp.yaml as it is ------------------------------------------
   nerp:
     label: NeRP (shipped)

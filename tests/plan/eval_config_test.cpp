@@ -140,6 +140,25 @@ TEST(EvalConfig, PaperModeRowsRunAlgorithmOneAsThePaperGivesIt) {
   }
 }
 
+TEST(EvalConfig, PaperModeIsOneKeyWhoseSwitchesARowMayStillChange) {
+  const EvalConfig c = EvalConfig::load(
+      config_file("table1"), {"methods.nerp_paper.planner_overrides=[storage_fallback=true]"});
+  EXPECT_TRUE(method(c, "nerp_paper").paper_mode);
+  EXPECT_FALSE(method(c, "nerp").paper_mode);
+  EXPECT_TRUE(method(c, "nerp_paper").planner.storage_fallback);  // its own override wins
+  EXPECT_EQ(method(c, "nerp_paper").planner.goal_snap_radius, 0.0);
+  for (const auto& [o, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"methods.heuristic.mode=paper", "methods.heuristic.mode: paper is a mode of NeRP's"},
+           {"methods.nerp.mode=papr", "methods.nerp.mode: expected one of 'shipped', 'paper'"}}) {
+    try {
+      EvalConfig::load(config_file("table1"), {o});
+      ADD_FAILURE() << o << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(EvalConfig, MatchedBaselinesGetThePlannersNonLearnedSettings) {
   const EvalConfig c = EvalConfig::load(config_file("table1"), {});
   const PlannerConfig& planner = method(c, "nerp").planner;
