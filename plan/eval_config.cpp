@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "core/error.h"
 
@@ -57,6 +58,34 @@ auto read_with_overrides(const Config& root, const std::string& section,
   }
 }
 
+// settings: {match_planner: true} (issue 15's matched baselines): the heuristic rule gets what
+// NeRP's planner gets that is not learned, read from the shared planner section so that every
+// value has one source: its collision test (threshold eps, margin, table margin), its stop
+// tolerance as the goal tolerance, its storage search, its failed-move memory, and no action
+// instead of a stop when nothing can be moved (as the planner's rejected steps). nullopt
+// without the key; with it, no other key may be given (each would contradict the planner).
+std::optional<HeuristicParams> matched_to_planner(const Config& root, const Config& settings,
+                                                  const std::string& method) {
+  if (!settings.has("match_planner") || !settings.get_bool("match_planner", false))
+    return std::nullopt;
+  const std::string key = where(root.file(), "methods." + method + ".settings");
+  for (const std::string& k : map_keys(root, "methods." + method + ".settings"))
+    NERP_CHECK(k == "match_planner", key + "." + k +
+                                         ": set by match_planner from the planner section; "
+                                         "remove it, or match_planner");
+  const PlannerConfig p = read_with_overrides(root, "planner", {}, key, PlannerConfig::from_config);
+  HeuristicParams h;
+  h.goal_tolerance = p.stop_tolerance;
+  h.collision_threshold = p.collision_threshold;
+  h.collision_margin = p.collision_margin;
+  h.table_margin = p.table_margin;
+  h.storage_candidates = p.storage_candidates;
+  h.storage_rounds = p.storage_rounds;
+  h.failed_move_radius = p.failed_move_radius;
+  h.no_action_retry = true;
+  return h;
+}
+
 MethodSpec read_method(const Config& root, const std::string& name, const std::string& runs) {
   const Config m = root.section("methods").section(name);
   MethodSpec s;
@@ -72,9 +101,21 @@ MethodSpec read_method(const Config& root, const std::string& name, const std::s
   // (recorded episodes stay valid).
   if (m.has("executor")) s.executor = m.get_string("executor", s.executor, {"teleport", "panda"});
   const std::string key = where(root.file(), "methods." + name);
+  // Read only when given (fingerprints of configs without it hold).
+  if (m.has("mode"))
+    s.paper_mode = m.get_string("mode", "shipped", {"shipped", "paper"}) == "paper";
+  NERP_CHECK(!s.paper_mode || s.kind == PolicyKind::kNerp,
+             key + ".mode: paper is a mode of NeRP's planner (policy nerp), not of " + kind);
+  // Paper mode's overrides first, so that the method's own can still change any key.
+  auto with_mode = [&](const std::vector<std::string>& mode, const std::vector<std::string>& own) {
+    std::vector<std::string> all = s.paper_mode ? mode : std::vector<std::string>{};
+    all.insert(all.end(), own.begin(), own.end());
+    return all;
+  };
   s.episode_overrides = m.get_string_list("episode_overrides", {});
-  s.episode = read_with_overrides(root, "episode", s.episode_overrides, key + ".episode_overrides",
-                                  EpisodeParams::from_config);
+  s.episode = read_with_overrides(root, "episode",
+                                  with_mode(PaperMode::episode_overrides(), s.episode_overrides),
+                                  key + ".episode_overrides", EpisodeParams::from_config);
   switch (s.kind) {
     case PolicyKind::kExpert:
       // The Panda grasps from the observed cloud, which the model-based expert does not look at.
@@ -84,16 +125,28 @@ MethodSpec read_method(const Config& root, const std::string& name, const std::s
       s.expert = ExpertPolicyParams::from_config(m.section("settings"));
       return s;
     case PolicyKind::kHeuristic:
-      s.heuristic = HeuristicParams::from_config(m.section("settings"));
+      if (const auto matched = matched_to_planner(root, m.section("settings"), name))
+        s.heuristic = *matched;
+      else
+        s.heuristic = HeuristicParams::from_config(m.section("settings"));
       break;
     case PolicyKind::kRandom:
-      s.random = RandomRolloutParams::from_config(m.section("settings"));
+      if (const auto matched = matched_to_planner(root, m.section("settings"), name)) {
+        s.random.heuristic = *matched;
+        s.random.n_rollouts =
+            read_with_overrides(root, "planner", {}, key + ".settings", PlannerConfig::from_config)
+                .n_rollouts;
+      } else {
+        s.random = RandomRolloutParams::from_config(m.section("settings"));
+      }
       break;
     case PolicyKind::kNerp:
       s.model = substitute(m.require_string("model"), runs);
+      if (m.has("train")) s.train = substitute(m.get_string("train", ""), runs);
       s.planner_overrides = m.get_string_list("planner_overrides", {});
-      s.planner = read_with_overrides(root, "planner", s.planner_overrides,
-                                      key + ".planner_overrides", PlannerConfig::from_config);
+      s.planner = read_with_overrides(
+          root, "planner", with_mode(PaperMode::planner_overrides(), s.planner_overrides),
+          key + ".planner_overrides", PlannerConfig::from_config);
       break;
   }
   s.collision = substitute(m.require_string("collision"), runs);
@@ -157,6 +210,8 @@ EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::stri
     p.data = substitute(s.require_string("data"), c.runs);
     p.datagen = substitute(s.get_string("datagen", ""), c.runs);
     p.paper = s.get_string("paper", "");
+    // Read only when given, so that configs without it keep their fingerprint.
+    if (s.has("split")) p.split = s.get_string("split", "", {"validation", "test"});
     c.problem_sets.push_back(p);
   }
   NERP_CHECK(!c.problem_sets.empty(), where(path, "problem_sets") + ": expected at least one");
@@ -191,13 +246,66 @@ EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::stri
   return c;
 }
 
+namespace {
+
+// The node with every map's keys in sorted order, recursively: a fingerprint compares what a
+// configuration says, not the order its files (and `base:` chains) list it in.
+YAML::Node sorted_keys(const YAML::Node& n) {
+  if (n.IsMap()) {
+    std::vector<std::string> keys;
+    for (const auto& kv : n) keys.push_back(kv.first.Scalar());
+    std::sort(keys.begin(), keys.end());
+    YAML::Node out(YAML::NodeType::Map);
+    for (const std::string& k : keys) out[k] = sorted_keys(n[k]);
+    return out;
+  }
+  if (n.IsSequence()) {
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (const auto& item : n) out.push_back(sorted_keys(item));
+    return out;
+  }
+  return YAML::Clone(n);
+}
+
+}  // namespace
+
 std::string eval_fingerprint(const std::string& yaml) {
   YAML::Node fp = YAML::Load(yaml);
   fp.remove("problems");
   fp.remove("only");
   fp.remove("seeds");
   YAML::Emitter e;
-  e << fp;
+  e << sorted_keys(fp);
+  return e.c_str();
+}
+
+bool same_evaluation(const std::string& recorded, const std::string& fingerprint) {
+  YAML::Node a = YAML::Load(eval_fingerprint(recorded));
+  YAML::Node b = YAML::Load(eval_fingerprint(fingerprint));
+  // Episodes are keyed by method name: a method only one side has changes no recorded episode.
+  for (YAML::Node* x : {&a, &b}) {
+    const YAML::Node other = x == &a ? b : a;
+    YAML::Node methods = (*x)["methods"];
+    if (!methods.IsMap() || !other["methods"].IsMap()) continue;
+    std::vector<std::string> drop;
+    for (const auto& kv : methods)
+      if (!other["methods"][kv.first.Scalar()].IsDefined()) drop.push_back(kv.first.Scalar());
+    for (const std::string& k : drop) methods.remove(k);
+  }
+  YAML::Emitter ea, eb;
+  ea << a;
+  eb << b;
+  return std::string(ea.c_str()) == eb.c_str();
+}
+
+std::string union_fingerprint(const std::string& recorded, const std::string& fingerprint) {
+  YAML::Node a = YAML::Load(eval_fingerprint(recorded));
+  YAML::Node b = YAML::Load(eval_fingerprint(fingerprint));
+  if (a["methods"].IsMap() && b["methods"].IsMap())
+    for (const auto& kv : a["methods"])
+      if (!b["methods"][kv.first.Scalar()].IsDefined()) b["methods"][kv.first.Scalar()] = kv.second;
+  YAML::Emitter e;
+  e << sorted_keys(b);
   return e.c_str();
 }
 

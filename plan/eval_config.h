@@ -4,13 +4,15 @@
 // folders, settings), how many problems, which evaluation seeds, and the episode around every
 // decision (perception, camera, horizon, success radii, executor).
 //
+//   base: {file: ../plan/nerp.yaml, sections: [planner, episode, teleport]}  # core/config.h
 //   runs: runs                      # substituted for "{runs}" in every path and command
 //   problems: 500                   # the first N problems of every set
 //   seeds: [1, 2, 3]
 //   table: table1                   # the paper's table printed beside ours (or none)
 //   only: []                        # method names to run (empty: all, in file order)
 //   problem_sets:
-//     objects-5: {data: "{runs}/eval/objects-5", datagen: "nerp datagen ... --out ..."}
+//     objects-5: {data: "{runs}/eval/objects-5", datagen: "nerp datagen ... --out ...",
+//                 split: validation}   # optional: else the dataset's manifest says (test)
 //   methods:
 //     expert: {label: Model-based expert, policy: expert, paper: expert}
 //     nerp:   {policy: nerp, model: "{runs}/nerp-default", collision: "{runs}/collision-default",
@@ -18,6 +20,7 @@
 //     heuristic: {policy: heuristic, collision: geometric, settings: {...},
 //                 episode_overrides: ["perception.segmentation.method=oracle"]}
 //     nerp_panda: {policy: nerp, ..., executor: panda}   # teleport (default) | panda
+//     no_dropout: {policy: nerp, model: "{runs}/nerp-no-dropout", train: "nerp train ..."}
 //   planner: {...}                  # configs/plan/nerp.yaml's planner section (NeRP methods)
 //   episode: {...}                  # plan/episode.h EpisodeParams
 //   teleport: {...}                 # plan/teleport_executor.h TeleportParams
@@ -49,6 +52,10 @@ struct ProblemSetSpec {
   std::string data;     // dataset folder ({runs} substituted)
   std::string datagen;  // the command that makes it (for the error when it is missing)
   std::string paper;    // row key in the paper's table (Table II: the object count), or ""
+  // "validation" or "test" when the config says (key `split`), else "": the dataset's
+  // manifest says (`split` in configs/datagen-val.yaml), and a set that says nothing is a test
+  // set. The harness refuses sets of different splits drawn with one datagen seed.
+  std::string split;
 };
 
 struct MethodSpec {
@@ -57,11 +64,18 @@ struct MethodSpec {
   PolicyKind kind = PolicyKind::kExpert;
   std::string paper;  // row key in the paper's table ("expert", "nerp", "no_dropout", ...)
   std::string model;  // nerp: the core-model run folder
+  // nerp: the command that makes `model` when it does not exist yet (key `train`, e.g. the
+  // no-dropout ablation's `nerp train --config configs/train/nerp-no-dropout.yaml ...`), shown
+  // in the error; "" when not given.
+  std::string train;
   // nerp, heuristic, random: a collision-net run folder, or "geometric" (CloudGapPairModel) or
   // "none" (no collision test). nerp with planner collision: none ignores it.
   std::string collision = "none";
   double geometric_gap = 0.005;  // collision: geometric
-  PlannerConfig planner;         // nerp: planner with this method's planner_overrides
+  // nerp, key `mode: paper` (default shipped): Algorithm 1 as the paper gives it, PaperMode's
+  // overrides (plan/planner_config.h) applied before the method's own.
+  bool paper_mode = false;
+  PlannerConfig planner;  // nerp: planner with (paper mode's and) this method's planner_overrides
   std::vector<std::string> planner_overrides;
   // The shared episode section with this method's episode_overrides (e.g. perception with
   // oracle segmentation for one row); the success thresholds cannot differ between rows.
@@ -102,6 +116,18 @@ struct EvalConfig {
 
 // A resolved eval config (or an older fingerprint) without `problems`, `only` and `seeds`, the
 // keys a resumed evaluation may change. Throws YAML errors on text that is not YAML.
+// Map keys are sorted, so the order in which files (and `base:` chains) list keys does not matter.
 std::string eval_fingerprint(const std::string& yaml);
+
+// Whether episodes recorded under fingerprint `recorded` (a folder's eval.json, possibly of an
+// older format) mean the same as under `fingerprint`: equal after eval_fingerprint(), except
+// for methods that only one of them has (rows are keyed by method name, so a method added to a
+// config later, e.g. nerp_paper, leaves the recorded episodes valid).
+bool same_evaluation(const std::string& recorded, const std::string& fingerprint);
+
+// What a folder records after a resume that same_evaluation() allowed: `fingerprint` with the
+// methods only `recorded` has, so that a method's definition, once it has episodes, stays
+// fixed even while a later config leaves it out.
+std::string union_fingerprint(const std::string& recorded, const std::string& fingerprint);
 
 }  // namespace nerp::plan
