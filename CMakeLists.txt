@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
 # C is enabled before any find_package(PCL) because Debian's VTK config needs MPI::MPI_C
-# (DESIGN.md section 6).
+# (docs/design.md §13).
 project(nerp VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -46,7 +46,7 @@ endif()
 
 set(NERP_VERSION_STRING "${PROJECT_VERSION}")
 
-# Each module is one library; its CMakeLists lists what it may depend on (DESIGN.md section 2).
+# Each module is one library; its CMakeLists lists what it may depend on (docs/design.md §3).
 foreach(module core autograd nn graph sim train plan)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

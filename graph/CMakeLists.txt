@@ -1,12 +1,12 @@
 # graph/: segmentation of observed clouds, object features, alignment, the scene graph.
 # Depends on core, PCL and OpenCV; PCL and OpenCV types stay inside graph/*.cpp, so both are
-# PRIVATE and users of nerp_graph never compile their headers (DESIGN.md section 2).
+# PRIVATE and users of nerp_graph never compile their headers (docs/design.md §3).
 file(GLOB NERP_GRAPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_graph STATIC ${NERP_GRAPH_SOURCES})
 target_include_directories(nerp_graph PUBLIC ${CMAKE_SOURCE_DIR})
 
 # Only the components used: the full PCL config drags in VTK (which needs MPI::MPI_C, hence the
-# C language in the top-level project(), DESIGN.md section 6) and many more libraries.
+# C language in the top-level project(), docs/design.md §13) and many more libraries.
 find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search sample_consensus segmentation)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 target_link_libraries(nerp_graph PUBLIC nerp_core PRIVATE pcl_common pcl_kdtree pcl_search

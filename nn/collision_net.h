@@ -1,6 +1,7 @@
 #pragma once
-// The collision network u_ξ (paper IV-E, DESIGN.md §3): PointNet++ on a sample of the union of
-// two object clouds, each point carrying a mask feature (0: the moved object, 1: the other).
+// The collision network u_ξ (paper IV-E, docs/design.md §6.6): PointNet++ on a sample of the
+// union of two object clouds, each point carrying a mask feature (0: the moved object, 1: the
+// other).
 //
 //   SA(0.5, 0.4, MLP[1+3, 32, 32, 64]) -> SA(0.25, 0.6, MLP[64+3, 128, 128])
 //   -> GlobalSA(MLP[128+3, 256, 512]) -> FC(512,256)-ReLU-FC(256,128)-ReLU-FC(128,1)

@@ -1,5 +1,6 @@
 #pragma once
-// The 1-2-3-GNN encoder f_Θ (Morris et al., local k-GNNs with max aggregation; DESIGN.md §3).
+// The 1-2-3-GNN encoder f_Θ (Morris et al., local k-GNNs with max aggregation;
+// docs/design.md §6.2).
 //
 //   level 1: h1 = conv(conv(V))                                on the object graph
 //   level 2: h2 = conv(conv([mean of members' h1, 1]))         on 2-sets (iso column constant

@@ -1,5 +1,5 @@
 #pragma once
-// Evaluation metrics (DESIGN.md section 4) from episode records, and the result files.
+// Evaluation metrics (docs/design.md §11) from episode records, and the result files.
 //
 // Per (problem set, method) row and per evaluation seed: success rate at every radius (share
 // of the seed's episodes), planning steps and final error over the episodes successful at the

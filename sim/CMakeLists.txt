@@ -1,5 +1,5 @@
 # sim/: shapes, the Bullet world, scene sampler, camera, expert planner. Depends on core and
-# Bullet only; Bullet types stay inside sim/*.cpp (DESIGN.md section 2).
+# Bullet only; Bullet types stay inside sim/*.cpp (docs/design.md §3).
 file(GLOB NERP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_sim STATIC ${NERP_SIM_SOURCES})
 target_include_directories(nerp_sim PUBLIC ${CMAKE_SOURCE_DIR})

@@ -23,7 +23,7 @@ struct DatagenParams {
   int problems_per_shard = 250;
   int points_per_object = 256;  // every object cloud is resampled to this many points
   // false: one random camera pose per problem for all its views (a fixed camera);
-  // true: a new random pose for every view (harder; DESIGN.md section 4).
+  // true: a new random pose for every view (harder; docs/design.md §8.1).
   bool new_pose_per_observation = false;
   std::string families = "train";  // which family list scenes draw from: train | held_out
 

@@ -1,6 +1,6 @@
 #pragma once
 // The tabletop and planar poses on it. The table frame has its origin at the centre of the top
-// surface, z up (DESIGN.md section 3); objects stand on z = 0.
+// surface, z up (docs/design.md §4); objects stand on z = 0.
 #include <Eigen/Geometry>
 
 namespace nerp::sim {

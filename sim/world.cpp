@@ -17,7 +17,7 @@
 namespace nerp::sim {
 namespace {
 
-// Small margins keep Bullet's surfaces within 0.1 mm of the analytic ones (DESIGN.md section 6).
+// Small margins keep Bullet's surfaces within 0.1 mm of the analytic ones (docs/design.md §13).
 // Box and cylinder keep their outer size (Bullet shrinks the core); hulls and cones grow by it.
 constexpr btScalar kMargin = btScalar(1e-4);
 

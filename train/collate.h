@@ -17,8 +17,8 @@ struct CoreBatch {
 // requires: samples non-empty, each with nodes (n >= 1, 6) and selected in [0, n).
 CoreBatch collate(const std::vector<const CoreSample*>& samples);
 
-// Extra goal-net rows (DESIGN.md section 3: "extra negatives (perturbed δ labelled by distance
-// to the target)"). Expert storage moves are the paper's only negatives, and they are far from
+// Extra goal-net rows (docs/design.md §6.4): perturbed δ labelled by their distance to the
+// target. Expert storage moves are the paper's only negatives, and they are far from
 // the goal; perturbed goal moves teach r_Ψ how close to the target counts as reaching it, which
 // is what the planner asks of it when it ranks dropout proposals.
 struct GoalNegativeOptions {

@@ -1,5 +1,5 @@
 #pragma once
-// Training pairs of the collision net u_ξ (DESIGN.md §3) from a nerp dataset: two *observed*
+// Training pairs of the collision net u_ξ (docs/design.md §6.6) from a nerp dataset: two *observed*
 // object clouds of one view (partial, oracle-segmented), the first ("moved") translated by t,
 // labelled by the true shapes: World::collides of the moved object at its pose + t against the
 // other. The true signed distance d rides along for metrics.

@@ -1,4 +1,4 @@
-# The collision net u_ξ (paper IV-E, DESIGN.md §3): PointNet++ on a sample of the union of two
+# The collision net u_ξ (paper IV-E, docs/design.md §6.6): PointNet++ on a sample of the union of two
 # observed object clouds with a mask feature (0 moved, 1 other), trained on its own with BCE.
 # Labels come from the true shapes (Bullet's exact signed distance). Run with:
 #   nerp train --config configs/train/collision.yaml --data DATA --out RUN [key.sub=value ...]

@@ -31,7 +31,7 @@ data:
   features:                            # used by alignment: features (graph/alignment.h)
     max_cost: 0.5                      # pairs with a larger descriptor distance stay unmatched
   val_fraction: 0.1                    # of the problems: the split is by problem, not by step
-  # Extra goal-net rows per goal-move sample (DESIGN.md section 3): δ̄ + ε, ε ~ N(0, scale²) in
+  # Extra goal-net rows per goal-move sample (docs/design.md §6.4): δ̄ + ε, ε ~ N(0, scale²) in
   # x and y, labelled 1 if ||ε|| <= goal_positive_radius else 0, in eq. 8's mean. 0 = off, the
   # paper's setup (storage moves are the only negatives).
   goal_negatives: 0
