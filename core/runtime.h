@@ -5,8 +5,8 @@
 namespace nerp {
 
 // Sets the number of threads Eigen's GEMM uses (0 = all cores) and keeps freed tensor buffers
-// in the heap: by default glibc returns large blocks to the OS and every training step would
-// page-fault its activations back in (measurable at ~60 ms a step).
+// in the heap: by default glibc returns large blocks to the OS and every forward pass would
+// page-fault its activations back in (docs/design.md §13).
 void configure_runtime(int threads);
 int runtime_threads();
 

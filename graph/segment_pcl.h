@@ -7,9 +7,9 @@
 //  2. Crop: keep points higher above that plane than max(min_height, crop_sigmas * sigma), sigma
 //     the table's depth noise estimated from the RANSAC inliers (1.4826 * median |distance|).
 //     Adaptive rather than a fixed ~5 mm: the floors of bowls and mugs are only 3-8 mm above the
-//     table, and on rendered sim scenes a fixed 5 mm crop lost up to 45% of such objects'
-//     points (mean IoU 0.961 -> 0.991 with a 2 mm crop on noise-free renders). It still costs
-//     every object its bottom crop height.
+//     table, so a fixed crop high enough for a noisy camera also cuts away every floor below
+//     it, while a noise-free view needs only a thin crop (README, "Data and training,
+//     measured"). It still costs every object its bottom crop height.
 //  3. Euclidean clusters (pcl::EuclideanClusterExtraction, cluster_tolerance, min/max size in
 //     points), on one representative point per voxel_size voxel for speed.
 //  4. Touching objects: Euclidean clustering merges objects in contact into one cluster. Each

@@ -36,8 +36,8 @@ enum class ShiftFill { kZero, kRepeat };
 // whatever the cost's scale (a collision penalty of 1e3 or a distance in metres); with
 // lambda 1 the median rollout weighs e^-1 of the best. It keeps discriminating however close
 // to the optimum, so the noise never averages out and the state jitters by about the noise's
-// step (measured: a 7-joint quadratic reach settles within 1 cm in 1 of 30 seeds against 30 of
-// 30 with kAbsolute). For costs of unknown scale, not for a precise final approach.
+// step instead of settling (README, "The Panda executor, measured"). For costs of unknown
+// scale, not for a precise final approach.
 enum class LambdaMode { kAbsolute, kRelative };
 
 struct MppiParams {

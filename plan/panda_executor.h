@@ -13,9 +13,11 @@
 //
 // Failure modes (ExecutionResult::mode): "no grasp" (no feasible grasp of the cloud), "no ik"
 // (no pre-grasp/grasp or no placement reachable), "collision" (the arm touched the scene or the
-// held object hit another object), "drop" (the object fell or slipped out), "timeout" (MPPI did
-// not reach a waypoint in max_control_steps), "placement" (it came to rest interpenetrating, on
-// another object or off the table). The runner gives the horizon back on every failure.
+// held object hit another object), "timeout" (MPPI did not reach a waypoint in
+// max_control_steps), "placement" (it came to rest interpenetrating, on another object or off
+// the table). A collision or timeout while the object is held drops it from its last
+// contact-free pose; the mode stays "collision" or "timeout" (no "drop" mode is produced). The
+// runner gives the horizon back on every failure.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -37,7 +39,8 @@ struct PandaExecutorParams {
   sim::PandaConfig robot;
   bool base_beside_table = true;  // from_config: false when robot.base_x/base_y/base_yaw_deg set
   // Metres outside the middle of the table's long -y (or -x) edge. 0.2: top-down grasps right at
-  // the near edge need that much room (0.05 left 27 of 80 random moves without IK, 0.2 left 4).
+  // the near edge need that much room; closer, IK finds no top-down pose for many of them
+  // (README, "The Panda executor, measured").
   double base_offset = 0.2;
   sim::IkOptions ik;
   GraspParams grasp;
@@ -50,8 +53,7 @@ struct PandaExecutorParams {
   // Metres the hand may press into the object being grasped, on the way down and back up,
   // before it counts as a collision. The grasp's width comes from a partial cloud, so the hidden
   // side can stick out a few mm past an open finger; a real hand nudges the object, the
-  // kinematic one passes through it. 0 = any contact fails. (20 small-object problems: 0 -> 5 mm
-  // took "no ik" failures from 35 to 31 and Panda success from 20% to 25%.)
+  // kinematic one passes through it. 0 = any contact fails.
   double grasp_contact_depth = 0.005;
   double collision_threshold = 0.5;  // u_ξ probability above which the held object collides
   double collision_margin = 0.02;    // bounding spheres farther apart skip the net

@@ -82,7 +82,7 @@ struct PlannerConfig {
   bool rollout_storage = false;
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
-  // (0.28 s vs 1.9 s per decision at load 7 on 2 cores).
+  // (docs/design.md §13).
   int threads = 1;
 
   // Keys as the fields (selector: model|random, goal: model|random, proposals:

@@ -9,7 +9,8 @@ namespace nerp::plan {
 
 struct TeleportParams {
   // Released 2 mm above its resting height (not World's default 3 cm): a drop from 3 cm makes
-  // tall cylinders wobble and walk by up to 4 mm, more than the 5 mm success radius allows.
+  // tall cylinders wobble and walk by millimetres (docs/design.md §13), which the 5 mm success
+  // radius cannot absorb on top of the perception's error.
   sim::SettleParams settle{0.002, 2.0, 1.0 / 240};
   // After settling, the object's lowest point must be at most this high above the table top
   // (metres); higher means it came to rest on another object.

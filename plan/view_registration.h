@@ -4,7 +4,7 @@
 // The planner's goal moves execute p_T - p_t, the difference of two partial-view positions.
 // When an object is cut by the image border in one view, or hidden differently by its
 // neighbours, that difference is biased by centimetres, and the planner stops "at the goal"
-// while it is not (README, failure diagnosis). Both views come from known cameras, so a
+// while it is not (README, "Planning, measured"). Both views come from known cameras, so a
 // translation can be tested against the other view's depth and segment images directly: a
 // point of the current cloud moved by delta must, in the target view, either land on the
 // target segment at the depth the camera measured there, lie behind something nearer

@@ -1,7 +1,8 @@
 #pragma once
 // Exact ray intersection with one convex part (in the part's own frame). Bullet's ray tests
-// against convex shapes are approximate (1-6 mm here, even with kF_UseGjkConvexCastRaytest on
-// a sphere), so the camera intersects the analytic surfaces itself.
+// against convex shapes are approximate, even with kF_UseGjkConvexCastRaytest (docs/design.md
+// §13), and a millimetre of depth error would shift every observed centroid the planner
+// aims with, so the camera intersects the analytic surfaces itself.
 #include <Eigen/Core>
 
 #include "sim/convex_part.h"
