@@ -1,6 +1,7 @@
 # plan/: Algorithm 1 (the NeRP planner), perception glue (render -> segment -> align -> graph),
-# baselines, ablation switches, executors (teleport; the Panda executor later) and the
-# evaluation harness. Depends on nn, graph, sim, train (model loading), core.
+# baselines, ablation switches, executors (teleport; the Panda: grasp, IK, MPPI) and the
+# evaluation harness. Depends on nn, graph, sim, core, and on train for rendering views and
+# reading a run's model config (known debt, docs/design.md §3).
 file(GLOB NERP_PLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_plan STATIC ${NERP_PLAN_SOURCES})
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)

@@ -1,6 +1,6 @@
 #pragma once
 // The evaluation harness: every method of an EvalConfig on every problem of its problem sets,
-// once per evaluation seed, in simulation (plan/episode.h with the teleport executor), into a
+// once per evaluation seed, in simulation (plan/episode.h with each method's executor), into a
 // run folder:
 //
 //   RUN/eval.json        version, config file and fingerprint (checked on --resume)

@@ -15,6 +15,7 @@
 // the paper) moves a node to a free storage spot instead of giving up (Decision::fallback);
 // planner.rollout_storage (not in the paper) does the same inside every rollout step that had
 // no free proposal, and the rollout goes on (an executed one is a Decision::fallback too).
+// docs/design.md §8.2 maps each line of Algorithm 1 to the code here; §8.3 lists the switches.
 #include <functional>
 #include <optional>
 #include <string>

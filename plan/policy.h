@@ -5,7 +5,7 @@
 // observe, re-segment, re-align, replan). Perception-based policies (NeRP, its ablations, the
 // classical baselines) read `perceived`; the model-based expert reads the ground truth
 // (`world`, `scene`), as the paper's expert does. An Executor carries a decision out on the
-// true world (teleport now, the Panda later).
+// true world (plan/teleport_executor.h, or the simulated Panda of plan/panda_executor.h).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -97,7 +97,8 @@ struct ExecutionResult {
   bool ok = false;      // false: failed execution; the runner gives the horizon back
   std::string failure;  // why, when !ok (e.g. "interpenetrates object 3", "off the table")
   // The failure's category for the evaluation's breakdown ("" when ok): teleport "placement";
-  // panda "no grasp", "no ik", "collision", "drop", "timeout", "placement".
+  // panda "no grasp", "no ik", "collision", "timeout", "placement". The episode runner adds
+  // "no action" and "no object" for decisions it could not hand to an executor.
   std::string mode;
 };
 

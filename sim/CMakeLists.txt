@@ -1,5 +1,5 @@
-# sim/: shapes, the Bullet world, scene sampler, camera, expert planner. Depends on core and
-# Bullet only; Bullet types stay inside sim/*.cpp (docs/design.md §3).
+# sim/: shapes, the Bullet world, scene sampler, camera, expert planner, datasets, the Panda.
+# Depends on core; Bullet, HDF5 and OpenCV types stay inside sim/*.cpp (docs/design.md §3).
 file(GLOB NERP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_sim STATIC ${NERP_SIM_SOURCES})
 target_include_directories(nerp_sim PUBLIC ${CMAKE_SOURCE_DIR})
@@ -19,7 +19,7 @@ target_link_libraries(nerp_sim PUBLIC nerp_core PRIVATE PkgConfig::BULLET)
 # reaches nerp_sim's users.
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_link_libraries(nerp_sim PRIVATE HDF5::HDF5)
-# PNG pictures of problems (sim/problem_pictures.cpp, sim/top_down_view.cpp only).
+# PNG pictures of problems (sim/problem_pictures.cpp only).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 target_link_libraries(nerp_sim PRIVATE ${OpenCV_LIBS})
 target_include_directories(nerp_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

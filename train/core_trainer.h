@@ -1,16 +1,16 @@
 #pragma once
 // The training loop of the NeRP core nets (eq. 9, Adagrad), with checkpoints and exact resume.
 //
-// Run folder layout (everything is written atomically):
-//   config.yaml                 the resolved config of the run
-//   curves.png                  the curves of metrics.csv (PNG), redrawn at every validation
-//   metrics.csv                 step, epoch, train losses per head, validation metrics, lr,
-//   graphs/s checkpoints/step-N.safetensors   the newest `keep_checkpoints` (model, Adagrad, step,
-//   RNGs,
-//                                    data position, running loss sums)
-//   best.safetensors            checkpoint at the lowest validation loss
-//   model.safetensors           final weights for inference (PyTorch-loadable names)
-//   run.json                    seeds, versions, sizes, final metrics, status
+// Run folder layout (everything is written atomically; docs/design.md §12.2):
+//   config.yaml        the resolved config of the run
+//   curves.png         the curves of metrics.csv (PNG), redrawn at every validation
+//   metrics.csv        step, epoch, train losses per head, validation metrics, lr, graphs/s
+//   checkpoints/step-N.safetensors
+//                      the newest `keep_checkpoints` (model, Adagrad, step, RNGs, data
+//                      position, running loss sums)
+//   best.safetensors   checkpoint at the lowest validation loss
+//   model.safetensors  final weights for inference (PyTorch-loadable names)
+//   run.json           seeds, versions, sizes, final metrics, status
 // A resumed run (resume = true) continues from the newest checkpoint and produces the same
 // parameters and metrics.csv losses as a run that was never stopped.
 #include <string>

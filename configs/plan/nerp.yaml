@@ -18,7 +18,9 @@ executor: teleport           # teleport (section teleport) | panda (section pand
 # the 2k budget runs out in corrections.) collision_check all instead of best_first: the same
 # decisions, 206 instead of 126 net pairs per decision, +0.02 s.
 # More rollouts is what buys precision (the executed first step is the best of n_rollouts
-# imagined sequences); more proposals did not help.
+# imagined sequences); more proposals did not help. Measured at 1c9f6bc, with the paper's planner
+# and perception: the keys marked NOT in the paper below did not exist yet (all off). The numbers
+# at the current settings are in the README ("Planning, measured").
 planner:
   n_rollouts: 16             # imagined action sequences per decision
   num_proposals: 16          # B: delta proposals per imagined step (replicas of z_i)
