@@ -4,10 +4,12 @@
 // Given the perceived scene graph and node clouds: n_rollouts imagined sequences of up to
 // ctx.horizon_left steps, each on its own copy of the nodes and clouds. A step encodes the graph
 // (f_Θ), samples a node from the normalised selector scores (h_Φ), draws B proposals from B
-// replicas of z_i through the δ-proposal net with dropout on (π_Ω), rejects those whose moved
-// cloud leaves the table or collides with another node's cloud or with a segment that has no
-// node (seen now, not matched in the target view) (u_ξ), scores the rest with the
-// goal net (r_Ψ), applies the best to V_i and the cloud, and records e = Σ_i ||p_t,i - p_T,i||.
+// replicas of z_i through the δ-proposal net with dropout on (π_Ω), scores them with the goal
+// net (r_Ψ), and applies to V_i and the cloud the best-scored one whose moved cloud neither
+// leaves the table nor collides with another node's cloud or with a segment that has no node
+// (seen now, not matched in the target view) (u_ξ, checked in score order so that best_first
+// can stop at the first free one); then it records e = Σ_i ||p_t,i - p_T,i||. That is the
+// paper's lines 22-26 with scoring before the collision check; the choice is the same.
 // A rollout ends early once every node is within stop_tolerance. The executed decision is the
 // first step of the rollout with the least final e (ties: the shorter one), with the placement
 // points and cost map of lines 34-38. The rollouts run in lockstep so that every network call
