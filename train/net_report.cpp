@@ -141,6 +141,9 @@ void add_problem(nn::NerpModel<float>& model, const sim::Problem& problem,
         best = std::min(best, xy_distance({sto(k, 0), sto(k, 1)}, label));
       r.goal_error.push_back(e);
       r.goal_error_best.push_back(best);
+      const Eigen::Vector2d offset(s.nodes(s.selected, 3) - s.nodes(s.selected, 0),
+                                   s.nodes(s.selected, 4) - s.nodes(s.selected, 1));
+      r.offset_error.push_back(xy_distance(offset, label));
     } else {
       r.storage_error.push_back(e);
       for (Index k = g * B; k < (g + 1) * B; ++k) {
@@ -286,6 +289,8 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       "   (target: median <= 5 mm, mean <= 10 mm)\n"
       "delta-proposal, goal moves, best of %d dropout proposals within %s: %s   (target >= 95%%);"
       " median best %s\n"
+      "perception floor, goal moves: the observed p_T - p_t misses the expert's move by median %s,"
+      " mean %s\n"
       "delta-proposal, storage moves: %s of %lld dropout proposals on the table and clear of the"
       " other objects' current and target spots   (target >= 90%%)\n"
       "goal net: ROC AUC %.4f on hard negatives (%s <= |eps| <= %s)   (target >= 0.95);"
@@ -297,6 +302,7 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       mm(median(r.goal_error)).c_str(), mm(mean(r.goal_error)).c_str(),
       mm(quantile(r.goal_error, 0.9)).c_str(), o.proposals, mm(o.best_radius).c_str(),
       pct(r.best_within(o.best_radius)).c_str(), mm(median(r.goal_error_best)).c_str(),
+      mm(median(r.offset_error)).c_str(), mm(mean(r.offset_error)).c_str(),
       pct(r.storage_valid_fraction()).c_str(), static_cast<long long>(r.storage_proposals),
       r.auc_hard(), mm(o.hard_min).c_str(), mm(o.hard_max).c_str(), r.auc_storage(),
       pct(top1_valid).c_str(), pct(frac(r.top1_label, r.samples)).c_str(),
@@ -319,6 +325,7 @@ std::string report_json(const NetReport& r, const NetReportOptions& o) {
                      {"p90", quantile(r.goal_error, 0.9)},
                      {"best_of_b_median", median(r.goal_error_best)},
                      {"best_of_b_within_radius", r.best_within(o.best_radius)}};
+  j["offset_floor"] = {{"median", median(r.offset_error)}, {"mean", mean(r.offset_error)}};
   j["delta_storage"] = {{"valid_fraction", r.storage_valid_fraction()},
                         {"proposals", r.storage_proposals}};
   if (!r.storage_error.empty()) j["delta_storage"]["median_error"] = median(r.storage_error);

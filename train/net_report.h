@@ -40,7 +40,11 @@ struct NetReport {
   // π_Ω, goal moves: per sample, xy metres.
   std::vector<double> goal_error;       // dropout off
   std::vector<double> goal_error_best;  // min over the B dropout proposals
-  std::vector<double> storage_error;    // storage moves, dropout off (storage spots are random)
+  // What perception alone gives: ||(p_T - p_t)_i - δ̄|| of the moved node, xy. A net that
+  // proposed exactly the observed offset would miss the expert's true move by this (the
+  // partial views' lean), so it is the floor a goal proposal is measured against.
+  std::vector<double> offset_error;
+  std::vector<double> storage_error;  // storage moves, dropout off (storage spots are random)
   std::int64_t storage_proposals = 0, storage_valid = 0;  // B per storage sample
   // r_Ψ: sigmoid scores.
   std::vector<double> goal_scores;     // r_Ψ(z_i, δ̄) of goal moves

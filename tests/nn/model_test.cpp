@@ -115,7 +115,29 @@ nn::NerpNetConfig scaled_relative_config() {
   nn::NerpNetConfig c = test::small_config();
   c.coordinate_scale = 0.1;
   c.relative_delta = true;
+  c.storage_delta_weight = 3;
   return c;
+}
+
+// Eq. 6's mean with storage moves weighted: Σ w_g ||δ_g - δ̄_g|| / Σ w_g, from the loss's own δ.
+TEST(NerpModel, StorageDeltaWeightWeighsStorageMovesInTheMean) {
+  Rng rng(14);
+  Rng init = rng.split("init");
+  nn::NerpModel<double> model(scaled_relative_config(), init);
+  model.eval();
+  const std::vector<int> counts{3, 2, 4, 2};
+  const auto batch = nn::GraphBatch::build(counts);
+  const auto targets = random_targets(rng, counts);  // goal = 0, 1, 0, 1
+  const Var<double> x(random_features(rng, batch.num_nodes()));
+  Rng r(3);
+  const auto loss = model.loss(batch, x, targets, r);
+  double num = 0, den = 0;
+  for (Index g = 0; g < 4; ++g) {
+    const double w = targets.goal(g, 0) > 0.5 ? 1.0 : 3.0;
+    num += w * (loss.delta_pred.value().row(g) - targets.delta.row(g)).norm();
+    den += w;
+  }
+  EXPECT_NEAR(loss.delta.item(), num / den, 1e-12);
 }
 
 TEST(NerpModel, ScaledRelativeLossGradientsMatchFiniteDifferences) {
