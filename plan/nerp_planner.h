@@ -18,7 +18,6 @@
 // planner.rollout_storage (not in the paper) does the same inside every rollout step that had
 // no free proposal, and the rollout goes on (an executed one is a Decision::fallback too).
 // docs/design.md §8.2 maps each line of Algorithm 1 to the code here; §8.3 lists the switches.
-#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,9 +27,13 @@
 #include "plan/model_bundle.h"
 #include "plan/planner_config.h"
 #include "plan/policy.h"
-#include "plan/storage_search.h"
 
 namespace nerp::plan {
+
+namespace detail {  // plan/nerp_rollouts.h
+struct Attempt;
+class FailedMoves;
+}  // namespace detail
 
 class NerpPlanner : public Policy {
  public:
@@ -54,22 +57,44 @@ class NerpPlanner : public Policy {
   const CollisionStats& collision_stats() const { return stats_; }
 
  private:
-  // A storage translation for node i of the scene whose node clouds are displaced by
-  // `offsets` (n, 3) from the observation `observed` (n, 6), `nodes` (n, 6) being that scene's
-  // graph: a spot free where everything stands and clear of every other node not at its goal
-  // standing at its target (`pending`: the nodes not at their goal; i itself is skipped),
-  // not refused by `reject`; nullopt when `search` finds none.
-  // requires: checker_.set_scene() for this decision.
-  std::optional<Vec3> storage_move(const Mat& observed, const Mat& nodes, const Mat& offsets, int i,
-                                   const std::vector<int>& pending, const sim::TableSpec& table,
-                                   const StorageSearch& search, Rng& rng,
-                                   const std::function<bool(const Vec3&)>& reject);
-  // The storage fallback: (node, δ) for the first node not at its goal, in the selector's
-  // order, with a storage_move in the observed scene, δ not refused by failed_before(node, δ);
-  // nullopt when there is none. requires: checker_.set_scene() for this decision.
-  std::optional<std::pair<int, Vec3>> storage_fallback(
-      const Perceived& per, const sim::TableSpec& table, Rng& rng,
-      const std::function<bool(int, const Vec3&)>& failed_before);
+  // How a decision ended, as the steps below found it (Decision::reason spells it).
+  enum class Outcome {
+    kNoNode,           // stop: no node perceived
+    kAtGoal,           // stop: every node's observed error below stop_tolerance
+    kMove,             // the first step of the best rollout (Algorithm 1)
+    kRolloutStorage,   // the best rollout's first step is a storage move (rollout_storage)
+    kNoMove,           // no rollout has a first step: node -1
+    kStorageFallback,  // no rollout has a first step; a storage move instead (storage_fallback)
+  };
+  static const char* outcome_name(Outcome o);
+  std::string reason(Outcome o) const;  // outcome_name, with the counts where there is no move
+
+  // Lines 8-39 into d (all but stop, reason and the total time). The steps, in order:
+  // stop_check, the backup copy (CollisionChecker::set_scene), the rollouts (lines 9-32,
+  // detail::RolloutSearch in plan/nerp_rollouts.h), check_in_full, then a move (lines 34-38)
+  // or no_rollout_move.
+  Outcome plan(const DecisionContext& ctx, Rng& rng, Decision& d);
+  // Before line 8: kNoNode or kAtGoal when there is nothing to do, else nullopt.
+  //   throws: nerp::Error when per has more nodes than the model supports or a cloud per node
+  //           is missing.
+  std::optional<Outcome> stop_check(const Perceived& per) const;
+  // Line 36's X_all needs every on-table proposal of the executed step checked; best_first
+  // stopped at the first free one, so the rest are checked here (one query, draws from coll).
+  //   requires: checker_.set_scene() for this decision; first from rollout step 0.
+  //   ensures:  first.collides(b) is 0 or 1 wherever first.off_table(b) is 0.
+  void check_in_full(detail::Attempt& first, Rng& coll, DecisionTiming& tm);
+  // No rollout has a first step: node -1 (kNoMove), or with storage_fallback (not in the
+  // paper) the storage_fallback move (kStorageFallback: d.node, d.delta, d.fallback, and the
+  // one placement point p_t + δ at cost 0).
+  Outcome no_rollout_move(const Perceived& per, const sim::TableSpec& table, Rng& r,
+                          const detail::FailedMoves& failed, Decision& d);
+  // storage_fallback: (node, δ) for the first node not at its goal, in the selector's order
+  // (its scores of the observed graph; selector: random, a shuffle from rng), with a
+  // detail::storage_move in the observed scene (storage_rounds rounds) that `failed` does not
+  // refuse; nullopt when there is none. requires: checker_.set_scene() for this decision.
+  std::optional<std::pair<int, Vec3>> storage_fallback(const Perceived& per,
+                                                       const sim::TableSpec& table, Rng& rng,
+                                                       const detail::FailedMoves& failed);
 
   PlannerConfig config_;
   const PlannerModel& model_;
