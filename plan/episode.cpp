@@ -135,12 +135,12 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       res.horizon = h;
     }
     if (policy.uses_perception() && per.num_nodes() == 0) {
-      res.end_reason = "no object perceived";
+      res.end_reason = EndReason::kNoObjectPerceived;
       break;
     }
     if (h <= 0) {
       res.out_of_budget = true;
-      res.end_reason = "out of budget";
+      res.end_reason = EndReason::kOutOfBudget;
       break;
     }
     DecisionContext ctx;
@@ -161,7 +161,7 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
     res.decision_seconds.push_back(st.decision.timing.total);
     if (st.decision.stop) {
       res.stopped_by_policy = true;
-      res.end_reason = "policy stop";
+      res.end_reason = EndReason::kPolicyStop;
       break;
     }
     const Decision& d = st.decision;
@@ -175,9 +175,10 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       st.object = -1;
       st.execution.ok = false;
       // Counted by mode like an executor's failure, so the tables account for every one.
-      st.execution.mode = d.node < 0 ? "no action" : "no object";
-      st.execution.failure = d.node < 0 ? (d.reason.empty() ? st.execution.mode : d.reason)
-                                        : "no scene object under node " + std::to_string(d.node);
+      st.execution.mode = d.node < 0 ? FailureMode::kNoAction : FailureMode::kNoObject;
+      st.execution.failure = d.node < 0
+                                 ? (d.reason.empty() ? to_string(st.execution.mode) : d.reason)
+                                 : "no scene object under node " + std::to_string(d.node);
       res.failure_modes[st.execution.mode] += 1;
     } else {
       ExecutionRequest req;
@@ -190,7 +191,8 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       req.rng = &exec_rng;
       st.execution = executor.execute(world, req);
       if (!st.execution.ok)
-        res.failure_modes[st.execution.mode.empty() ? "other" : st.execution.mode] += 1;
+        res.failure_modes[st.execution.mode == FailureMode::kNone ? FailureMode::kOther
+                                                                  : st.execution.mode] += 1;
       res.actions += 1;
     }
     if (st.execution.ok) {
@@ -209,7 +211,7 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
     res.steps.push_back(st);
     if (observer) observer(res.steps.back(), policy.uses_perception() ? &per : nullptr, world);
     if (fails_in_row >= params.max_failed_executions) {
-      res.end_reason = "failed executions";
+      res.end_reason = EndReason::kFailedExecutions;
       break;
     }
   }

@@ -48,15 +48,15 @@ struct EpisodeResult {
   std::vector<EpisodeStep> steps;
   int actions = 0;  // actions attempted (executed or failed): "planning steps"
   int failed_executions = 0;
-  std::map<std::string, int> failure_modes;  // failed executions by ExecutionResult::mode
+  std::map<FailureMode, int> failure_modes;  // failed executions by ExecutionResult::mode
   bool stopped_by_policy = false;  // the policy said stop (else: out of budget or failures)
   bool out_of_budget = false;
   std::vector<std::uint8_t> success;  // per thresholds[k]: every object within it of its goal
   double final_error = 0;  // mean over objects of ||true position - target position||, metres
   double max_error = 0;    // max over objects
   std::vector<double> decision_seconds;  // planning time of every decision (incl. perception)
-  int horizon = 0;         // the initial budget h (2|K| or |K| + 1, K the segments first seen)
-  std::string end_reason;  // "policy stop", "out of budget", "failed executions", ...
+  int horizon = 0;  // the initial budget h (2|K| or |K| + 1, K the segments first seen)
+  EndReason end_reason = EndReason::kNone;
 };
 
 // Called after every step (pictures, logs, progress). `world` is the true world after it.

@@ -204,11 +204,11 @@ void fill_record(const EpisodeResult& e, EpisodeRecord& r) {
   r.success = e.success;
   r.actions = e.actions;
   r.failed_executions = e.failed_executions;
-  r.failure_modes = e.failure_modes;
+  r.failure_modes = failure_mode_names(e.failure_modes);
   r.horizon = e.horizon;
   r.out_of_budget = e.out_of_budget;
   r.stopped = e.stopped_by_policy;
-  r.end_reason = e.end_reason;
+  r.end_reason = to_string(e.end_reason);
   r.final_error = e.final_error;
   r.max_error = e.max_error;
   r.decision_seconds = e.decision_seconds;
@@ -347,7 +347,7 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
                       r);
         } catch (const Error& e) {
           r.error = e.what();
-          r.end_reason = "error";
+          r.end_reason = to_string(EndReason::kError);
           logging::warn(set.name, " ", m.name, " seed ", w.seed, " problem ", p.index, ": ",
                         e.what());
         }

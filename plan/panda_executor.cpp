@@ -658,7 +658,7 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
   const Eigen::Isometry3d before = world.pose(id);
 
   ExecutionResult res;
-  auto fail = [&](const std::string& mode, const std::string& why) {
+  auto fail = [&](FailureMode mode, const std::string& why) {
     res.ok = false;
     res.mode = mode;
     res.failure = why;
@@ -696,7 +696,7 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
   GraspParams grasp_params = p.grasp;
   grasp_params.finger_length = std::min(grasp_params.finger_length, m.finger_reach);
   const GraspResult grasps = plan_grasps(object_cloud, others, world.table(), grasp_params);
-  if (grasps.empty()) return fail("no grasp", grasps.summary());
+  if (grasps.empty()) return fail(FailureMode::kNoGrasp, grasps.summary());
 
   // 2. The placements to try: the planner's placement points by cost, else the planned delta.
   // The object goes back to the height it came from.
@@ -784,21 +784,22 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
     if (chosen || reachable_grasps >= kMaxGraspPlans) break;
   }
   if (reachable_grasps == 0)
-    return fail("no ik", "none of " + std::to_string(grasps.candidates.size()) +
-                             " grasp(s) has a reachable, collision-free approach (" +
-                             grasp_tally.summary() + ")");
+    return fail(FailureMode::kNoIk, "none of " + std::to_string(grasps.candidates.size()) +
+                                        " grasp(s) has a reachable, collision-free approach (" +
+                                        grasp_tally.summary() + ")");
   if (!chosen) {
     const auto blocked = std::count(free_at.begin(), free_at.end(), 0);
-    return fail("no ik", "none of " + std::to_string(shifts.size()) + " placement(s) is free " +
-                             "and reachable for " + std::to_string(reachable_grasps) +
-                             " reachable grasp(s) (" + std::to_string(blocked) +
-                             " blocked by u_xi; " + place_tally.summary() + ")");
+    return fail(FailureMode::kNoIk, "none of " + std::to_string(shifts.size()) +
+                                        " placement(s) is free " + "and reachable for " +
+                                        std::to_string(reachable_grasps) + " reachable grasp(s) (" +
+                                        std::to_string(blocked) + " blocked by u_xi; " +
+                                        place_tally.summary() + ")");
   }
   const GraspPlan& gp = *chosen;
 
   // The object came to rest (or was left) somewhere: judge it like the teleport executor, and
   // undo a placement that ended inside or on another object or off the table.
-  auto judge = [&](const std::string& mode) -> std::string {
+  auto judge = [&](FailureMode mode) -> std::string {
     if (const auto hit = world.colliding_with(id); !hit.empty()) {
       world.set_pose(id, before);
       return "interpenetrates object " + std::to_string(hit.front() - 1);
@@ -813,7 +814,7 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
           world.set_pose(id, before);
           return "rests on object " + std::to_string(other - 1);
         }
-      if (mode == "placement") {
+      if (mode == FailureMode::kPlacement) {
         world.set_pose(id, before);
         return "rests above the table";
       }
@@ -821,7 +822,7 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
     return "";
   };
   // A failure while holding: the object drops from its last contact-free pose.
-  auto drop = [&](const std::string& mode, const std::string& why) {
+  auto drop = [&](FailureMode mode, const std::string& why) {
     if (run.held) {
       world.set_pose(id, run.last_free_held);
       run.held = 0;
@@ -834,28 +835,32 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
     }
     return fail(mode, why);
   };
-  auto motion_mode = [](bool timeout) { return timeout ? "timeout" : "collision"; };
+  auto motion_mode = [](bool timeout) {
+    return timeout ? FailureMode::kTimeout : FailureMode::kCollision;
+  };
 
   // 3. Approach, descend, close, lift.
   run.opening = gp.grasp.opening;
   bool timeout = false;
   if (std::string why = run.mppi_to(gp.pre, nullptr, nullptr, timeout); !why.empty())
     return fail(motion_mode(timeout), why);
-  if (std::string why = run.follow(gp.down); !why.empty()) return fail("collision", why);
+  if (std::string why = run.follow(gp.down); !why.empty())
+    return fail(FailureMode::kCollision, why);
   run.opening = std::max(0.0, std::min(gp.grasp.object_width, sim::kPandaMaxOpening));
   run.held = id;
   run.held_in_tcp = run.kinematics().tcp(m.q).inverse() * world.pose(id);
   run.last_free_held = world.pose(id);
   run.held_rest_low = world.bounds(id).first.z();
   run.record();
-  if (std::string why = run.follow(gp.up); !why.empty()) return drop("collision", why);
+  if (std::string why = run.follow(gp.up); !why.empty()) return drop(FailureMode::kCollision, why);
 
   // 4. Carry to above the place, lower, release, retreat.
   const HeldCloud held = held_cloud(object_cloud, thinned(object_cloud, points, net_rng),
                                     run.kinematics().tcp(gp.down.back()));
   if (std::string why = run.mppi_to(place.pre, &held, &other_clouds, timeout); !why.empty())
     return drop(motion_mode(timeout), why);
-  if (std::string why = run.follow(place.down); !why.empty()) return drop("collision", why);
+  if (std::string why = run.follow(place.down); !why.empty())
+    return drop(FailureMode::kCollision, why);
   run.held = 0;
   run.opening = gp.grasp.opening;
   world.settle(id, sim::SettleParams{p.settle_drop, 2.0, 1.0 / 240});
@@ -863,8 +868,9 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
   std::vector<PandaJoints> back(place.down.rbegin() + 1, place.down.rend());
   back.push_back(place.pre);
   const std::string retreat = run.follow(back);
-  if (const std::string bad = judge("placement"); !bad.empty()) return fail("placement", bad);
-  if (!retreat.empty()) return fail("collision", "retreating: " + retreat);
+  if (const std::string bad = judge(FailureMode::kPlacement); !bad.empty())
+    return fail(FailureMode::kPlacement, bad);
+  if (!retreat.empty()) return fail(FailureMode::kCollision, "retreating: " + retreat);
   res.ok = true;
   return res;
 }

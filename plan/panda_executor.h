@@ -11,12 +11,12 @@
 // planned delta alone when there are none) the lowest-cost one with a reachable, collision-free
 // path; lower, release (physics settles the object), open, retreat.
 //
-// Failure modes (ExecutionResult::mode): "no grasp" (no feasible grasp of the cloud), "no ik"
-// (no pre-grasp/grasp or no placement reachable), "collision" (the arm touched the scene or the
-// held object hit another object), "timeout" (MPPI did not reach a waypoint in
-// max_control_steps), "placement" (it came to rest interpenetrating, on another object or off
+// Failure modes (ExecutionResult::mode, plan/outcome.h): kNoGrasp (no feasible grasp of the
+// cloud), kNoIk (no pre-grasp/grasp or no placement reachable), kCollision (the arm touched the
+// scene or the held object hit another object), kTimeout (MPPI did not reach a waypoint in
+// max_control_steps), kPlacement (it came to rest interpenetrating, on another object or off
 // the table). A collision or timeout while the object is held drops it from its last
-// contact-free pose; the mode stays "collision" or "timeout" (no "drop" mode is produced). The
+// contact-free pose; the mode stays kCollision or kTimeout (there is no drop mode). The
 // runner gives the horizon back on every failure.
 #include <cstdint>
 #include <memory>

@@ -66,7 +66,7 @@ nlohmann::json episode_to_json(const EpisodeResult& r, const std::vector<double>
     j["horizon_left"] = st.horizon_left;
     j["executed"] = st.execution.ok;
     j["failure"] = st.execution.failure;
-    j["failure_mode"] = st.execution.mode;
+    j["failure_mode"] = to_string(st.execution.mode);
     j["true_error_m"] = st.true_error;
     steps.push_back(j);
   }
@@ -79,10 +79,10 @@ nlohmann::json episode_to_json(const EpisodeResult& r, const std::vector<double>
             {"thresholds_m", thresholds},
             {"actions", r.actions},
             {"failed_executions", r.failed_executions},
-            {"failure_modes", r.failure_modes},
+            {"failure_modes", failure_mode_names(r.failure_modes)},
             {"stopped_by_policy", r.stopped_by_policy},
             {"out_of_budget", r.out_of_budget},
-            {"end_reason", r.end_reason},
+            {"end_reason", to_string(r.end_reason)},
             {"horizon", r.horizon},
             {"final_error_m", r.final_error},
             {"max_error_m", r.max_error},

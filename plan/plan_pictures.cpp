@@ -266,7 +266,7 @@ void write_episode_picture(const sim::SceneSpec& scene,
   char legend[256];
   std::snprintf(legend, sizeof legend,
                 "%d actions (%d failed), %s; final mean error %.4f m, max %.4f m", result.actions,
-                result.failed_executions, result.end_reason.c_str(), result.final_error,
+                result.failed_executions, to_string(result.end_reason).c_str(), result.final_error,
                 result.max_error);
   text(img, legend, {margin, height - 18}, 0.5);
   save(path, img);

@@ -12,6 +12,7 @@
 
 #include "core/rng.h"
 #include "core/tensor.h"
+#include "plan/outcome.h"
 #include "plan/perception.h"
 #include "sim/scene.h"
 #include "sim/world.h"
@@ -96,10 +97,10 @@ struct ExecutionRequest {
 struct ExecutionResult {
   bool ok = false;      // false: failed execution; the runner gives the horizon back
   std::string failure;  // why, when !ok (e.g. "interpenetrates object 3", "off the table")
-  // The failure's category for the evaluation's breakdown ("" when ok): teleport "placement";
-  // panda "no grasp", "no ik", "collision", "timeout", "placement". The episode runner adds
-  // "no action" and "no object" for decisions it could not hand to an executor.
-  std::string mode;
+  // The failure's category for the evaluation's breakdown (kNone when ok): teleport kPlacement;
+  // panda kNoGrasp, kNoIk, kCollision, kTimeout, kPlacement. The episode runner adds kNoAction
+  // and kNoObject for decisions it could not hand to an executor (plan/outcome.h).
+  FailureMode mode = FailureMode::kNone;
 };
 
 class Executor {

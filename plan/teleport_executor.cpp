@@ -24,7 +24,7 @@ ExecutionResult TeleportExecutor::execute(sim::World& world, const ExecutionRequ
     world.set_pose(id, before);
     r.ok = false;
     r.failure = why;
-    r.mode = "placement";
+    r.mode = FailureMode::kPlacement;
     return r;
   };
   Eigen::Isometry3d placed = before;

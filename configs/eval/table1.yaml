@@ -138,7 +138,7 @@ teleport:
   max_rest_height: 0.005
 
 # The Panda executor of the methods with executor: panda (plan/panda_executor.h), as
-# configs/plan/nerp.yaml. Failures (no grasp, no ik, collision, drop, timeout, placement) give
+# configs/plan/nerp.yaml. Failures (no grasp, no ik, collision, timeout, placement) give
 # the horizon back; results.md counts them per method ("Execution failures").
 panda:
   robot:                     # base_x, base_y, base_yaw_deg fix the base (table frame); without

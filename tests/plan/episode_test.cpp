@@ -39,7 +39,7 @@ class AlwaysFails : public Executor {
   std::string name() const override { return "fails"; }
   ExecutionResult execute(sim::World&, const ExecutionRequest&) override {
     ++calls;
-    return {false, "dropped it", "drop"};
+    return {false, "dropped it", FailureMode::kCollision};
   }
   int calls = 0;
 };
@@ -50,8 +50,8 @@ class Flaky : public Executor {
   std::string name() const override { return "flaky"; }
   ExecutionResult execute(sim::World&, const ExecutionRequest&) override {
     ++calls;
-    return calls % 2 == 1 ? ExecutionResult{true, "", ""}
-                          : ExecutionResult{false, "slipped", "drop"};
+    return calls % 2 == 1 ? ExecutionResult{true, "", FailureMode::kNone}
+                          : ExecutionResult{false, "slipped", FailureMode::kCollision};
   }
   int calls = 0;
 };
@@ -95,7 +95,7 @@ TEST(Episode, GroundTruthMovesSucceed) {
                     EXPECT_TRUE(w.contains(st.object + 1));
                   });
   EXPECT_TRUE(r.stopped_by_policy);
-  EXPECT_EQ(r.end_reason, "policy stop");
+  EXPECT_EQ(r.end_reason, EndReason::kPolicyStop);
   EXPECT_EQ(r.actions, 2);
   EXPECT_EQ(observed, 2);
   EXPECT_EQ(r.horizon, 4);  // 2K
@@ -117,8 +117,8 @@ TEST(Episode, FailedExecutionsGiveTheHorizonBackAndEndTheEpisode) {
   EXPECT_EQ(ex.calls, 3);
   EXPECT_EQ(r.actions, 3);
   EXPECT_EQ(r.failed_executions, 3);
-  EXPECT_EQ(r.failure_modes.at("drop"), 3);
-  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_EQ(r.failure_modes.at(FailureMode::kCollision), 3);
+  EXPECT_EQ(r.end_reason, EndReason::kFailedExecutions);
   EXPECT_FALSE(r.out_of_budget);
   EXPECT_EQ(policy.horizons, (std::vector<int>{4, 4, 4}));  // nothing spent
   EXPECT_FALSE(r.success[2]);
@@ -134,7 +134,7 @@ TEST(Episode, FlakyExecutorSpendsTheBudgetOnlyOnSuccesses) {
   const EpisodeResult r = run_episode(free_goals(), test::test_camera(), policy, ex, p, rng);
   EXPECT_EQ(r.horizon, 3);
   EXPECT_TRUE(r.out_of_budget);
-  EXPECT_EQ(r.end_reason, "out of budget");
+  EXPECT_EQ(r.end_reason, EndReason::kOutOfBudget);
   EXPECT_EQ(r.actions, 5);  // ok, fail, ok, fail, ok
   EXPECT_EQ(r.failed_executions, 2);
   EXPECT_EQ(policy.horizons, (std::vector<int>{3, 2, 2, 1, 1}));
@@ -214,8 +214,8 @@ TEST(Episode, DecisionsWithoutAMoveAreCountedAsFailuresByMode) {
   const EpisodeResult r = run_episode(free_goals(), test::test_camera(), policy, ex, p, rng);
   EXPECT_EQ(ex.calls, 0);  // nothing to carry out
   EXPECT_EQ(r.failed_executions, 2);
-  EXPECT_EQ(r.failure_modes.at("no action"), 2);
-  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_EQ(r.failure_modes.at(FailureMode::kNoAction), 2);
+  EXPECT_EQ(r.end_reason, EndReason::kFailedExecutions);
   EXPECT_EQ(r.steps[0].execution.failure, "every proposal rejected");
 }
 

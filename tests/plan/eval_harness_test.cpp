@@ -233,8 +233,7 @@ TEST(EvalHarness, PandaMethodsGetThePandaExecutorAndItsFailuresAreCounted) {
   const std::string out = (dir.path / "out").string();
   const EvalReport r = run(c, out, 1);
   EXPECT_EQ(r.episodes_run, 4);
-  const std::set<std::string> panda_modes{"no grasp", "no ik",   "collision",
-                                          "drop",     "timeout", "placement"};
+  const std::set<std::string> panda_modes{"no grasp", "no ik", "collision", "timeout", "placement"};
   int failures = 0;
   for (const EpisodeRecord& e : log_of(out)) {
     EXPECT_TRUE(e.error.empty()) << e.error;

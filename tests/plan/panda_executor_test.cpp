@@ -130,7 +130,7 @@ TEST(PandaExecutor, GraspsAndPlacesABoxAtTheGoal) {
       secs, static_cast<long long>(st.control_steps), st.control_steps / st.mppi_seconds,
       static_cast<long long>(st.line_steps), static_cast<long long>(st.net_pairs));
   ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
-  EXPECT_EQ(r.mode, "");
+  EXPECT_EQ(r.mode, FailureMode::kNone);
   const Eigen::Vector3d at = s.world.pose(1).translation();
   const sim::PlanarPose& goal = s.scene.target[0];
   EXPECT_LT(std::hypot(at.x() - goal.x, at.y() - goal.y), 0.01) << at.transpose();
@@ -174,7 +174,7 @@ TEST(PandaExecutor, GraspsABowlWiderThanTheGripperByItsRim) {
   PandaExecutor plain(p, &net);
   const ExecutionResult none = plain.execute(s2.world, request_for(s2, s2.decision(), rng));
   EXPECT_FALSE(none.ok);
-  EXPECT_EQ(none.mode, "no grasp") << none.failure;
+  EXPECT_EQ(none.mode, FailureMode::kNoGrasp) << none.failure;
 }
 
 TEST(PandaExecutor, PrefersTheCheapestReachablePlacementPoint) {
@@ -307,7 +307,7 @@ TEST(PandaExecutor, NetInTheLoopIsBudgetedPerIteration) {
   std::printf(
       "  %s %s: %.2f s, %lld MPPI steps, %.1f steps/s in MPPI, %lld net pairs in %d "
       "calls (largest %d)\n",
-      r.ok ? "ok" : r.mode.c_str(), r.failure.c_str(), secs,
+      r.ok ? "ok" : to_string(r.mode).c_str(), r.failure.c_str(), secs,
       static_cast<long long>(st.control_steps), st.control_steps / st.mppi_seconds,
       static_cast<long long>(st.net_pairs), counting.calls, counting.largest);
   EXPECT_GT(counting.calls, 0);
@@ -330,7 +330,7 @@ TEST(PandaExecutor, HiddenObstacleAtThePlaceIsACollisionAndLeavesTheWorldValid) 
   const Decision d = s.decision();
   const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.mode, "collision") << r.failure;
+  EXPECT_EQ(r.mode, FailureMode::kCollision) << r.failure;
   EXPECT_NE(r.failure.find("object " + std::to_string(hidden - 1)), std::string::npos) << r.failure;
   for (const int id : s.world.ids()) EXPECT_TRUE(s.world.colliding_with(id).empty()) << id;
   EXPECT_TRUE(s.world.on_table(1));
@@ -351,7 +351,7 @@ TEST(PandaExecutor, TooFewControlStepsIsATimeoutWithTheWorldUnchanged) {
   const Decision d = s.decision();
   const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.mode, "timeout") << r.failure;
+  EXPECT_EQ(r.mode, FailureMode::kTimeout) << r.failure;
   EXPECT_EQ(ex.stats().control_steps, 2);
   for (std::size_t i = 0; i < before.size(); ++i)
     EXPECT_TRUE(same_pose(s.world.pose(s.world.ids()[i]), before[i])) << "object " << i;
@@ -366,7 +366,7 @@ TEST(PandaExecutor, TooWideAnObjectIsNoGrasp) {
   const Eigen::Isometry3d before = s.world.pose(1);
   const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.mode, "no grasp") << r.failure;
+  EXPECT_EQ(r.mode, FailureMode::kNoGrasp) << r.failure;
   EXPECT_NE(r.failure.find("exceeds"), std::string::npos) << r.failure;
   EXPECT_TRUE(same_pose(s.world.pose(1), before));
 }
@@ -405,8 +405,8 @@ TEST(PandaExecutor, NoGraspGivesTheHorizonBackInAnEpisode) {
   const EpisodeResult r = run_episode(scene, test::test_camera(), policy, ex, ep, rng);
   EXPECT_EQ(r.actions, 3);
   EXPECT_EQ(r.failed_executions, 3);
-  EXPECT_EQ(r.failure_modes.at("no grasp"), 3);
-  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_EQ(r.failure_modes.at(FailureMode::kNoGrasp), 3);
+  EXPECT_EQ(r.end_reason, EndReason::kFailedExecutions);
   EXPECT_EQ(policy.horizons, (std::vector<int>{4, 4, 4}));  // 2k, never spent
 }
 
@@ -424,7 +424,7 @@ TEST(PandaExecutor, UnreachablePlacementIsNoIkAndChangesNothing) {
   for (const int id : s.world.ids()) before.push_back(s.world.pose(id));
   const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.mode, "no ik") << r.failure;
+  EXPECT_EQ(r.mode, FailureMode::kNoIk) << r.failure;
   EXPECT_NE(r.failure.find("placement"), std::string::npos) << r.failure;
   for (std::size_t i = 0; i < before.size(); ++i)
     EXPECT_TRUE(same_pose(s.world.pose(s.world.ids()[i]), before[i])) << "object " << i;
@@ -480,7 +480,7 @@ TEST(PandaExecutor, ShortCloudWidthIsToleratedUpToGraspContactDepth) {
   };
   const ExecutionResult strict = run(0.0).first;
   EXPECT_FALSE(strict.ok);
-  EXPECT_EQ(strict.mode, "no ik") << strict.failure;
+  EXPECT_EQ(strict.mode, FailureMode::kNoIk) << strict.failure;
   const auto [tolerant, err] = run(0.005);
   ASSERT_TRUE(tolerant.ok) << tolerant.mode << ": " << tolerant.failure;
   EXPECT_LT(err, 0.01);

@@ -90,7 +90,7 @@ std::optional<Vec3> free_move(sim::World& world, int id, const sim::SceneSpec& s
 
 struct Move {  // one execute, as differences of the executor's counters
   double steps = 0, mppi_seconds = 0, net_pairs = 0, net_seconds = 0, wall = 0;
-  std::string mode;  // "" = executed
+  plan::FailureMode mode = plan::FailureMode::kNone;  // kNone = executed
   std::string failure;
 };
 
@@ -178,7 +178,9 @@ void run_bench(const Args& a) {
       m.mppi_seconds = s1.mppi_seconds - s0.mppi_seconds;
       m.net_pairs = static_cast<double>(s1.net_pairs - s0.net_pairs);
       m.net_seconds = (timed ? timed->seconds() : 0) - net0;
-      m.mode = r.ok ? "" : (r.mode.empty() ? "other" : r.mode);
+      m.mode = r.ok                                 ? plan::FailureMode::kNone
+               : r.mode == plan::FailureMode::kNone ? plan::FailureMode::kOther
+                                                    : r.mode;
       m.failure = r.failure;
       if (!r.ok) logging::debug("move ", attempts, ": ", m.mode, ": ", r.failure);
       ++attempts;
@@ -202,7 +204,7 @@ void run_bench(const Args& a) {
     net_pairs += m.net_pairs;
     net_s += m.net_seconds;
     wall += m.wall;
-    modes[m.mode.empty() ? "executed" : m.mode] += 1;
+    modes[m.mode == plan::FailureMode::kNone ? "executed" : plan::to_string(m.mode)] += 1;
     if (m.steps > 0) {
       ms_per_step.push_back(1000 * m.mppi_seconds / m.steps);
       pairs_per_step.push_back(m.net_pairs / m.steps);

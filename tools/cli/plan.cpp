@@ -217,9 +217,10 @@ void run_plan(const Args& a) {
                      : "storage",
         d.goal_score, d.timing.total,
         s.execution.ok ? "executed"
-        : s.execution.mode.empty()
+        : s.execution.mode == plan::FailureMode::kNone
             ? ("FAILED (" + s.execution.failure + ")").c_str()
-            : ("FAILED (" + s.execution.mode + ": " + s.execution.failure + ")").c_str(),
+            : ("FAILED (" + plan::to_string(s.execution.mode) + ": " + s.execution.failure + ")")
+                  .c_str(),
         s.true_error);
     std::fflush(stdout);
     std::vector<Eigen::Isometry3d> after = plan::object_poses(world, scene.size());
@@ -275,7 +276,7 @@ void run_plan(const Args& a) {
   if (panda) add_to_log(log, panda.get());
   if (!a.no_pictures)
     plan::write_episode_picture(scene, before, r, (fs::path(a.out) / "episode.png").string());
-  if (r.end_reason == "no object perceived" && r.steps.empty())
+  if (r.end_reason == plan::EndReason::kNoObjectPerceived && r.steps.empty())
     throw Error("the current observation shows no objects that match the target view " +
                 std::string("(segmentation ") +
                 graph::to_string(st.episode.perception.segmentation.method) +
@@ -293,13 +294,13 @@ void run_plan(const Args& a) {
   }
   std::string modes;
   for (const auto& [mode, n] : r.failure_modes)
-    modes += (modes.empty() ? " (" : ", ") + mode + " " + std::to_string(n);
+    modes += (modes.empty() ? " (" : ", ") + plan::to_string(mode) + " " + std::to_string(n);
   if (!modes.empty()) modes += ")";
   std::printf(
       "result: %s after %d actions (%d failed%s, horizon %d); success %s; final error mean %.4f m, "
       "max %.4f m; median planning time %.3f s per decision -> %s\n",
-      r.end_reason.c_str(), r.actions, r.failed_executions, modes.c_str(), r.horizon,
-      success.c_str(), r.final_error, r.max_error, median, a.out.c_str());
+      plan::to_string(r.end_reason).c_str(), r.actions, r.failed_executions, modes.c_str(),
+      r.horizon, success.c_str(), r.final_error, r.max_error, median, a.out.c_str());
   if (panda) {
     const plan::PandaStats& ps = panda->stats();
     std::printf(
