@@ -124,8 +124,8 @@ TEST(BaselineHeuristic, MatchedFailedMoveMemoryAndNoActionRetries) {
   // Then nothing is left: no action instead of a stop, and the episode ends on the failures.
   EXPECT_EQ(r.steps[2].decision.node, -1);
   EXPECT_FALSE(r.stopped_by_policy);
-  EXPECT_EQ(r.end_reason, "failed executions");
-  EXPECT_EQ(r.failure_modes.at("no action"), 1);
+  EXPECT_EQ(r.end_reason, plan::EndReason::kFailedExecutions);
+  EXPECT_EQ(r.failure_modes.at(plan::FailureMode::kNoAction), 1);
   // Without retries the same memory ends the episode with the policy's stop.
   p.no_action_retry = false;
   HeuristicPolicy stops(p, nullptr);
@@ -145,7 +145,7 @@ TEST(BaselineRandom, MatchedFailedMoveMemoryAndNoActionRetries) {
   EXPECT_NE(r.steps[0].decision.node, r.steps[1].decision.node);
   EXPECT_EQ(r.steps[2].decision.node, -1);
   EXPECT_EQ(r.steps[2].decision.rollouts, 16);
-  EXPECT_EQ(r.end_reason, "failed executions");
+  EXPECT_EQ(r.end_reason, plan::EndReason::kFailedExecutions);
 }
 
 TEST(BaselineRandom, SolvesTheSwapWithRollouts) {
