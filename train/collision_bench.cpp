@@ -9,16 +9,12 @@
 #include "core/log.h"
 #include "core/rng.h"
 #include "core/runtime.h"
+#include "core/stats.h"
 
 namespace nerp::train {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 // Points on the surface of a box of half sizes h centred at c: a stand-in observed cloud.
 MatT<float> box_cloud(int points, const Eigen::Vector3f& c, const Eigen::Vector3f& h, Rng& rng) {
