@@ -1,5 +1,7 @@
 #include "nn/nerp_model.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace nerp::nn {
@@ -27,7 +29,7 @@ MlpSpec delta_head(const NerpNetConfig& c) {
 template <typename T>
 NerpModel<T>::NerpModel(const NerpNetConfig& config, Rng& init_rng)
     : config_(config),
-      encoder_(config.in_features, config.hidden, init_rng),
+      encoder_(config.encoder_features(), config.hidden, init_rng),
       selector_(head(config.hidden, config.selector_hidden, 1), init_rng),
       delta_(delta_head(config), init_rng),
       goal_(head(config.hidden + 3, config.goal_hidden, 1), init_rng) {
@@ -37,16 +39,39 @@ NerpModel<T>::NerpModel(const NerpNetConfig& config, Rng& init_rng)
   this->register_module("goal", goal_);
 }
 
+namespace {
+
+// v (n, 6) one graph's [p_t, p_T] -> (n, 2) the occupancy columns o, b (NerpNetConfig), metres.
+template <typename T>
+MatT<T> occupancy(const Eigen::Ref<const MatT<T>>& v) {
+  const Index n = v.rows();
+  MatT<T> out = MatT<T>::Constant(n, 2, static_cast<T>(NerpNetConfig::kOccupancyCap));
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const T goal_to_other = std::hypot(v(i, 3) - v(j, 0), v(i, 4) - v(j, 1));
+      const T self_to_goal = std::hypot(v(i, 0) - v(j, 3), v(i, 1) - v(j, 4));
+      out(i, 0) = std::min(out(i, 0), goal_to_other);
+      out(i, 1) = std::min(out(i, 1), self_to_goal);
+    }
+  return out;
+}
+
+}  // namespace
+
 template <typename T>
 ag::Var<T> NerpModel<T>::encoder_input(const GraphBatch& batch, const ag::Var<T>& x) const {
-  if (config_.coordinate_scale <= 0) return x;
+  if (!config_.reads_nodes() && !config_.occupancy_features) return x;
   NERP_CHECK_SHAPE(x.cols() == 6 && x.rows() == batch.num_nodes(),
                    "encode: x " + shape_str(x.value()) + " is not (" +
                        std::to_string(batch.num_nodes()) + ", 6)");
-  MatT<T> v = x.value();
-  const T inv = T(1) / static_cast<T>(config_.coordinate_scale);
+  MatT<T> v(x.rows(), config_.encoder_features());
+  v.leftCols(6) = x.value();
+  const T inv = T(1) / static_cast<T>(config_.delta_unit());
   for (std::int32_t g = 0; g < batch.num_graphs(); ++g) {
-    auto rows = v.middleRows(batch.node_offset[g], batch.graph_size(g));  // (n, 6)
+    auto rows = v.middleRows(batch.node_offset[g], batch.graph_size(g));  // (n, 6 [+ 2])
+    if (config_.occupancy_features) rows.rightCols(2) = occupancy<T>(rows.leftCols(6));
+    if (config_.coordinate_scale <= 0) continue;
     for (int axis = 0; axis < 2; ++axis) {  // x and y of p_t and p_T share one centre
       const T c = (rows.col(axis).sum() + rows.col(axis + 3).sum()) / T(2 * rows.rows());
       rows.col(axis).array() -= c;
@@ -76,6 +101,25 @@ MatT<T> node_offsets(const MatT<T>& v_rows, Index rows, const char* what) {
                    std::string(what) + ": v_rows " + shape_str(v_rows) + ", expected (" +
                        std::to_string(rows) + ", 6)");
   return v_rows.rightCols(3) - v_rows.leftCols(3);
+}
+
+// targets.delta with each storage move's x, y moved to the free spot nearest to where its
+// proposal lands (NerpTargets::storage_free). pred (G, 3), v_sel (G, 6) -> (G, 3).
+template <typename T>
+MatT<T> storage_targets(const NerpTargets<T>& targets, const MatT<T>& pred, const MatT<T>& v_sel) {
+  MatT<T> out = targets.delta;
+  if (targets.storage_free.empty()) return out;
+  NERP_CHECK_SHAPE(static_cast<Index>(targets.storage_free.size()) == out.rows(),
+                   "NerpModel::loss: " + std::to_string(targets.storage_free.size()) +
+                       " storage regions for " + std::to_string(out.rows()) + " graphs");
+  for (Index g = 0; g < out.rows(); ++g) {
+    if (targets.goal(g, 0) > T(0.5)) continue;
+    const Eigen::Vector2d from = v_sel.row(g).head(2).transpose().template cast<double>();
+    const Eigen::Vector2d lands = from + pred.row(g).head(2).transpose().template cast<double>();
+    const auto spot = targets.storage_free[static_cast<std::size_t>(g)].nearest(lands);
+    if (spot) out.row(g).head(2) = (*spot - from).transpose().template cast<T>();
+  }
+  return out;
 }
 
 }  // namespace
@@ -135,9 +179,10 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   const ag::Var<T> z_sel = ag::gather_rows(z, rows);  // (G, hidden): the mask operator M
   MatT<T> v_sel(g_count, 6);                          // (G, 6): V of the selected nodes
   for (std::int32_t g = 0; g < g_count; ++g) v_sel.row(g) = x.value().row(rows[g]);
-  const ag::Var<T> delta_bar(targets.delta);
   const bool stochastic = this->is_training();
   out.delta_pred = propose(z_sel, v_sel, stochastic, rng);
+  out.delta_target = storage_targets(targets, out.delta_pred.value(), v_sel);
+  const ag::Var<T> delta_bar(out.delta_target);
   const ag::Var<T> errors = ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar));  // (G, 1)
   if (config_.storage_delta_weight == 1.0) {
     out.delta = ag::mean(errors);
@@ -169,7 +214,7 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
       goal_rows[g_count + k] = g;
     }
     MatT<T> deltas(g_count + m, 3), labels(g_count + m, 1);  // (G + M, 3), (G + M, 1)
-    deltas << targets.delta, targets.extra_delta;
+    deltas << out.delta_target, targets.extra_delta;
     labels << targets.goal, targets.extra_goal;
     MatT<T> v_all(g_count + m, 6);  // (G + M, 6)
     for (std::int32_t k = 0; k < g_count + m; ++k) v_all.row(k) = v_sel.row(goal_rows[k]);

@@ -4,6 +4,7 @@
 // of them are the paper's scores.
 #include <vector>
 
+#include "core/free_region.h"
 #include "nn/kgnn_encoder.h"
 #include "nn/mlp.h"
 
@@ -33,9 +34,19 @@ struct NerpNetConfig {
   // ||δ - δ̄|| pulls with a unit gradient, so a heavier weight keeps the storage moves from
   // being given up for a head that outputs nothing (and whose dropout then varies nothing).
   double storage_delta_weight = 1.0;
+  //  occupancy_features: the encoder also sees, per node i, how close its goal is to another
+  //    object and how close it is to another object's goal (x, y, in units of s, capped at
+  //    kOccupancyCap): o_i = min_{j != i} ||p_T,i - p_t,j||, b_i = min_{j != i} ||p_t,i - p_T,j||.
+  //    Whether the goal of the moved object is occupied decides between a goal move and a
+  //    storage move (the expert's rule), and a k-GNN reads it only as a learned comparison of
+  //    every pair of nodes: without it the δ head proposes about one goal move in seven as if
+  //    it were a storage move (README, "The networks, measured").
+  bool occupancy_features = false;
+  static constexpr double kOccupancyCap = 1.0;  // metres (more than any table's diagonal half)
 
   double delta_unit() const { return coordinate_scale > 0 ? coordinate_scale : 1.0; }
   bool reads_nodes() const { return coordinate_scale > 0 || relative_delta; }
+  int encoder_features() const { return in_features + (occupancy_features ? 2 : 0); }
 };
 
 // Supervision for one batch: one expert step per graph.
@@ -50,6 +61,12 @@ struct NerpTargets {
   std::vector<std::int32_t> extra_graph;  // (M) graph of each extra row, in [0, G)
   MatT<T> extra_delta;                    // (M, 3) perturbed translations
   MatT<T> extra_goal;                     // (M, 1) 1 if the translation still reaches the goal
+  // Optional (data.storage_target: nearest_free): one free region per graph, in the table
+  // frame of the node features. A storage move's target is then the free spot nearest to
+  // where its proposal lands, δ̄_g = nearest(p_t + δ̂_g) - p_t in x, y (z stays the label's):
+  // eq. 6 measured to the set of spots the expert draws its storage label from, instead of to
+  // one draw. Empty: the labels as given (the paper's).
+  std::vector<FreeRegion> storage_free;  // (G) or empty
 };
 
 template <typename T>
@@ -62,6 +79,7 @@ struct NerpLoss {
   ag::Var<T> selector_logits;  // (num_nodes, 1)
   ag::Var<T> delta_pred;       // (G, 3) δ̂ of the selected nodes (dropout as in the forward)
   ag::Var<T> goal_logits;      // (G, 1) r_Ψ(z_i, δ̄)
+  MatT<T> delta_target;        // (G, 3) the δ̄ eq. 6 and r_Ψ were given (see storage_free)
 };
 
 template <typename T>
@@ -81,8 +99,8 @@ class NerpModel : public Module<T> {
   // z_rows (B, hidden), v_rows (B, 6) as propose, delta (B, 3) metres -> goal logits (B, 1)
   ag::Var<T> goal_logits(const ag::Var<T>& z_rows, const MatT<T>& v_rows,
                          const ag::Var<T>& delta) const;
-  // x (num_nodes, 6) -> the encoder's input: x itself, or scene-centred and scaled
-  // (coordinate_scale > 0).
+  // x (num_nodes, 6) -> the encoder's input (num_nodes, encoder_features()): x itself, or
+  // scene-centred and scaled (coordinate_scale > 0), then the occupancy columns o, b if asked.
   ag::Var<T> encoder_input(const GraphBatch& batch, const ag::Var<T>& x) const;
 
   // The joint objective (eq. 9) on a batch; dropout draws from `rng` when in train mode.

@@ -6,7 +6,34 @@
 
 namespace nerp::train {
 
-CoreBatch collate(const std::vector<const CoreSample*>& samples) {
+void StorageTargetOptions::validate() const {
+  NERP_CHECK(std::isfinite(gap) && gap >= 0,
+             "data.storage_gap: expected metres >= 0, got " + std::to_string(gap));
+  NERP_CHECK(std::isfinite(edge_margin) && edge_margin >= 0,
+             "data.storage_edge_margin: expected metres >= 0, got " + std::to_string(edge_margin));
+}
+
+FreeRegion storage_region(const CoreSample& s, const StorageTargetOptions& options) {
+  const Index n = s.nodes.rows();
+  NERP_CHECK(static_cast<Index>(s.radius.size()) == n,
+             "storage_region: sample of problem " + std::to_string(s.problem) + " has " +
+                 std::to_string(s.radius.size()) + " radii for " + std::to_string(n) + " nodes");
+  const double r = s.radius[static_cast<std::size_t>(s.selected)];
+  FreeRegion region;
+  const Eigen::Vector2d half = s.table_half.cast<double>().array() - r - options.edge_margin;
+  region.hi = half.cwiseMax(0.0);
+  region.lo = -region.hi;
+  for (Index j = 0; j < n; ++j) {
+    if (j == s.selected) continue;
+    const double clear = r + s.radius[static_cast<std::size_t>(j)] + options.gap;
+    region.keep_out.push_back({{s.nodes(j, 0), s.nodes(j, 1)}, clear});
+    region.keep_out.push_back({{s.nodes(j, 3), s.nodes(j, 4)}, clear});
+  }
+  return region;
+}
+
+CoreBatch collate(const std::vector<const CoreSample*>& samples,
+                  const StorageTargetOptions& options) {
   NERP_CHECK(!samples.empty(), "collate: no samples");
   CoreBatch b;
   Index rows = 0;
@@ -30,6 +57,11 @@ CoreBatch collate(const std::vector<const CoreSample*>& samples) {
     b.targets.selected.push_back(s.selected);
     b.targets.delta.row(i) = s.delta.transpose();
     b.targets.goal(i, 0) = s.goal;
+  }
+  if (options.target == StorageTarget::kNearestFree) {
+    options.validate();
+    for (const CoreSample* s : samples)
+      b.targets.storage_free.push_back(storage_region(*s, options));
   }
   return b;
 }

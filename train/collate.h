@@ -2,6 +2,7 @@
 // Samples -> one batched forward pass: the graph batch, the node features and the targets.
 #include <vector>
 
+#include "core/free_region.h"
 #include "core/rng.h"
 #include "nn/nerp_model.h"
 #include "train/core_sample.h"
@@ -14,8 +15,33 @@ struct CoreBatch {
   nn::NerpTargets<float> targets;  // one expert step per graph
 };
 
+// Where eq. 6 puts a storage move's target (data.storage_target; docs/design.md §6.8). The
+// expert draws its storage spot uniformly from the free spots, so the label is one random draw
+// from a set, and the mean of ||δ - δ̄|| over draws is smallest near the middle of that set,
+// which is usually on another object. kNearestFree scores a storage proposal by its distance to
+// the set instead: the target is the free spot nearest to where the proposal lands, so any free
+// spot costs nothing and a proposal is pulled out of the nearest footprint it overlaps.
+enum class StorageTarget { kExpert, kNearestFree };
+
+struct StorageTargetOptions {
+  StorageTarget target = StorageTarget::kExpert;  // kExpert: the paper's label
+  double gap = 0.01;          // metres kept from other footprints (the expert's storage_gap)
+  double edge_margin = 0.01;  // metres kept from the table edge (the expert's edge_margin)
+
+  void validate() const;  // throws nerp::Error naming the data.* key
+};
+
+// The free region of a storage move of sample s: centres of the selected object that keep its
+// footprint on the table (edge_margin inside) and gap away from every other node's current and
+// target footprint (observed positions, as the planner sees them). Table frame, metres.
+//   requires: s.radius has one entry per node.
+FreeRegion storage_region(const CoreSample& s, const StorageTargetOptions& options);
+
 // requires: samples non-empty, each with nodes (n >= 1, 6) and selected in [0, n).
-CoreBatch collate(const std::vector<const CoreSample*>& samples);
+// With options.target == kNearestFree, targets.storage_free gets one region per graph (used
+// for the storage moves only).
+CoreBatch collate(const std::vector<const CoreSample*>& samples,
+                  const StorageTargetOptions& options = {});
 
 // Extra goal-net rows (docs/design.md §6.4): perturbed δ labelled by their distance to the
 // target. Expert storage moves are the paper's only negatives, and they are far from

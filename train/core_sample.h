@@ -15,6 +15,8 @@ struct CoreSample {
   std::int64_t problem = 0;   // source problem (validation is split by problem, not by step)
   std::int32_t step = 0;      // the expert step this sample is
   std::vector<std::int32_t> objects;  // (n) scene object of each node's current segment
+  std::vector<float> radius;          // (n) footprint radius of each node's object, metres
+  Eigen::Vector2f table_half = Eigen::Vector2f::Zero();  // the table's half extents (x, y)
 };
 
 }  // namespace nerp::train

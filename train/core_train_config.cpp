@@ -14,6 +14,7 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   c.model.delta_dropout = m.get_double("delta_dropout", c.model.delta_dropout, 0.0, 0.95);
   c.model.coordinate_scale = m.get_double("coordinate_scale", c.model.coordinate_scale, 0.0, 100.0);
   c.model.relative_delta = m.get_bool("relative_delta", c.model.relative_delta);
+  c.model.occupancy_features = m.get_bool("occupancy_features", c.model.occupancy_features);
   c.model.storage_delta_weight =
       m.get_double("storage_delta_weight", c.model.storage_delta_weight, 1e-3, 1e3);
   NERP_CHECK(!c.model.delta_hidden.empty(),
@@ -29,6 +30,12 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   gn.count = d.get_int("goal_negatives", gn.count, 0, 1000);
   gn.scale = d.get_double("goal_negative_scale", gn.scale, 1e-6, 10.0);
   gn.positive_radius = d.get_double("goal_positive_radius", gn.positive_radius, 0.0, 10.0);
+  StorageTargetOptions& st = c.storage;
+  st.target = d.get_string("storage_target", "expert", {"expert", "nearest_free"}) == "expert"
+                  ? StorageTarget::kExpert
+                  : StorageTarget::kNearestFree;
+  st.gap = d.get_double("storage_gap", st.gap, 0.0, 1.0);
+  st.edge_margin = d.get_double("storage_edge_margin", st.edge_margin, 0.0, 1.0);
   c.samples.alignment = parse_sample_alignment(
       d.get_string("alignment", "oracle", {"oracle", "features"}), "data.alignment");
   c.samples.node_position.kind =

@@ -119,7 +119,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   bool plot_pending = false;  // redraw curves.png after the validation row is written
   auto validate = [&] {
     if (val.empty()) return;
-    last_val = evaluate(model, val, cfg.batch);
+    last_val = evaluate(model, val, cfg.batch, cfg.storage);
     have_val = true;
     plot_pending = true;
     if (last_val.loss < st.best_val) {
@@ -145,7 +145,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
       std::vector<const CoreSample*> part;
       for (std::size_t i = st.pos; i < std::min(n, st.pos + cfg.batch); ++i)
         part.push_back(&train[order[i]]);
-      CoreBatch b = collate(part);
+      CoreBatch b = collate(part, cfg.storage);
       if (cfg.goal_negatives.count > 0) {
         Rng step_rng = negatives.split(static_cast<std::uint64_t>(st.step));
         add_goal_negatives(b, cfg.goal_negatives, step_rng);

@@ -53,6 +53,11 @@ CoreSample labelled(const sim::Problem& problem, std::size_t k, Mat nodes, std::
   s.selected = selected;
   s.step = static_cast<std::int32_t>(k);
   s.objects = std::move(objects);
+  for (const std::int32_t o : s.objects)
+    s.radius.push_back(
+        static_cast<float>(problem.scene.shapes[static_cast<std::size_t>(o)].radius));
+  s.table_half = {static_cast<float>(problem.scene.table.half_x()),
+                  static_cast<float>(problem.scene.table.half_y())};
   s.delta = problem.steps[k].translation.cast<float>();
   s.goal = problem.steps[k].to_goal ? 1.0f : 0.0f;
   s.problem = problem.index;

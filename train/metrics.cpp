@@ -34,8 +34,8 @@ double roc_auc(const std::vector<double>& scores, const std::vector<int>& labels
          (static_cast<double>(pos) * static_cast<double>(neg));
 }
 
-CoreMetrics evaluate(nn::NerpModel<float>& model, const std::vector<CoreSample>& samples,
-                     int batch) {
+CoreMetrics evaluate(nn::NerpModel<float>& model, const std::vector<CoreSample>& samples, int batch,
+                     const StorageTargetOptions& storage) {
   NERP_CHECK(batch >= 1, "evaluate: batch must be >= 1");
   CoreMetrics m;
   if (samples.empty()) return m;
@@ -51,7 +51,7 @@ CoreMetrics evaluate(nn::NerpModel<float>& model, const std::vector<CoreSample>&
     std::vector<const CoreSample*> part;
     for (std::size_t i = start; i < std::min(samples.size(), start + batch); ++i)
       part.push_back(&samples[i]);
-    const CoreBatch b = collate(part);
+    const CoreBatch b = collate(part, storage);
     const ag::Var<float> x(b.x);
     const auto loss = model.loss(b.graphs, x, b.targets, unused);
     const double w = static_cast<double>(part.size());
@@ -68,7 +68,7 @@ CoreMetrics evaluate(nn::NerpModel<float>& model, const std::vector<CoreSample>&
     const Mat& delta = loss.delta_pred.value();
     const Mat& goal = loss.goal_logits.value();
     for (Index g = 0; g < delta.rows(); ++g) {
-      const double err = (delta.row(g) - b.targets.delta.row(g)).norm();
+      const double err = (delta.row(g) - loss.delta_target.row(g)).norm();
       const bool is_goal = b.targets.goal(g, 0) > 0.5f;
       (is_goal ? err_goal : err_storage) += err;
       ++(is_goal ? n_goal : n_storage);

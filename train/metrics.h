@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nn/nerp_model.h"
+#include "train/collate.h"
 #include "train/core_sample.h"
 
 namespace nerp::train {
@@ -19,9 +20,10 @@ struct CoreMetrics {
 };
 
 // Evaluates in eval mode (dropout off), in batches of `batch`, without recording gradients.
-// The model's train/eval mode is restored afterwards.
-CoreMetrics evaluate(nn::NerpModel<float>& model, const std::vector<CoreSample>& samples,
-                     int batch);
+// The model's train/eval mode is restored afterwards. `storage` as in training: the storage
+// error is then the distance to the target the loss uses (0 on a free spot).
+CoreMetrics evaluate(nn::NerpModel<float>& model, const std::vector<CoreSample>& samples, int batch,
+                     const StorageTargetOptions& storage = {});
 
 // Area under the ROC curve of `scores` for binary `labels` (Mann-Whitney U, ties count half).
 // Returns 0.5 when one class is absent.

@@ -228,5 +228,55 @@ TEST(Mlp, RejectsMalformedSpecs) {
   EXPECT_THROW(nn::Mlp<float>(nn::MlpSpec{{4, 3, 2}, {true}, 1.0}, rng), Error);
 }
 
+nn::NerpNetConfig occupancy_config() {
+  nn::NerpNetConfig c = scaled_relative_config();
+  c.occupancy_features = true;
+  return c;
+}
+
+// The occupancy columns: node 0's goal lies 3 cm from node 1 (x, y only), so node 1 sits 3 cm
+// from a goal (node 2's is 5 cm away); a graph of one node has nothing near (the cap). In units
+// of s = 0.1.
+TEST(NerpModel, OccupancyColumnsAreDistancesToOtherNodesInUnitsOfS) {
+  Rng init(5);
+  nn::NerpModel<double> model(occupancy_config(), init);
+  const auto batch = nn::GraphBatch::build({3, 1});
+  MatD x(4, 6);
+  x << 0.00, 0.00, 0.02, 0.30, 0.00, 0.02,  //
+      0.30, 0.03, 0.50, -0.20, 0.0, 0.02,   //
+      -0.3, -0.2, 0.02, 0.30, 0.08, 0.02,   //
+      0.1, 0.1, 0.02, 0.1, 0.1, 0.02;
+  const MatD in = model.encoder_input(batch, Var<double>(x)).value();
+  ASSERT_EQ(in.cols(), 8);
+  EXPECT_NEAR(in(0, 6), 0.03 / 0.1, 1e-12);  // node 0's goal to node 1 (z ignored)
+  EXPECT_NEAR(in(1, 7), 0.03 / 0.1, 1e-12);  // node 1 to node 0's goal, the nearer one
+  EXPECT_NEAR(in(2, 7), std::hypot(0.1, 0.2) / 0.1, 1e-12);  // node 2 to node 1's goal
+  EXPECT_NEAR(in(3, 6), nn::NerpNetConfig::kOccupancyCap / 0.1, 1e-12);
+  EXPECT_NEAR(in(3, 7), nn::NerpNetConfig::kOccupancyCap / 0.1, 1e-12);
+  // The first six columns are the scaled, scene-centred features, as without occupancy.
+  Rng init2(5);
+  nn::NerpModel<double> plain(scaled_relative_config(), init2);
+  EXPECT_TRUE(in.leftCols(6).isApprox(plain.encoder_input(batch, Var<double>(x)).value(), 1e-12));
+}
+
+TEST(NerpModel, OccupancyLossGradientsMatchFiniteDifferences) {
+  Rng rng(14);
+  Rng init = rng.split("init");
+  nn::NerpModel<double> model(occupancy_config(), init);
+  model.train();
+  const std::vector<int> counts{4, 1, 2, 3};
+  const auto batch = nn::GraphBatch::build(counts);
+  auto targets = random_targets(rng, counts);
+  std::vector<Var<double>> inputs;
+  for (const auto& p : model.named_parameters()) inputs.push_back(*p.var);
+  const Var<double> x(random_features(rng, batch.num_nodes()));
+  auto f = [&](std::vector<Var<double>>&) {
+    Rng mask(78);
+    return model.loss(batch, x, targets, mask).total;
+  };
+  const auto res = ag::gradcheck(f, inputs, 1e-6, 1e-5, 1e-8);
+  EXPECT_TRUE(res.ok) << res.report;
+}
+
 }  // namespace
 }  // namespace nerp
