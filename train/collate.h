@@ -15,7 +15,7 @@ struct CoreBatch {
   nn::NerpTargets<float> targets;  // one expert step per graph
 };
 
-// Where eq. 6 puts a storage move's target (data.storage_target; docs/design.md §6.8). The
+// Where eq. 6 puts a storage move's target (data.storage_target; docs/design.md §6.7). The
 // expert draws its storage spot uniformly from the free spots, so the label is one random draw
 // from a set, and the mean of ||δ - δ̄|| over draws is smallest near the middle of that set,
 // which is usually on another object. kNearestFree scores a storage proposal by its distance to

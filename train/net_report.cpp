@@ -184,12 +184,17 @@ void add_problem(nn::NerpModel<float>& model, const sim::Problem& problem,
     const bool expert_row = k == 0 || goal_rows_of[static_cast<std::size_t>(k - 1)] != g;
     const bool goal_move = part[static_cast<std::size_t>(g)]->goal > 0.5f;
     const double p = sigmoid(gl(k, 0));
-    if (!expert_row)
+    const double by_offset = -xy_distance(
+        {deltas(k, 0), deltas(k, 1)}, {v_goal(k, 3) - v_goal(k, 0), v_goal(k, 4) - v_goal(k, 1)});
+    if (!expert_row) {
       r.hard_scores.push_back(p);
-    else if (goal_move)
+      r.offset_hard_scores.push_back(by_offset);
+    } else if (goal_move) {
       r.goal_scores.push_back(p);
-    else
+      r.offset_goal_scores.push_back(by_offset);
+    } else {
       r.storage_scores.push_back(p);
+    }
   }
   r.samples += G;
 }
@@ -216,6 +221,9 @@ void NetReportOptions::validate() const {
 
 double NetReport::auc_hard() const {
   return auc_of(goal_scores, hard_scores);
+}
+double NetReport::auc_hard_offset() const {
+  return auc_of(offset_goal_scores, offset_hard_scores);
 }
 double NetReport::auc_storage() const {
   return auc_of(goal_scores, storage_scores);
@@ -294,7 +302,7 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       "delta-proposal, storage moves: %s of %lld dropout proposals on the table and clear of the"
       " other objects' current and target spots   (target >= 90%%)\n"
       "goal net: ROC AUC %.4f on hard negatives (%s <= |eps| <= %s)   (target >= 0.95);"
-      " %.4f goal vs storage moves\n"
+      " %.4f goal vs storage moves; ranking by the observed offset alone: %.4f\n"
       "selector: top-1 in the expert's valid moves %s   (target >= 95%%); top-1 = expert's pick"
       " %s; the expert's pick is valid in %s\n",
       static_cast<long long>(r.samples), static_cast<long long>(r.problems),
@@ -305,7 +313,7 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       mm(median(r.offset_error)).c_str(), mm(mean(r.offset_error)).c_str(),
       pct(r.storage_valid_fraction()).c_str(), static_cast<long long>(r.storage_proposals),
       r.auc_hard(), mm(o.hard_min).c_str(), mm(o.hard_max).c_str(), r.auc_storage(),
-      pct(top1_valid).c_str(), pct(frac(r.top1_label, r.samples)).c_str(),
+      r.auc_hard_offset(), pct(top1_valid).c_str(), pct(frac(r.top1_label, r.samples)).c_str(),
       pct(frac(r.label_valid, r.samples)).c_str());
   return b;
 }
@@ -329,7 +337,9 @@ std::string report_json(const NetReport& r, const NetReportOptions& o) {
   j["delta_storage"] = {{"valid_fraction", r.storage_valid_fraction()},
                         {"proposals", r.storage_proposals}};
   if (!r.storage_error.empty()) j["delta_storage"]["median_error"] = median(r.storage_error);
-  j["goal_net"] = {{"auc_hard", r.auc_hard()}, {"auc_storage", r.auc_storage()}};
+  j["goal_net"] = {{"auc_hard", r.auc_hard()},
+                   {"auc_storage", r.auc_storage()},
+                   {"auc_hard_by_observed_offset", r.auc_hard_offset()}};
   j["selector"] = {{"top1_valid", frac(r.top1_valid, r.samples)},
                    {"top1_label", frac(r.top1_label, r.samples)},
                    {"label_valid", frac(r.label_valid, r.samples)}};

@@ -50,10 +50,14 @@ struct NetReport {
   std::vector<double> goal_scores;     // r_Ψ(z_i, δ̄) of goal moves
   std::vector<double> hard_scores;     // r_Ψ(z_i, δ̄ + ε)
   std::vector<double> storage_scores;  // r_Ψ(z_i, δ̄) of storage moves
+  // The same goal and hard-negative rows scored by perception alone, -||δ - (p_T - p_t)_i||
+  // (xy): what ranking by the observed offset reaches, the reference for auc_hard().
+  std::vector<double> offset_goal_scores, offset_hard_scores;
   // h_Φ.
   std::int64_t top1_label = 0, top1_valid = 0, label_valid = 0;
 
   double auc_hard() const;
+  double auc_hard_offset() const;  // of offset_goal_scores against offset_hard_scores
   double auc_storage() const;
   double best_within(double radius) const;  // fraction of goal samples
   double storage_valid_fraction() const;

@@ -1,5 +1,5 @@
 # configs/train/nerp-relative.yaml with storage moves scored against the free spots, not the
-# expert's one random draw (data.storage_target; docs/design.md §6.8).
+# expert's one random draw (data.storage_target; docs/design.md §6.7).
 #   nerp train --config configs/train/nerp-free-storage.yaml --data DATA --out RUN
 base: nerp-relative.yaml
 data:
