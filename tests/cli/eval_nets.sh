@@ -30,7 +30,8 @@ for k in ("median", "mean", "p90", "best_of_b_median"):
     assert 0 <= j["delta_goal"][k] < 2, k
 assert j["delta_goal"]["best_of_b_median"] <= j["delta_goal"]["p90"]
 for v in (j["delta_goal"]["best_of_b_within_radius"], j["delta_storage"]["valid_fraction"],
-          j["goal_net"]["auc_hard"], j["goal_net"]["auc_storage"], j["selector"]["top1_valid"]):
+          j["goal_net"]["auc_hard"], j["goal_net"]["auc_storage"],
+          j["goal_net"]["auc_hard_by_observed_offset"], j["selector"]["top1_valid"]):
     assert 0 <= v <= 1
 # The expert's own picks are moves the expert could make: the valid set is not empty nonsense.
 assert j["selector"]["label_valid"] >= 0.9, j["selector"]
@@ -40,11 +41,13 @@ PY
   >/dev/null 2>&1 || fail "second eval-nets failed"
 cmp -s "$tmp/a/nets.json" "$tmp/b/nets.json" || fail "same seed, different nets.json"
 
-# A tiny model with the non-paper keys trains and is measured (its figures are whatever they are).
-"$nerp" train --config "$root/configs/train/nerp.yaml" --data "$tmp/data" --out "$tmp/core" \
-  --quiet model.hidden=16 "model.selector_hidden=[16,8]" "model.delta_hidden=[16,16,8,8]" \
-  "model.goal_hidden=[16,8]" model.coordinate_scale=0.25 model.relative_delta=true \
-  data.node_position=top train.batch=4 train.threads=1 train.epochs=1 data.val_fraction=0.25 \
+# A tiny model with the non-paper keys (nerp-occupancy.yaml: scene-centred inputs, relative
+# moves, free-region storage targets, occupancy columns) trains and is measured (its figures
+# are whatever they are).
+"$nerp" train --config "$root/configs/train/nerp-occupancy.yaml" --data "$tmp/data" \
+  --out "$tmp/core" --quiet model.hidden=16 "model.selector_hidden=[16,8]" \
+  "model.delta_hidden=[16,16,8,8]" "model.goal_hidden=[16,8]" data.node_position=top train.batch=4 train.threads=1 \
+  train.epochs=1 data.val_fraction=0.25 \
   >"$tmp/log" 2>&1 || fail "core training with the non-paper keys failed: $(cat "$tmp/log")"
 out=$("$nerp" eval-nets --model "$tmp/core" --data "$tmp/data" --quiet 2>&1) ||
   fail "eval-nets on the tiny model failed: $out"
