@@ -1,7 +1,7 @@
 #pragma once
 // A planar free region: the points of an axis-aligned box that lie outside a set of discs.
 // It is where an object's centre may go when it is put down clear of the table edge and of
-// other objects' footprints (a storage spot, docs/design.md §6.8).
+// other objects' footprints (a storage spot, docs/design.md §6.7).
 #include <optional>
 #include <vector>
 

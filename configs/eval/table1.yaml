@@ -46,11 +46,13 @@ methods:
     collision: models/default/collision   # collision-net run/export folder | geometric | none
   # Algorithm 1 as the paper gives it: the six switches of configs/plan/nerp.yaml that are not
   # in the paper, off (configs/eval/table3-paper.yaml lists the rules that remain, and why).
+  # Its core nets are models/paper-mode/core (configs/train/nerp-occupancy.yaml: trained on
+  # centroid nodes, the paper's perception), chosen on validation (README "The networks").
   nerp_paper:
     label: NeRP, the paper's Algorithm 1
     policy: nerp
     paper: nerp
-    model: models/default/core
+    model: models/paper-mode/core
     collision: models/default/collision
     mode: paper              # plan/planner_config.h PaperMode
   nerp_panda:                # the same planner, every move carried out by the simulated Panda

@@ -3,6 +3,8 @@
 # planner of configs/plan/nerp.yaml ("shipped" rows), on the 5-object problems of Table I.
 #   nerp datagen --config configs/datagen-eval.yaml --out runs/eval/objects-5
 #   nerp train --config configs/train/nerp-no-dropout.yaml --data runs/data --out runs/nerp-no-dropout
+#   nerp train --config configs/train/nerp-occupancy-no-dropout.yaml --data runs/data \
+#     --out runs/nerp-occupancy-no-dropout
 #   nerp eval --config configs/eval/table3-paper.yaml --out runs/eval-table3-paper --jobs 2
 # (tune on the validation set first: problem_sets.objects-5.data=runs/val/objects-5, made with
 # configs/datagen-val.yaml).
@@ -44,27 +46,29 @@ problem_sets:
     datagen: "nerp datagen --config configs/datagen-eval.yaml --out {runs}/eval/objects-5"
 
 methods:
+  # Paper-mode rows: the core nets of models/paper-mode/core (configs/train/nerp-occupancy.yaml,
+  # centroid nodes as the paper's perception gives them); shipped rows: models/default/core.
   # --- paper mode: Algorithm 1 as the paper gives it ------------------------------------------
   nerp_paper:
     label: NeRP (paper mode)
     policy: nerp
     paper: nerp
-    model: models/default/core
+    model: models/paper-mode/core
     collision: models/default/collision
     mode: paper
   no_dropout_paper:
     label: w/o Dropout (paper mode)
     policy: nerp
     paper: no_dropout
-    model: "{runs}/nerp-no-dropout"
-    train: "nerp train --config configs/train/nerp-no-dropout.yaml --data {runs}/data --out {runs}/nerp-no-dropout"
+    model: "{runs}/nerp-occupancy-no-dropout"
+    train: "nerp train --config configs/train/nerp-occupancy-no-dropout.yaml --data {runs}/data --out {runs}/nerp-occupancy-no-dropout"
     collision: models/default/collision
     mode: paper
     planner_overrides: [proposals=deterministic]
   deterministic_paper:
     label: Dropout model, deterministic proposals (paper mode)
     policy: nerp
-    model: models/default/core
+    model: models/paper-mode/core
     collision: models/default/collision
     mode: paper
     planner_overrides: [proposals=deterministic]
@@ -72,7 +76,7 @@ methods:
     label: w/o OS h_Φ (paper mode)
     policy: nerp
     paper: no_selector
-    model: models/default/core
+    model: models/paper-mode/core
     collision: models/default/collision
     mode: paper
     planner_overrides: [selector=random]
@@ -80,7 +84,7 @@ methods:
     label: w/o GS r_Ψ (paper mode)
     policy: nerp
     paper: no_goal
-    model: models/default/core
+    model: models/paper-mode/core
     collision: models/default/collision
     mode: paper
     planner_overrides: [goal=random]

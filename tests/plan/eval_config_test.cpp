@@ -113,7 +113,9 @@ TEST(EvalConfig, PaperModeRowsRunAlgorithmOneAsThePaperGivesIt) {
   const EvalConfig t1 = EvalConfig::load(config_file("table1"), {});
   expect_mode(method(t1, "nerp_paper"), true);
   expect_mode(method(t1, "nerp"), false);
-  EXPECT_EQ(method(t1, "nerp_paper").model, method(t1, "nerp").model);
+  // The paper's planner gets the nets trained on the inputs it gives them (centroid nodes).
+  EXPECT_EQ(method(t1, "nerp_paper").model, "models/paper-mode/core");
+  EXPECT_EQ(method(t1, "nerp").model, "models/default/core");
   EXPECT_EQ(method(t1, "nerp_paper").planner.n_rollouts, method(t1, "nerp").planner.n_rollouts);
 
   const EvalConfig t3 = EvalConfig::load(config_file("table3-paper"), {"runs=/data/runs"});
@@ -129,12 +131,14 @@ TEST(EvalConfig, PaperModeRowsRunAlgorithmOneAsThePaperGivesIt) {
     // w/o dropout: the model trained without it; the dropout model run deterministically is
     // a row of its own.
     const MethodSpec& nd = method(t3, "no_dropout" + mode);
-    EXPECT_EQ(nd.model, "/data/runs/nerp-no-dropout");
-    EXPECT_NE(nd.train.find("nerp train --config configs/train/nerp-no-dropout.yaml"),
+    const std::string recipe = mode.empty() ? "nerp" : "nerp-occupancy";
+    EXPECT_EQ(nd.model, "/data/runs/" + recipe + "-no-dropout");
+    EXPECT_NE(nd.train.find("nerp train --config configs/train/" + recipe + "-no-dropout.yaml"),
               std::string::npos);
     EXPECT_EQ(nd.paper, "no_dropout");
     const MethodSpec& det = method(t3, "deterministic" + mode);
-    EXPECT_EQ(det.model, method(t3, "nerp").model);
+    EXPECT_EQ(det.model, method(t3, "nerp" + mode).model);
+    EXPECT_EQ(method(t3, "no_selector" + mode).model, method(t3, "nerp" + mode).model);
     EXPECT_EQ(det.planner.proposals, ProposalMode::kDeterministic);
     EXPECT_EQ(det.paper, "");  // not the paper's ablation: no paper numbers beside it
   }

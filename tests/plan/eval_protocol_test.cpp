@@ -170,9 +170,9 @@ TEST(EvalProtocol, AMissingNoDropoutModelNamesTheKeyTheFolderAndHowToMakeIt) {
   const std::string msg = error_of([&] { check_model_folders(c); });
   for (const std::string& part : std::vector<std::string>{
            file + ": methods.no_dropout_paper.model",
-           "/nonexistent-runs/nerp-no-dropout: no such model folder", "make it with:",
-           "nerp train --config configs/train/nerp-no-dropout.yaml --data "
-           "/nonexistent-runs/data --out /nonexistent-runs/nerp-no-dropout"})
+           "/nonexistent-runs/nerp-occupancy-no-dropout: no such model folder", "make it with:",
+           "nerp train --config configs/train/nerp-occupancy-no-dropout.yaml --data "
+           "/nonexistent-runs/data --out /nonexistent-runs/nerp-occupancy-no-dropout"})
     EXPECT_NE(msg.find(part), std::string::npos) << msg << "\n  missing: " << part;
   // The shipped models are there (the other rows; paths relative to the repository).
   check_model_folders(EvalConfig::load(

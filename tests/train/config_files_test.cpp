@@ -31,6 +31,27 @@ TEST(ConfigFiles, NoDropoutAblationDiffersOnlyInDropout) {
   EXPECT_EQ(ca.epochs, cb.epochs);
 }
 
+// nerp's recipe for the paper's planner and its w/o-dropout ablation (README "The networks").
+TEST(ConfigFiles, OccupancyRecipeAndItsNoDropoutAblation) {
+  Config a = Config::load(kConfigs + "nerp-occupancy.yaml");
+  Config b = Config::load(kConfigs + "nerp-occupancy-no-dropout.yaml");
+  auto ca = train::CoreTrainConfig::from(a), cb = train::CoreTrainConfig::from(b);
+  a.check_unknown_keys();
+  b.check_unknown_keys();
+  EXPECT_TRUE(ca.model.occupancy_features && ca.model.relative_delta);
+  EXPECT_EQ(ca.model.coordinate_scale, 0.25);
+  EXPECT_EQ(ca.storage.target, train::StorageTarget::kNearestFree);
+  EXPECT_EQ(ca.samples.node_position.kind, graph::NodePosition::Kind::kCentroid);
+  EXPECT_EQ(ca.epochs, 6);
+  EXPECT_EQ(ca.model.delta_dropout, 0.5);
+  EXPECT_EQ(cb.model.delta_dropout, 0.0);
+  cb.model.delta_dropout = 0.5;
+  EXPECT_EQ(cb.model.occupancy_features, ca.model.occupancy_features);
+  EXPECT_EQ(cb.storage.target, ca.storage.target);
+  EXPECT_EQ(cb.epochs, ca.epochs);
+  EXPECT_EQ(cb.goal_negatives.count, ca.goal_negatives.count);
+}
+
 TEST(ConfigFiles, TyposAndBadValuesAreNamed) {
   Config typo = Config::parse("train:\n  bacth: 64\n", "typo.yaml");
   train::CoreTrainConfig::from(typo);
