@@ -37,7 +37,7 @@
 #include "plan/baseline_heuristic.h"
 #include "plan/baseline_random.h"
 #include "plan/episode.h"
-#include "plan/panda_executor.h"
+#include "plan/panda_params.h"
 #include "plan/planner_config.h"
 #include "plan/teleport_executor.h"
 

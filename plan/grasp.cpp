@@ -119,46 +119,6 @@ struct Sweep {
 
 }  // namespace
 
-void GraspParams::validate() const {
-  auto check = [](bool ok, const std::string& name, double v, const char* expected) {
-    if (ok) return;
-    std::ostringstream s;
-    s << "grasp." << name << ": expected " << expected << ", got " << v;
-    throw Error(s.str());
-  };
-  auto pos = [&](double v, const char* name) {
-    check(std::isfinite(v) && v > 0, name, v, "a positive length in metres");
-  };
-  auto nonneg = [&](double v, const char* name) {
-    check(std::isfinite(v) && v >= 0, name, v, "a length >= 0 in metres");
-  };
-  pos(max_opening, "max_opening");
-  pos(finger_width, "finger_width");
-  pos(finger_depth, "finger_depth");
-  pos(finger_length, "finger_length");
-  nonneg(margin, "margin");
-  nonneg(obstacle_margin, "obstacle_margin");
-  check(std::isfinite(depth_fraction) && depth_fraction > 0 && depth_fraction <= 1,
-        "depth_fraction", depth_fraction, "a fraction in (0, 1]");
-  nonneg(table_clearance, "table_clearance");
-  nonneg(min_grip_depth, "min_grip_depth");
-  check(num_yaws >= 2 && num_yaws <= 360, "num_yaws", num_yaws, "an integer in [2, 360]");
-  check(num_offsets >= 0 && num_offsets <= 50, "num_offsets", num_offsets, "an integer in [0, 50]");
-  pos(offset_step, "offset_step");
-  check(min_band_points >= 1, "min_band_points", min_band_points, "an integer >= 1");
-  nonneg(palm_width, "palm_width");
-  nonneg(palm_depth, "palm_depth");
-  nonneg(centre_weight, "centre_weight");
-  nonneg(clearance_weight, "clearance_weight");
-  nonneg(clearance_cap, "clearance_cap");
-  pos(rim_band, "rim_band");
-  pos(max_rim_width, "max_rim_width");
-  pos(rim_grip_depth, "rim_grip_depth");
-  check(num_rim_rays >= 1 && num_rim_rays <= 360, "num_rim_rays", num_rim_rays,
-        "an integer in [1, 360]");
-  nonneg(rim_penalty, "rim_penalty");
-}
-
 Vec3d GraspCandidate::axis() const {
   return {std::cos(yaw), std::sin(yaw), 0};
 }

@@ -18,88 +18,22 @@
 // the table). A collision or timeout while the object is held drops it from its last
 // contact-free pose; the mode stays kCollision or kTimeout (there is no drop mode). The
 // runner gives the horizon back on every failure.
-#include <cstdint>
+//
+// The parts, one concept a file: the settings (plan/panda_params.h), the tuning constants
+// (plan/panda_tuning.h), the clouds (plan/panda_clouds.h), the MPPI segment cost
+// (plan/panda_segment_cost.h), the motion primitives (plan/panda_motion.h), the grasp and
+// placement plans (plan/panda_plans.h), and the placement judgement shared with the teleport
+// executor (plan/placement_check.h).
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "core/config.h"
 #include "plan/collision_checker.h"
-#include "plan/grasp.h"
-#include "plan/mppi.h"
+#include "plan/panda_motion.h"
+#include "plan/panda_params.h"
 #include "plan/policy.h"
-#include "sim/panda_ik.h"
-#include "sim/panda_kinematics.h"
 
 namespace nerp::plan {
-
-struct PandaExecutorParams {
-  // The base pose in the table frame. Used as given when base_beside_table is false; otherwise
-  // every execute stands the base beside that world's table (robot_for), since tables vary.
-  sim::PandaConfig robot;
-  bool base_beside_table = true;  // from_config: false when robot.base_x/base_y/base_yaw_deg set
-  // Metres outside the middle of the table's long -y (or -x) edge. 0.2: top-down grasps right at
-  // the near edge need that much room; closer, IK finds no top-down pose for many of them
-  // (README, "The Panda executor, measured").
-  double base_offset = 0.2;
-  sim::IkOptions ik;
-  GraspParams grasp;
-  MppiParams mppi;                    // D = 7
-  double approach_height = 0.1;       // pre-grasp / pre-place TCP this far above the grasp / place
-  double lift_height = 0.15;          // carry the object with its bottom this high above the table
-  double waypoint_tolerance = 0.005;  // metres: MPPI reached a waypoint (TCP position)
-  int max_control_steps = 400;        // per motion segment; more = "timeout"
-  double arm_clearance = 0.01;        // arm closer than this to the scene costs / fails
-  // Metres the hand may press into the object being grasped, on the way down and back up,
-  // before it counts as a collision. The grasp's width comes from a partial cloud, so the hidden
-  // side can stick out a few mm past an open finger; a real hand nudges the object, the
-  // kinematic one passes through it. 0 = any contact fails.
-  double grasp_contact_depth = 0.005;
-  double collision_threshold = 0.5;  // u_ξ probability above which the held object collides
-  double collision_margin = 0.02;    // bounding spheres farther apart skip the net
-  int max_placements = 8;            // placement points tried, lowest cost first
-  bool record_frames = false;        // keep the joint trajectory of every execute (pictures)
-  // MPPI task cost per rollout state (see panda_executor.cpp): goal_weight * ||q - q*||^2,
-  // clearance_weight * (arm_clearance - d)^2 while the arm is within arm_clearance of the scene,
-  // contact_cost per state in contact (arm, or held object below the table top), net_cost per
-  // (state, other object) pair with u_xi probability above collision_threshold.
-  double goal_weight = 10;
-  double clearance_weight = 1e4;
-  double contact_cost = 1e3;
-  double net_cost = 1e3;
-  int net_time_stride = 4;  // u_xi at rollout time steps 1, every stride-th, and the last
-  // u_xi pairs scored per MPPI iteration at most (the deepest bounding-sphere overlaps; the
-  // rest count as free), so that one iteration's net time is bounded; 0 = no limit.
-  int max_net_pairs = 256;
-  int cloud_points = 256;  // clouds thinned to this (0: the model's input_points, else all)
-  double finish_joint_tolerance = 0.05;  // rad: MPPI hands over to interpolation to q*
-  double line_step = 0.01;               // metres between tracked points of vertical segments
-  double settle_drop = 0.002;            // release this high above the resting height (as teleport)
-  double max_rest_height = 0.005;        // as TeleportParams: higher = resting on another object
-
-  // The base pose execute() uses on `table`: robot as given, or beside the table.
-  sim::PandaConfig robot_for(const sim::TableSpec& table) const;
-
-  // Keys as the fields plus robot.{base_x, base_y, base_yaw_deg, base_offset}, ik.*, grasp.*,
-  // mppi.*.
-  // Throws nerp::Error naming the file and key.
-  static PandaExecutorParams from_config(const Config& section);
-};
-
-// One recorded instant of an execution (for frame sequences).
-struct PandaFrame {
-  sim::PandaJoints q = sim::PandaJoints::Zero();                // (7) radians
-  double opening = 0.08;                                        // metres
-  int held_world_id = 0;                                        // 0 = nothing held
-  Eigen::Isometry3d held_pose = Eigen::Isometry3d::Identity();  // table frame
-};
-
-struct PandaStats {                // summed over the executor's life
-  std::int64_t control_steps = 0;  // MPPI control steps (each one Mppi::step)
-  std::int64_t line_steps = 0;     // steps along interpolated segments (vertical, finishing)
-  std::int64_t net_pairs = 0;      // u_ξ pairs scored
-  double mppi_seconds = 0;         // inside Mppi::step, costs included
-};
 
 class PandaExecutor : public Executor {
  public:

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "plan/placement_check.h"
 
 namespace nerp::plan {
 
@@ -36,16 +37,9 @@ ExecutionResult TeleportExecutor::execute(sim::World& world, const ExecutionRequ
   if (const auto hit = world.colliding_with(id); !hit.empty())
     return fail("interpenetrates object " + std::to_string(hit.front() - 1));
   world.settle(id, params_.settle);
-  if (const auto hit = world.colliding_with(id); !hit.empty())
-    return fail("interpenetrates object " + std::to_string(hit.front() - 1));
-  if (!world.on_table(id)) return fail("off the table");
-  // The lowest point of the object, not its origin: a tipped object's origin is lifted too.
-  if (world.bounds(id).first.z() > params_.max_rest_height) {
-    for (const int other : world.ids())
-      if (other != id && world.distance(id, other, 0.01) < 0.002)
-        return fail("rests on object " + std::to_string(other - 1));
-    return fail("rests above the table");
-  }
+  if (const std::string bad = placement_fault(world, id, params_.max_rest_height, true);
+      !bad.empty())
+    return fail(bad);
   r.ok = true;
   return r;
 }

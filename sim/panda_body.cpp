@@ -29,12 +29,13 @@ struct CapsuleSpec {
 // Housings across the joint axes follow Franka's self-collision capsules; the bars between
 // consecutive joint origins (filled from the frames below) make the chain covered end to end.
 const std::array<CapsuleSpec, 6> kHousings = {{
-    {PandaFrame::kBase, {-0.09, 0, 0.06}, {0, 0, 0.06}, 0.06, 0},       // base plate, behind J1
-    {PandaFrame::kJ2, {0, 0, -0.06}, {0, 0, 0.06}, 0.06, 2},            // shoulder, along J2
-    {PandaFrame::kJ4, {0, 0, -0.06}, {0, 0, 0.06}, 0.06, 4},            // elbow, along J4
-    {PandaFrame::kJ6, {0, 0, -0.06}, {0, 0, 0.04}, 0.05, 6},            // wrist, along J6
-    {PandaFrame::kJ7, {0, 0, -0.05}, {0, 0, 0.09}, 0.045, 7},           // J7 drive to the flange
-    {PandaFrame::kHand, {0, -0.06, 0.035}, {0, 0.06, 0.035}, 0.04, 8},  // hand, across y
+    {PandaFrame::kBase, {-0.09, 0, 0.06}, {0, 0, 0.06}, 0.06, 0},  // base plate, behind J1
+    {PandaFrame::kJ2, {0, 0, -0.06}, {0, 0, 0.06}, 0.06, 2},       // shoulder, along J2
+    {PandaFrame::kJ4, {0, 0, -0.06}, {0, 0, 0.06}, 0.06, 4},       // elbow, along J4
+    {PandaFrame::kJ6, {0, 0, -0.06}, {0, 0, 0.04}, 0.05, 6},       // wrist, along J6
+    {PandaFrame::kJ7, {0, 0, -0.05}, {0, 0, 0.09}, 0.045, 7},      // J7 drive to the flange
+    {PandaFrame::kHand, {0, -0.06, 0.035}, {0, 0.06, 0.035}, 0.04, kPandaHandLink},  // hand, across
+                                                                                     // y
 }};
 
 Eigen::AlignedBox3d capsule_bounds(const PandaCapsule& c) {

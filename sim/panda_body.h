@@ -25,7 +25,7 @@ inline const Eigen::Vector3d kPandaFingerSize{0.02, 0.02, 0.05};
 struct PandaCapsule {
   Eigen::Vector3d a, b;  // segment ends, table frame
   double radius = 0;
-  int link = 0;  // 0 base, 1-7 the links, 8 the hand
+  int link = 0;  // 0 base, 1-7 the links, kPandaHandLink (8) the hand
 };
 
 struct PandaBox {

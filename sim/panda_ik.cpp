@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
@@ -22,20 +23,40 @@ Eigen::Matrix<double, 6, 1> pose_twist(const Eigen::Isometry3d& target,
 
 }  // namespace
 
-void IkOptions::validate() const {
-  NERP_CHECK(max_iterations >= 1,
-             "ik.max_iterations: expected >= 1, got " + std::to_string(max_iterations));
-  NERP_CHECK(max_restarts >= 0,
-             "ik.max_restarts: expected >= 0, got " + std::to_string(max_restarts));
-  NERP_CHECK(position_tolerance > 0,
-             "ik.position_tolerance: expected > 0, got " + std::to_string(position_tolerance));
-  NERP_CHECK(angle_tolerance > 0,
-             "ik.angle_tolerance: expected > 0, got " + std::to_string(angle_tolerance));
-  NERP_CHECK(orientation_weight > 0,
-             "ik.orientation_weight: expected > 0, got " + std::to_string(orientation_weight));
-  NERP_CHECK(damping_bias > 0,
-             "ik.damping_bias: expected > 0, got " + std::to_string(damping_bias));
-  NERP_CHECK(max_step > 0, "ik.max_step: expected > 0, got " + std::to_string(max_step));
+IkOptions IkOptions::from_config(const Config& s, const IkOptions& defaults) {
+  IkOptions o = defaults;
+  o.max_iterations = s.get_int("max_iterations", o.max_iterations);
+  o.max_restarts = s.get_int("max_restarts", o.max_restarts);
+  o.position_tolerance = s.get_double("position_tolerance", o.position_tolerance);
+  o.angle_tolerance = s.get_double("angle_tolerance", o.angle_tolerance);
+  o.orientation_weight = s.get_double("orientation_weight", o.orientation_weight);
+  o.damping_bias = s.get_double("damping_bias", o.damping_bias);
+  o.max_step = s.get_double("max_step", o.max_step);
+  o.validate(s.file() + ": " + (s.path().empty() ? "" : s.path() + "."));
+  return o;
+}
+
+void IkOptions::validate(const std::string& prefix) const {
+  auto check = [&](bool ok, const char* name, double v, const char* expected) {
+    if (ok) return;
+    std::ostringstream s;
+    s << prefix << name << ": expected " << expected << ", got " << v;
+    throw Error(s.str());
+  };
+  // Written so that NaN fails every check.
+  check(max_iterations >= 1 && max_iterations <= 100000, "max_iterations", max_iterations,
+        "an integer in [1, 100000]");
+  check(max_restarts >= 0 && max_restarts <= 100000, "max_restarts", max_restarts,
+        "an integer in [0, 100000]");
+  check(position_tolerance >= 1e-9 && position_tolerance <= 1, "position_tolerance",
+        position_tolerance, "metres in [1e-9, 1]");
+  check(angle_tolerance >= 1e-9 && angle_tolerance <= 1, "angle_tolerance", angle_tolerance,
+        "radians in [1e-9, 1]");
+  check(orientation_weight > 0 && orientation_weight <= 100, "orientation_weight",
+        orientation_weight, "metres per radian in (0, 100]");
+  // > 0: the damping keeps the normal equations invertible at the goal, where the error is 0.
+  check(damping_bias > 0 && damping_bias <= 1, "damping_bias", damping_bias, "a value in (0, 1]");
+  check(max_step >= 1e-6 && max_step <= 10, "max_step", max_step, "radians in [1e-6, 10]");
 }
 
 PandaIk::PandaIk(const PandaKinematics& kinematics, const IkOptions& options)
@@ -114,6 +135,31 @@ IkResult PandaIk::solve(const Eigen::Isometry3d& target, const PandaJoints& seed
 IkResult PandaIk::solve(const Eigen::Isometry3d& target, Rng& rng) const {
   const PandaJoints mid = (PandaKinematics::lower_limits() + PandaKinematics::upper_limits()) / 2;
   return solve(target, mid, rng);
+}
+
+std::optional<PandaJoints> PandaIk::track(PandaJoints q, const Eigen::Isometry3d& target) const {
+  constexpr double kDamping = 0.02, kMaxStep = 0.05;
+  constexpr int kIterations = 50;
+  const IkOptions& o = options_;
+  Eigen::Isometry3d tcp;
+  PandaJacobian jac;
+  for (int it = 0; it <= kIterations; ++it) {
+    kin_.tcp_and_jacobian(q, tcp, jac);
+    Eigen::Matrix<double, 6, 1> e;  // (6) position error; rotation vector of R_t R^T
+    e.head<3>() = target.translation() - tcp.translation();
+    const Eigen::AngleAxisd aa(target.linear() * tcp.linear().transpose());
+    e.tail<3>() = aa.axis() * aa.angle();
+    if (e.head<3>().norm() < o.position_tolerance && std::abs(aa.angle()) < o.angle_tolerance)
+      return q;
+    if (it == kIterations) break;
+    const Eigen::Matrix<double, 6, 6> jjt =
+        jac * jac.transpose() + kDamping * kDamping * Eigen::Matrix<double, 6, 6>::Identity();
+    PandaJoints dq = jac.transpose() * jjt.ldlt().solve(e);
+    const double biggest = dq.cwiseAbs().maxCoeff();
+    if (biggest > kMaxStep) dq *= kMaxStep / biggest;
+    q = PandaKinematics::clamp(q + dq);
+  }
+  return std::nullopt;
 }
 
 }  // namespace nerp::sim

@@ -6,6 +6,10 @@
 // continuous solutions.
 #include <Eigen/Geometry>
 
+#include <optional>
+#include <string>
+
+#include "core/config.h"
 #include "core/rng.h"
 #include "sim/panda_kinematics.h"
 
@@ -20,7 +24,11 @@ struct IkOptions {
   double damping_bias = 1e-6;        // added to the error-scaled damping (keeps it invertible)
   double max_step = 0.5;             // largest joint change per iteration, radians
 
-  void validate() const;  // throws nerp::Error naming the field and value
+  // Keys as the fields; an absent key keeps its value in `defaults`. The ranges are validate()'s
+  // (one source of truth). Throws nerp::Error "<file>: <section>.<key>: ...".
+  static IkOptions from_config(const Config& section, const IkOptions& defaults);
+  // Throws nerp::Error "<prefix><field>: expected ..., got ..." for a value out of its range.
+  void validate(const std::string& prefix = "ik.") const;
 };
 
 struct IkResult {
@@ -46,6 +54,12 @@ class PandaIk {
   IkResult solve(const Eigen::Isometry3d& target, const PandaJoints& seed, Rng& rng) const;
   // The same, starting from the middle of the joint ranges.
   IkResult solve(const Eigen::Isometry3d& target, Rng& rng) const;
+  // Resolved-rate tracking of a nearby TCP pose from q (7): damped least squares with a fixed
+  // damping, so that near a singularity the joints move little instead of jumping to another
+  // branch (solve()'s error-scaled damping vanishes as the error does, which made 1 cm steps
+  // of a straight line jump by up to 0.65 rad). The tolerances are options()'.
+  // ensures: the joints within the limits that reach target, or nullopt when 50 steps do not.
+  std::optional<PandaJoints> track(PandaJoints q, const Eigen::Isometry3d& target) const;
 
   // (7) a uniform random configuration within the limits.
   static PandaJoints random_joints(Rng& rng);

@@ -11,7 +11,7 @@ struct Dh {
 
 // Franka's modified-DH table (a_{i-1}, d_i, alpha_{i-1} per joint i), metres and radians.
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::array<Dh, kPandaDof> kDh = {{{0, 0.333, 0},
+constexpr std::array<Dh, kPandaDof> kDh = {{{0, kPandaShoulderHeight, 0},
                                             {0, 0, -kPi / 2},
                                             {0, 0.316, kPi / 2},
                                             {0.0825, 0, kPi / 2},

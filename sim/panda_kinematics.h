@@ -15,6 +15,12 @@ inline constexpr int kPandaDof = 7;
 inline constexpr double kPandaMaxOpening = 0.08;
 // Hand frame -> TCP along the hand's z (metres): the point between the fingertips.
 inline constexpr double kPandaTcpOffset = 0.1034;
+// Height of the shoulder (the axis of joint 2) above the base, metres: the first link's d in
+// Franka's DH table. The arm's reach is measured from here.
+inline constexpr double kPandaShoulderHeight = 0.333;
+// The link number of the hand in the collision geometry (sim/panda_body.h PandaCapsule::link:
+// 0 the base, 1-7 the links, 8 the hand).
+inline constexpr int kPandaHandLink = 8;
 
 using PandaJoints = Eigen::Matrix<double, kPandaDof, 1>;    // (7) joint angles, radians
 using PandaJacobian = Eigen::Matrix<double, 6, kPandaDof>;  // (6, 7) rows: linear; angular

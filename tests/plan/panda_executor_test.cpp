@@ -543,5 +543,33 @@ TEST(PandaExecutor, ConfigKeys) {
                Error);
 }
 
+// The ik and grasp subsections are read by their structs' own readers, whose ranges are their
+// validate()'s: a value a file may not give, code may not give either (and the other way).
+TEST(PandaExecutor, SubsectionRangesAreTheStructsOwn) {
+  auto error_in = [](const std::string& yaml) {
+    try {
+      PandaExecutorParams::from_config(Config::parse(yaml, "panda.yaml"));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
+           {"ik: {damping_bias: 0}\n", "ik.damping_bias"},
+           {"ik: {max_iterations: 0}\n", "ik.max_iterations"},
+           {"grasp: {num_offsets: 51}\n", "grasp.num_offsets"},
+           {"grasp: {max_opening: 0.09}\n", "grasp.max_opening"}}) {
+    const std::string what = error_in(yaml);
+    EXPECT_NE(what.find("panda.yaml: " + key), std::string::npos) << yaml << ": " << what;
+  }
+  EXPECT_EQ(error_in("ik: {damping_bias: 1}\ngrasp: {num_offsets: 50}\n"), "");
+  sim::IkOptions ik;
+  ik.damping_bias = 0;
+  EXPECT_THROW(ik.validate(), Error);
+  GraspParams g;
+  g.num_offsets = 51;
+  EXPECT_THROW(g.validate(), Error);
+}
+
 }  // namespace
 }  // namespace nerp::plan

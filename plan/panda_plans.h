@@ -1,0 +1,92 @@
+#pragma once
+// What the Panda executor plans before it moves (Algorithm 1 lines 34-38 on the robot's side):
+// the placements to try, which of them u_ξ finds free, and a grasp and a placement that are
+// both reachable without contact, as the joint states of their waypoints and straight
+// segments. Internal to plan/panda_*.cpp.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/rng.h"
+#include "plan/collision_checker.h"
+#include "plan/grasp.h"
+#include "plan/panda_clouds.h"
+#include "plan/panda_motion.h"
+#include "plan/panda_params.h"
+#include "plan/policy.h"
+
+namespace nerp::plan::panda {
+
+// A grasp the arm can carry out: the joint states of its waypoints and straight segments.
+struct GraspPlan {
+  GraspCandidate grasp;
+  Eigen::Isometry3d tcp;               // grasp TCP pose (possibly turned by pi)
+  sim::PandaJoints pre;                // at approach_height above
+  std::vector<sim::PandaJoints> down;  // pre -> grasp, ends at the grasp
+  std::vector<sim::PandaJoints> up;    // grasp -> lift
+};
+
+struct PlacePlan {
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // object translation (z = 0)
+  sim::PandaJoints pre;                             // above the place pose
+  std::vector<sim::PandaJoints> down;               // pre -> place
+};
+
+// Why waypoints were rejected, for the "no ik" message.
+struct Tally {
+  int unreachable = 0, crowded = 0, bent = 0;
+  bool reachable(const std::optional<sim::PandaJoints>& q) { return q || (++unreachable, false); }
+  bool clear(bool ok) { return ok || (++crowded, false); }
+  bool straight(bool ok) { return ok || (++bent, false); }
+  std::string summary() const;
+};
+
+// The object translations (z = 0) to try, best first: the decision's placement points (M, 3)
+// by ascending cost (stable), each minus the node's position, at most max_placements; without
+// placement points the planned delta alone. The object goes back to the height it came from.
+std::vector<Eigen::Vector3d> placement_shifts(const ExecutionRequest& request, int max_placements);
+
+// u_ξ on the object's cloud moved by each shift against the others' clouds: the same for every
+// grasp, so each shift is scored once, when first asked (one thinning of the object's cloud
+// and one batched query of rng per shift, in the order asked). Without a model every shift is
+// free.
+class PlacementScreen {
+ public:
+  // requires: every reference outlives the screen.
+  PlacementScreen(const Mat& object_cloud, const std::vector<OtherCloud>& others,
+                  const std::vector<Eigen::Vector3d>& shifts, const PairCollisionModel* model,
+                  const PandaExecutorParams& params, int points, Rng& rng, std::int64_t& net_pairs);
+  bool free(std::size_t i);
+  int blocked() const;  // shifts scored and found colliding
+
+ private:
+  const Mat& object_cloud_;
+  const std::vector<OtherCloud>& others_;
+  const std::vector<Eigen::Vector3d>& shifts_;
+  const PairCollisionModel* model_;
+  const PandaExecutorParams& p_;
+  int points_;
+  Rng& rng_;
+  std::int64_t& net_pairs_;
+  std::vector<int> free_at_;  // -1 not scored, 0 colliding, 1 free
+};
+
+// A grasp and a placement for it, or why there is none.
+struct MotionPlan {
+  std::optional<GraspPlan> grasp;  // with place, or nullopt
+  PlacePlan place;
+  std::string failure;  // when !grasp: the "no ik" message
+};
+
+// Grasp candidates in rank order, each also turned by pi; for each grasp with a reachable,
+// contact-free approach and lift (at most kMaxGraspPlans of them), the shifts in order that the
+// screen finds free and whose pre-place and descent are reachable with the hand keeping its
+// grip. The first such pair wins. id: the object's World id (its contact with the fingers is
+// not a collision once held).
+MotionPlan plan_motion(PandaMotion& motion, const GraspResult& grasps,
+                       const std::vector<Eigen::Vector3d>& shifts, PlacementScreen& screen,
+                       const PandaExecutorParams& p, int id);
+
+}  // namespace nerp::plan::panda
