@@ -1,11 +1,11 @@
 # plan/: Algorithm 1 (the NeRP planner), perception glue (render -> segment -> align -> graph),
-# baselines, ablation switches, executors (teleport; the Panda: grasp, IK, MPPI) and the
-# evaluation harness. Depends on nn, graph, sim, core, and on train for rendering views and
-# reading a run's model config (known debt, docs/design.md §3).
+# baselines, ablation switches, executors (teleport; the Panda: grasp, IK, MPPI), the
+# evaluation harness and the alignment benchmark. Depends on nn, graph, sim and core; not on
+# train (an observation flows sim -> graph -> plan, nets load through nn/net_config.h).
 file(GLOB NERP_PLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_plan STATIC ${NERP_PLAN_SOURCES})
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-target_link_libraries(nerp_plan PUBLIC nerp_train nerp_graph nerp_nn nerp_sim nerp_core
+target_link_libraries(nerp_plan PUBLIC nerp_graph nerp_nn nerp_sim nerp_core
                                 PRIVATE ${OpenCV_LIBS})
 target_include_directories(nerp_plan PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(nerp_plan SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -97,7 +97,7 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
   if (policy.uses_perception()) {
     const sim::World target_world = sim::build_world(scene, scene.target);
     const ViewGeometry view{params.view.camera.scaled(params.view.render_scale), next_pose()};
-    target = perceive_target(train::render_view(target_world, view.pose, params.view, noise),
+    target = perceive_target(render_view(target_world, view.pose, params.view, noise),
                              params.perception, &view);
   }
   auto errors = [&] {  // (K) ||true centre - target centre||
@@ -125,7 +125,7 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
     if (policy.uses_perception()) {
       const auto t0 = Clock::now();
       const ViewGeometry view{params.view.camera.scaled(params.view.render_scale), pose};
-      per = perceive(train::render_view(world, pose, params.view, noise), target, params.perception,
+      per = perceive(render_view(world, pose, params.view, noise), target, params.perception,
                      &view);
       perception_s = std::chrono::duration<double>(Clock::now() - t0).count();
     }

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "plan/observed_view.h"
 #include "plan/policy.h"
-#include "train/observed_view.h"
 
 namespace nerp::plan {
 
@@ -19,7 +19,7 @@ enum class HorizonMode { kTwiceObjects, kObjectsPlusOne };  // 2|K| (simulation)
 
 struct EpisodeParams {
   PerceptionParams perception;
-  train::ViewParams view;  // camera intrinsics, render scale, noise
+  ViewParams view;  // camera intrinsics, render scale, noise
   // false: every view from the problem's camera pose (a fixed camera); true: a new random pose
   // per observation from `poses` (harder; reported separately).
   bool new_pose_per_observation = false;

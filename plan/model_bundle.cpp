@@ -5,10 +5,9 @@
 #include "autograd/ops.h"
 #include "core/error.h"
 #include "nn/graph_batch.h"
+#include "nn/net_config.h"
 #include "nn/state_dict.h"
 #include "sim/sha256.h"
-#include "train/collision_train_config.h"
-#include "train/core_train_config.h"
 
 namespace nerp::plan {
 namespace fs = std::filesystem;
@@ -70,7 +69,7 @@ LoadedCoreModel load_core_model(const std::string& run_dir) {
   LoadedCoreModel out;
   out.dir = run_dir;
   // The run's own config was validated when it was written; only the model section matters.
-  out.config = train::CoreTrainConfig::from(Config::load(config_path)).model;
+  out.config = nn::read_nerp_net_config(Config::load(config_path).section("model"));
   Rng init(0);  // overwritten by the weights
   out.model = std::make_unique<nn::NerpModel<float>>(out.config, init);
   nn::load_weights(*out.model, weights);
@@ -80,11 +79,11 @@ LoadedCoreModel load_core_model(const std::string& run_dir) {
 
 LoadedCollisionNet load_collision_net(const std::string& run_dir) {
   const auto [config_path, weights] = run_files(run_dir, "collision-net");
-  const Config cfg = Config::load(config_path);
   LoadedCollisionNet out;
   out.dir = run_dir;
-  // The collision trainer's own reader of model.* (architecture and num_points).
-  out.config = train::collision_net_config(cfg, &out.num_points);
+  // The same reader of model.* (architecture and num_points) as the collision trainer's.
+  out.config =
+      nn::read_collision_net_config(Config::load(config_path).section("model"), &out.num_points);
   Rng init(0);
   out.net = std::make_unique<nn::CollisionNet<float>>(out.config, init);
   nn::load_weights(*out.net, weights);

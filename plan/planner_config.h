@@ -1,15 +1,13 @@
 #pragma once
 // Settings of the NeRP planner (Algorithm 1) and its ablation switches, read from the `planner`
 // section of configs/plan/nerp.yaml. Every key has a type and a range; the caller runs
-// Config::check_unknown_keys() after all components have read theirs.
+// Config::check_unknown_keys() after all components have read theirs. A whole plan config
+// (planner, episode and executor sections) is plan/plan_settings.h.
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
-#include "plan/episode.h"
-#include "plan/panda_executor.h"
-#include "plan/teleport_executor.h"
 
 namespace nerp::plan {
 
@@ -90,22 +88,6 @@ struct PlannerConfig {
   // Throws nerp::Error naming the file and key.
   static PlannerConfig from_config(const Config& section);
   std::string summary() const;  // one line for logs
-};
-
-// A whole plan config (configs/plan/nerp.yaml): seed, planner, episode and teleport sections.
-struct PlanSettings {
-  std::uint64_t seed = 0;
-  PlannerConfig planner;
-  EpisodeParams episode;
-  TeleportParams teleport;
-  std::string executor = "teleport";  // teleport | panda
-  PandaExecutorParams panda;
-
-  // path empty: built-in defaults. overrides "key.sub=value" are applied after the file; then
-  // every key is checked (unknown keys are errors). resolved: the config as read (for logs).
-  //   throws: nerp::Error naming the file and key of the first problem.
-  static PlanSettings load(const std::string& path, const std::vector<std::string>& overrides,
-                           Config* resolved = nullptr);
 };
 
 // Algorithm 1 as the paper gives it ("paper mode", an eval method's `mode: paper`): the

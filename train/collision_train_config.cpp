@@ -1,35 +1,13 @@
 #include "train/collision_train_config.h"
 
+#include "nn/net_config.h"
 #include "train/train_config_common.h"
 
 namespace nerp::train {
 
-nn::CollisionNetConfig collision_net_config(const Config& cfg, int* num_points) {
-  nn::CollisionNetConfig c;
-  const Config m = cfg.section("model");
-  c.max_neighbours = m.get_int("max_neighbours", c.max_neighbours, 1, 4096);
-  c.sa1_ratio = m.get_double("sa1_ratio", c.sa1_ratio, 1e-6, 1.0);
-  c.sa1_radius = m.get_double("sa1_radius", c.sa1_radius, 1e-6, 10.0);
-  c.sa1_hidden = m.get_int_list("sa1_hidden", c.sa1_hidden, 1, 8192);
-  c.sa2_ratio = m.get_double("sa2_ratio", c.sa2_ratio, 1e-6, 1.0);
-  c.sa2_radius = m.get_double("sa2_radius", c.sa2_radius, 1e-6, 10.0);
-  c.sa2_hidden = m.get_int_list("sa2_hidden", c.sa2_hidden, 1, 8192);
-  c.global_hidden = m.get_int_list("global_hidden", c.global_hidden, 1, 8192);
-  c.head_hidden = m.get_int_list("head_hidden", c.head_hidden, 1, 8192);
-  for (const auto& [key, list] : {std::pair{"sa1_hidden", &c.sa1_hidden},
-                                  {"sa2_hidden", &c.sa2_hidden},
-                                  {"global_hidden", &c.global_hidden},
-                                  {"head_hidden", &c.head_hidden}})
-    NERP_CHECK(!list->empty(),
-               where(cfg.file(), "model." + std::string(key)) + ": expected at least one layer");
-  const int points = m.get_int("num_points", 128, 8, 65536);
-  if (num_points) *num_points = points;
-  return c;
-}
-
 CollisionTrainConfig CollisionTrainConfig::from(const Config& cfg) {
   CollisionTrainConfig c;
-  c.model = collision_net_config(cfg, &c.num_points);
+  c.model = nn::read_collision_net_config(cfg.section("model"), &c.num_points);
 
   c.optim = read_adagrad_options(cfg.section("optim"), c.optim);
 

@@ -35,7 +35,4 @@ struct CollisionTrainConfig {
   static CollisionTrainConfig from(const Config& cfg);
 };
 
-// Just the net of a collision run's config (model.*), for loading it elsewhere.
-nn::CollisionNetConfig collision_net_config(const Config& cfg, int* num_points = nullptr);
-
 }  // namespace nerp::train

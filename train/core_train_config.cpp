@@ -1,23 +1,13 @@
 #include "train/core_train_config.h"
 
+#include "nn/net_config.h"
 #include "train/train_config_common.h"
 
 namespace nerp::train {
 
 CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   CoreTrainConfig c;
-  const Config m = cfg.section("model");
-  c.model.hidden = m.get_int("hidden", c.model.hidden, 1, 8192);
-  c.model.selector_hidden = m.get_int_list("selector_hidden", c.model.selector_hidden, 1, 8192);
-  c.model.delta_hidden = m.get_int_list("delta_hidden", c.model.delta_hidden, 1, 8192);
-  c.model.goal_hidden = m.get_int_list("goal_hidden", c.model.goal_hidden, 1, 8192);
-  c.model.delta_dropout = m.get_double("delta_dropout", c.model.delta_dropout, 0.0, 0.95);
-  c.model.coordinate_scale = m.get_double("coordinate_scale", c.model.coordinate_scale, 0.0, 100.0);
-  c.model.relative_delta = m.get_bool("relative_delta", c.model.relative_delta);
-  c.model.storage_delta_weight =
-      m.get_double("storage_delta_weight", c.model.storage_delta_weight, 1e-3, 1e3);
-  NERP_CHECK(!c.model.delta_hidden.empty(),
-             cfg.file() + ": model.delta_hidden: expected at least one hidden layer");
+  c.model = nn::read_nerp_net_config(cfg.section("model"));
 
   c.optim = read_adagrad_options(cfg.section("optim"), c.optim);
 

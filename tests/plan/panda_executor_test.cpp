@@ -35,8 +35,8 @@ struct Staged {
     pp.segmentation.method = graph::SegmentationMethod::kOracle;
     pp.alignment = AlignmentMethod::kOracle;
     const graph::ObservedCloud now =
-        train::render_view(world, test::test_camera(), test::test_view(), nullptr);
-    const graph::ObservedCloud target = train::render_view(
+        render_view(world, test::test_camera(), test::test_view(), nullptr);
+    const graph::ObservedCloud target = render_view(
         sim::build_world(scene, scene.target), test::test_camera(), test::test_view(), nullptr);
     per = perceive(now, target, pp);
     for (int i = 0; i < per.num_nodes(); ++i)

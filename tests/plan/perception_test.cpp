@@ -14,10 +14,10 @@ struct ThreeObjects {
                                           {{0.15, -0.12, 0.3}, {-0.2, 0.1, 0.0}, {0.0, 0.12, 1.0}});
   graph::ObservedCloud now, target;
   ThreeObjects() {
-    now = train::render_view(sim::build_world(scene, scene.initial), test::test_camera(),
-                             test::test_view(), nullptr);
-    target = train::render_view(sim::build_world(scene, scene.target), test::test_camera(),
-                                test::test_view(), nullptr);
+    now = render_view(sim::build_world(scene, scene.initial), test::test_camera(),
+                      test::test_view(), nullptr);
+    target = render_view(sim::build_world(scene, scene.target), test::test_camera(),
+                         test::test_view(), nullptr);
   }
 };
 
@@ -80,8 +80,8 @@ TEST(Perception, SameViewHasZeroError) {
 
 TEST(Perception, EmptyTableGivesAnEmptyGraph) {
   sim::SceneSpec empty = test::make_scene({}, {});
-  const graph::ObservedCloud v = train::render_view(
-      sim::build_world(empty, {}), test::test_camera(), test::test_view(), nullptr);
+  const graph::ObservedCloud v =
+      render_view(sim::build_world(empty, {}), test::test_camera(), test::test_view(), nullptr);
   ThreeObjects s;
   for (const auto seg : {graph::SegmentationMethod::kOracle, graph::SegmentationMethod::kPcl}) {
     const Perceived p = perceive(v, s.target, params(seg, AlignmentMethod::kFeatures));
@@ -96,8 +96,8 @@ TEST(Perception, AMissingObjectLeavesItsNodeOut) {
   sim::SceneSpec two = s.scene;
   two.shapes.pop_back();
   two.initial.pop_back();
-  const graph::ObservedCloud now = train::render_view(
-      sim::build_world(two, two.initial), test::test_camera(), test::test_view(), nullptr);
+  const graph::ObservedCloud now = render_view(sim::build_world(two, two.initial),
+                                               test::test_camera(), test::test_view(), nullptr);
   for (const auto align : {AlignmentMethod::kOracle, AlignmentMethod::kFeatures}) {
     const Perceived p = perceive(now, s.target, params(graph::SegmentationMethod::kPcl, align));
     ASSERT_EQ(p.num_nodes(), 2);

@@ -6,9 +6,9 @@
 
 #include "plan/collision_checker.h"
 #include "plan/model_bundle.h"
+#include "plan/observed_view.h"
 #include "plan/perception.h"
 #include "sim/scene.h"
-#include "train/observed_view.h"
 
 namespace nerp::plan::test {
 
@@ -42,8 +42,8 @@ inline Eigen::Isometry3d test_camera() {
   return sim::RayCastCamera::look_at({0.05, -0.55, 0.75}, {0, 0, 0});
 }
 
-inline train::ViewParams test_view() {
-  train::ViewParams v;
+inline ViewParams test_view() {
+  ViewParams v;
   v.render_scale = 0.5;
   return v;
 }

@@ -48,10 +48,8 @@ struct Views {
 Views render(const sim::SceneSpec& scene, const Eigen::Isometry3d& pose = test::test_camera()) {
   Views v;
   v.pose = pose;
-  v.now =
-      train::render_view(sim::build_world(scene, scene.initial), pose, test::test_view(), nullptr);
-  v.target =
-      train::render_view(sim::build_world(scene, scene.target), pose, test::test_view(), nullptr);
+  v.now = render_view(sim::build_world(scene, scene.initial), pose, test::test_view(), nullptr);
+  v.target = render_view(sim::build_world(scene, scene.target), pose, test::test_view(), nullptr);
   graph::SegmentationParams oracle;
   oracle.method = graph::SegmentationMethod::kOracle;
   v.now_segments = graph::segment(v.now, oracle);

@@ -5,14 +5,14 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "graph/segmentation.h"
+#include "plan/alignment_report.h"
 #include "subcommands.h"
-#include "train/alignment_report.h"
 
 namespace nerp::cli {
 
 void register_bench_align(CLI::App& bench) {
   struct Args {
-    train::AlignBenchOptions opts;
+    plan::AlignBenchOptions opts;
     std::string segmentation = "oracle";
     std::string out;
     bool quiet = false;
@@ -50,9 +50,9 @@ void register_bench_align(CLI::App& bench) {
     a->opts.segmentation.method =
         graph::parse_segmentation_method(a->segmentation, "--segmentation");
     a->opts.show_progress = !a->quiet;
-    const train::AlignmentReport r = train::run_alignment_bench(a->opts);
-    std::fputs(train::format_table(a->opts, r).c_str(), stdout);
-    if (!a->out.empty()) atomic_write(a->out, train::to_json(a->opts, r));
+    const plan::AlignmentReport r = plan::run_alignment_bench(a->opts);
+    std::fputs(plan::format_table(a->opts, r).c_str(), stdout);
+    if (!a->out.empty()) atomic_write(a->out, plan::to_json(a->opts, r));
   });
 }
 

@@ -14,11 +14,12 @@
 #include "core/progress.h"
 #include "core/runtime.h"
 #include "plan/model_bundle.h"
+#include "plan/observed_view.h"
 #include "plan/panda_executor.h"
 #include "plan/perception.h"
+#include "plan/plan_settings.h"
 #include "sim/scene_sampler.h"
 #include "subcommands.h"
-#include "train/observed_view.h"
 #include "train/train_step_bench.h"
 
 namespace nerp::cli {
@@ -141,12 +142,12 @@ void run_bench(const Args& a) {
     const Eigen::Isometry3d pose = sim::RayCastCamera::sample_pose(st.episode.poses, rng);
     sim::World world = sim::build_world(*scene, scene->initial);
     const plan::PerceivedTarget target = plan::perceive_target(
-        train::render_view(sim::build_world(*scene, scene->target), pose, st.episode.view, nullptr),
+        plan::render_view(sim::build_world(*scene, scene->target), pose, st.episode.view, nullptr),
         st.episode.perception);
     // Each object of the scene once (re-perceived before every move, as the planner would).
     for (int k = 0; k < scene->size() && timed_moves < a.moves; ++k) {
       const plan::Perceived per = plan::perceive(
-          train::render_view(world, pose, st.episode.view, nullptr), target, st.episode.perception);
+          plan::render_view(world, pose, st.episode.view, nullptr), target, st.episode.perception);
       int node = -1;
       for (int n = 0; n < per.num_nodes(); ++n)
         if (per.node_object[static_cast<std::size_t>(n)] == k) node = n;

@@ -9,7 +9,7 @@
 #include "core/progress.h"
 #include "core/runtime.h"
 #include "plan/nerp_planner.h"
-#include "plan/planner_config.h"
+#include "plan/plan_settings.h"
 #include "sim/dataset_reader.h"
 #include "sim/scene_sampler.h"
 #include "subcommands.h"

@@ -17,7 +17,7 @@
 #include "plan/panda_pictures.h"
 #include "plan/plan_log.h"
 #include "plan/plan_pictures.h"
-#include "plan/planner_config.h"
+#include "plan/plan_settings.h"
 #include "sim/dataset_reader.h"
 #include "subcommands.h"
 

@@ -5,8 +5,6 @@
 #include <vector>
 
 #include "core/config.h"
-#include "plan/panda_executor.h"
-#include "plan/planner_config.h"
 
 namespace nerp::cli {
 

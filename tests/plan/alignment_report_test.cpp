@@ -1,4 +1,4 @@
-// The alignment accuracy report (train/alignment_report.h): scoring of hand-made segmentations
+// The alignment accuracy report (plan/alignment_report.h): scoring of hand-made segmentations
 // and alignments, and a small end-to-end run on a generated dataset.
 #include <unistd.h>
 
@@ -8,8 +8,8 @@
 
 #include "core/error.h"
 #include "graph/segment.h"
+#include "plan/alignment_report.h"
 #include "sim/datagen_run.h"
-#include "train/alignment_report.h"
 
 namespace nerp {
 namespace {
@@ -36,7 +36,7 @@ TEST(AlignmentReport, PerfectSegmentationAndPairingIsAllCorrect) {
   const std::vector<graph::Segment> now{seg({2, 3, 4}), seg({5, 6, 7}), seg({8, 9})};
   // The target lists the objects in another order.
   const std::vector<graph::Segment> goal{seg({8, 9}), seg({2, 3, 4}), seg({5, 6, 7})};
-  const auto r = train::score_alignment(kIds, now, kIds, goal, matches({{0, 1}, {1, 2}, {2, 0}}));
+  const auto r = plan::score_alignment(kIds, now, kIds, goal, matches({{0, 1}, {1, 2}, {2, 0}}));
   EXPECT_EQ(r.objects_seen, 3);
   EXPECT_EQ(r.correct, 3);
   EXPECT_EQ(r.wrong_matches, 0);
@@ -45,7 +45,7 @@ TEST(AlignmentReport, PerfectSegmentationAndPairingIsAllCorrect) {
   EXPECT_DOUBLE_EQ(r.iou_sum / r.iou_count, 1.0);
   EXPECT_TRUE(r.all_correct());
   // Swapping two pairs makes both objects wrong.
-  const auto s = train::score_alignment(kIds, now, kIds, goal, matches({{0, 1}, {1, 0}, {2, 2}}));
+  const auto s = plan::score_alignment(kIds, now, kIds, goal, matches({{0, 1}, {1, 0}, {2, 2}}));
   EXPECT_EQ(s.correct, 1);
   EXPECT_EQ(s.wrong, 2);
   EXPECT_EQ(s.wrong_matches, 2);
@@ -57,7 +57,7 @@ TEST(AlignmentReport, MergedMissedAndUnmatchedObjectsAreCounted) {
   const std::vector<graph::Segment> now{seg({2, 3, 4}), seg({5, 6, 7, 8, 9}), seg({0, 1})};
   const std::vector<graph::Segment> goal{seg({2, 3, 4}), seg({5, 6, 7}), seg({8, 9})};
   // Object 1 paired correctly; the merged segment left unmatched.
-  const auto r = train::score_alignment(kIds, now, kIds, goal, matches({{0, 0}}));
+  const auto r = plan::score_alignment(kIds, now, kIds, goal, matches({{0, 0}}));
   EXPECT_EQ(r.objects_seen, 3);
   EXPECT_EQ(r.correct, 1);
   EXPECT_EQ(r.unmatched, 1);  // object 2: segments in both views, none matched
@@ -66,7 +66,7 @@ TEST(AlignmentReport, MergedMissedAndUnmatchedObjectsAreCounted) {
   EXPECT_EQ(r.merged_segments, 1);
   EXPECT_FALSE(r.all_correct());
   // A table fragment paired with an object is a wrong match that leaves that object wrong.
-  const auto s = train::score_alignment(kIds, now, kIds, goal, matches({{0, 0}, {2, 2}}));
+  const auto s = plan::score_alignment(kIds, now, kIds, goal, matches({{0, 0}, {2, 2}}));
   EXPECT_EQ(s.wrong_matches, 1);
   EXPECT_EQ(s.wrong, 1);
   EXPECT_EQ(s.missed, 0);
@@ -76,15 +76,15 @@ TEST(AlignmentReport, MergedMissedAndUnmatchedObjectsAreCounted) {
   // An object that one render does not see is not counted.
   std::vector<std::int32_t> hidden = kIds;
   hidden[8] = hidden[9] = 0;
-  const auto h = train::score_alignment(kIds, now, hidden, {seg({2, 3, 4}), seg({5, 6, 7})},
-                                        matches({{0, 0}, {1, 1}}));
+  const auto h = plan::score_alignment(kIds, now, hidden, {seg({2, 3, 4}), seg({5, 6, 7})},
+                                       matches({{0, 0}, {1, 1}}));
   EXPECT_EQ(h.objects_seen, 2);
   EXPECT_EQ(h.correct, 2);
-  EXPECT_THROW(train::score_alignment(kIds, {seg({10})}, kIds, goal, matches({})), Error);
+  EXPECT_THROW(plan::score_alignment(kIds, {seg({10})}, kIds, goal, matches({})), Error);
 }
 
 TEST(AlignmentReport, SummaryTotalsAndShares) {
-  train::ProblemAlignment a, b;
+  plan::ProblemAlignment a, b;
   a.objects_seen = 3;
   a.correct = 3;
   a.iou_sum = 6;
@@ -97,7 +97,7 @@ TEST(AlignmentReport, SummaryTotalsAndShares) {
   b.iou_sum = 2;
   b.iou_count = 4;
   b.segment_ms = 3;
-  const auto r = train::summarize({a, b});
+  const auto r = plan::summarize({a, b});
   EXPECT_DOUBLE_EQ(r.problem_accuracy, 0.5);
   EXPECT_DOUBLE_EQ(r.object_accuracy, 4.0 / 5.0);
   EXPECT_DOUBLE_EQ(r.mean_iou, 8.0 / 10.0);
@@ -119,12 +119,12 @@ TEST(AlignmentReport, EndToEndOnAGeneratedDataset) {
   run.progress_bar = false;
   sim::run_datagen(p, run);
 
-  train::AlignBenchOptions o;
+  plan::AlignBenchOptions o;
   o.data = dir.string();
   o.segmentation.method = graph::SegmentationMethod::kOracle;
   o.problems = 4;
   o.show_progress = false;
-  const auto r = train::run_alignment_bench(o);
+  const auto r = plan::run_alignment_bench(o);
   ASSERT_EQ(r.problems.size(), 4u);
   EXPECT_GE(r.objects_seen, 8);  // 12 objects; the camera may miss a few
   // The oracle's segments are the renderer's objects: perfect IoU, nothing missed or merged.
@@ -136,7 +136,7 @@ TEST(AlignmentReport, EndToEndOnAGeneratedDataset) {
   EXPECT_GT(r.object_accuracy, 0.5);
   // Deterministic whatever the number of workers.
   o.jobs = 2;
-  const auto r2 = train::run_alignment_bench(o);
+  const auto r2 = plan::run_alignment_bench(o);
   EXPECT_EQ(r2.correct, r.correct);
   EXPECT_EQ(r2.wrong_matches, r.wrong_matches);
   for (std::size_t i = 0; i < r.problems.size(); ++i)
@@ -145,14 +145,14 @@ TEST(AlignmentReport, EndToEndOnAGeneratedDataset) {
   // the simulator: see graph/CMakeLists.txt on symbol interposition).
   o.segmentation.method = graph::SegmentationMethod::kPcl;
   o.noise.sigma_const = 0.001;
-  const auto rp = train::run_alignment_bench(o);
+  const auto rp = plan::run_alignment_bench(o);
   EXPECT_EQ(rp.objects_seen, r.objects_seen);
   EXPECT_GT(rp.mean_iou, 0.8);
   EXPECT_LT(rp.mean_iou, 1.0);  // the crop above the table costs every object its bottom
   EXPECT_GT(rp.object_accuracy, 0.5);
   // Noise must come with its parameters in range.
   o.noise.sigma_const = -1;
-  EXPECT_THROW(train::run_alignment_bench(o), Error);
+  EXPECT_THROW(plan::run_alignment_bench(o), Error);
   fs::remove_all(dir);
 }
 

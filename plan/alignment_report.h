@@ -21,7 +21,7 @@
 #include "graph/segmentation.h"
 #include "sim/camera.h"
 
-namespace nerp::train {
+namespace nerp::plan {
 
 struct AlignBenchOptions {
   std::string data;                        // dataset folder (nerp datagen)
@@ -88,4 +88,4 @@ AlignmentReport run_alignment_bench(const AlignBenchOptions& opts);
 std::string format_table(const AlignBenchOptions& opts, const AlignmentReport& r);
 std::string to_json(const AlignBenchOptions& opts, const AlignmentReport& r);
 
-}  // namespace nerp::train
+}  // namespace nerp::plan

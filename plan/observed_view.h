@@ -10,7 +10,7 @@
 #include "sim/camera.h"
 #include "sim/world.h"
 
-namespace nerp::train {
+namespace nerp::plan {
 
 struct ViewParams {
   sim::CameraIntrinsics camera;  // full-resolution intrinsics (configs: camera.*)
@@ -24,4 +24,4 @@ struct ViewParams {
 graph::ObservedCloud render_view(const sim::World& world, const Eigen::Isometry3d& camera_pose,
                                  const ViewParams& params, Rng* noise_rng);
 
-}  // namespace nerp::train
+}  // namespace nerp::plan

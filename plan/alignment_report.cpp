@@ -1,4 +1,4 @@
-#include "train/alignment_report.h"
+#include "plan/alignment_report.h"
 
 #include <algorithm>
 #include <atomic>
@@ -15,25 +15,19 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "core/rng.h"
+#include "core/stats.h"
 #include "graph/segmentation_iou.h"
+#include "plan/observed_view.h"
 #include "sim/dataset_reader.h"
 #include "sim/scene.h"
-#include "train/observed_view.h"
 
-namespace nerp::train {
+namespace nerp::plan {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // What the renderer says about one view and its segments.
@@ -176,9 +170,12 @@ AlignmentReport summarize(std::vector<ProblemAlignment> problems) {
   r.object_accuracy =
       r.objects_seen ? static_cast<double>(r.correct) / static_cast<double>(r.objects_seen) : 0;
   r.mean_iou = iou_count ? iou_sum / static_cast<double>(iou_count) : 0;
-  r.render_ms = median(render);
-  r.segment_ms = median(seg);
-  r.align_ms = median(align);
+  // No problems, no times: 0 rather than core/stats' error, so that an empty report prints.
+  if (!r.problems.empty()) {
+    r.render_ms = median(render);
+    r.segment_ms = median(seg);
+    r.align_ms = median(align);
+  }
   return r;
 }
 
@@ -344,4 +341,4 @@ std::string to_json(const AlignBenchOptions& o, const AlignmentReport& r) {
   return j.dump(2) + "\n";
 }
 
-}  // namespace nerp::train
+}  // namespace nerp::plan

@@ -1,8 +1,8 @@
-#include "train/observed_view.h"
+#include "plan/observed_view.h"
 
 #include "core/error.h"
 
-namespace nerp::train {
+namespace nerp::plan {
 
 graph::ObservedCloud render_view(const sim::World& world, const Eigen::Isometry3d& camera_pose,
                                  const ViewParams& params, Rng* noise_rng) {
@@ -19,4 +19,4 @@ graph::ObservedCloud render_view(const sim::World& world, const Eigen::Isometry3
   return out;
 }
 
-}  // namespace nerp::train
+}  // namespace nerp::plan
