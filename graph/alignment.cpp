@@ -9,11 +9,30 @@
 
 namespace nerp::graph {
 
+AlignmentParams AlignmentParams::from_config(const Config& f, const AlignmentParams& defaults) {
+  AlignmentParams a = defaults;
+  ObjectDescriptorParams& d = a.descriptor;
+  constexpr int kBins = ObjectDescriptorParams::kMaxBins;
+  a.max_cost = f.get_double("max_cost", a.max_cost, kMinMaxCost, 1.0);
+  d.hue_bins = f.get_int("hue_bins", d.hue_bins, 1, kBins);
+  d.sat_bins = f.get_int("sat_bins", d.sat_bins, 1, kBins);
+  d.value_bins = f.get_int("value_bins", d.value_bins, 1, kBins);
+  d.weight_hue_sat = f.get_double("weight_hue_sat", d.weight_hue_sat, 0.0);
+  d.weight_value = f.get_double("weight_value", d.weight_value, 0.0);
+  d.weight_shape = f.get_double("weight_shape", d.weight_shape, 0.0);
+  try {
+    a.validate();  // what the ranges cannot say: finite weights with a positive sum
+  } catch (const Error& e) {
+    throw Error(where(f.file(), f.path()) + ": " + e.what());
+  }
+  return a;
+}
+
 void AlignmentParams::validate() const {
   descriptor.validate();
   NERP_CHECK(
-      std::isfinite(max_cost) && max_cost > 0 && max_cost <= 1,
-      "AlignmentParams.max_cost: expected a value in (0, 1], got " + std::to_string(max_cost));
+      std::isfinite(max_cost) && max_cost >= kMinMaxCost && max_cost <= 1,
+      "AlignmentParams.max_cost: expected a value in [1e-09, 1], got " + std::to_string(max_cost));
 }
 
 MatD descriptor_cost_matrix(const std::vector<ObjectDescriptor>& current,

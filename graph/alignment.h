@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/config.h"
 #include "core/tensor.h"
 #include "graph/object_descriptor.h"
 #include "graph/segment.h"
@@ -17,8 +18,14 @@ namespace nerp::graph {
 
 struct AlignmentParams {
   ObjectDescriptorParams descriptor;
-  double max_cost = 0.5;  // pairs costing more are never matched; in (0, 1], 1 = no gating
+  double max_cost = 0.5;  // pairs costing more are never matched; in [kMinMaxCost, 1], 1 = none
+  static constexpr double kMinMaxCost = 1e-9;
 
+  // Keys max_cost and the descriptor's fields (hue_bins, sat_bins, value_bins, weight_hue_sat,
+  // weight_value, weight_shape) of a `features` section, in validate()'s ranges; absent keys
+  // keep `defaults`. Read by planning (episode.perception.features) and training
+  // (data.features) alike. Throws nerp::Error naming the file and key.
+  static AlignmentParams from_config(const Config& features, const AlignmentParams& defaults);
   void validate() const;  // throws nerp::Error naming the field
 };
 

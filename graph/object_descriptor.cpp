@@ -72,9 +72,9 @@ double relative_difference(float a, float b) {
 
 void ObjectDescriptorParams::validate() const {
   auto bins = [](const char* name, int v) {
-    NERP_CHECK(v >= 1 && v <= 360, std::string("ObjectDescriptorParams.") + name +
-                                       ": expected a bin count in [1, 360], got " +
-                                       std::to_string(v));
+    NERP_CHECK(v >= 1 && v <= kMaxBins,
+               std::string("ObjectDescriptorParams.") + name + ": expected a bin count in [1, " +
+                   std::to_string(kMaxBins) + "], got " + std::to_string(v));
   };
   bins("hue_bins", hue_bins);
   bins("sat_bins", sat_bins);

@@ -26,7 +26,10 @@ struct ObjectDescriptorParams {
   double weight_value = 0.25;
   double weight_shape = 1.0;
 
-  void validate() const;  // throws nerp::Error naming the field: bins >= 1, weights >= 0, sum > 0
+  static constexpr int kMaxBins = 360;  // per histogram axis
+
+  // throws nerp::Error naming the field: bins in [1, kMaxBins], weights finite >= 0, sum > 0.
+  void validate() const;
 };
 
 struct ObjectDescriptor {

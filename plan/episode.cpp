@@ -12,15 +12,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-sim::Range get_range(const Config& c, const std::string& key, sim::Range def, double lo,
-                     double hi) {
-  const std::vector<double> v = c.get_double_list(key, {def.lo, def.hi}, lo, hi);
-  const std::string name = where(c.file(), c.path().empty() ? key : c.path() + "." + key);
-  NERP_CHECK(v.size() == 2 && v[0] <= v[1], name + ": expected [lo, hi] with lo <= hi, got " +
-                                                std::to_string(v.size()) + " values");
-  return {v[0], v[1]};
-}
-
 // A reference point of each object in its own frame (the mean of its rendering mesh's
 // vertices), so that position errors also see a tipped-over object.
 std::vector<Eigen::Vector3d> local_centres(const sim::SceneSpec& scene) {
@@ -35,25 +26,12 @@ std::vector<Eigen::Vector3d> local_centres(const sim::SceneSpec& scene) {
 }  // namespace
 
 EpisodeParams EpisodeParams::from_config(const Config& s) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   EpisodeParams p;
   p.perception = PerceptionParams::from_config(s.section("perception"));
   const Config cam = s.section("camera");
-  sim::CameraIntrinsics& c = p.view.camera;
-  c.width = cam.get_int("width", c.width, 1, 16384);
-  c.height = cam.get_int("height", c.height, 1, 16384);
-  c.fx = cam.get_double("fx", c.fx, 1e-6, kInf);
-  c.fy = cam.get_double("fy", c.fy, 1e-6, kInf);
-  c.cx = cam.get_double("cx", c.cx);
-  c.cy = cam.get_double("cy", c.cy);
-  p.poses.distance = get_range(cam, "distance", p.poses.distance, 1e-3, 100);
-  p.poses.elevation_deg = get_range(cam, "elevation_deg", p.poses.elevation_deg, 1e-3, 90);
-  p.poses.azimuth_deg = get_range(cam, "azimuth_deg", p.poses.azimuth_deg, -360, 360);
-  p.poses.look_at_jitter = cam.get_double("look_at_jitter", p.poses.look_at_jitter, 0, 10);
-  const Config noise = cam.section("noise");
-  p.view.render.noise.sigma_const = noise.get_double("sigma_const", 0, 0, 1);
-  p.view.render.noise.sigma_quad = noise.get_double("sigma_quad", 0, 0, 1);
-  p.view.render.noise.dropout = noise.get_double("dropout", 0, 0, 1);
+  p.view.camera = sim::CameraIntrinsics::from_config(cam, p.view.camera);
+  p.poses = sim::CameraPoseRanges::from_config(cam, p.poses);
+  p.view.render.noise = sim::DepthNoise::from_config(cam.section("noise"));
   p.view.render_scale = s.get_double("render_scale", p.view.render_scale, 0.01, 1.0);
   p.new_pose_per_observation = s.get_bool("new_pose_per_observation", false);
   p.horizon = s.get_string("horizon", "2k", {"2k", "k+1"}) == "2k" ? HorizonMode::kTwiceObjects
@@ -63,11 +41,6 @@ EpisodeParams EpisodeParams::from_config(const Config& s) {
   NERP_CHECK(!p.thresholds.empty(),
              where(s.file(), s.path().empty() ? "thresholds" : s.path() + ".thresholds") +
                  ": expected at least one radius");
-  try {
-    c.validate();
-  } catch (const Error& e) {
-    throw Error(where(s.file(), cam.path()) + ": " + e.what());
-  }
   return p;
 }
 

@@ -70,20 +70,7 @@ PerceptionParams PerceptionParams::from_config(const Config& section) {
           : graph::NodePosition::Kind::kCentroid;
   p.node_position.top_band = section.get_double("top_band", p.node_position.top_band, 0.0, 1.0);
   p.registration = RegistrationParams::from_config(section.section("registration"));
-  const Config f = section.section("features");
-  graph::ObjectDescriptorParams& d = p.features.descriptor;
-  p.features.max_cost = f.get_double("max_cost", p.features.max_cost, 1e-9, 1.0);
-  d.hue_bins = f.get_int("hue_bins", d.hue_bins, 1, 360);
-  d.sat_bins = f.get_int("sat_bins", d.sat_bins, 1, 256);
-  d.value_bins = f.get_int("value_bins", d.value_bins, 1, 256);
-  d.weight_hue_sat = f.get_double("weight_hue_sat", d.weight_hue_sat, 0.0);
-  d.weight_value = f.get_double("weight_value", d.weight_value, 0.0);
-  d.weight_shape = f.get_double("weight_shape", d.weight_shape, 0.0);
-  try {
-    p.features.validate();
-  } catch (const Error& e) {
-    throw Error(where(section.file(), f.path()) + ": " + e.what());
-  }
+  p.features = graph::AlignmentParams::from_config(section.section("features"), p.features);
   return p;
 }
 

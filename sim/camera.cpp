@@ -22,11 +22,51 @@ std::uint8_t to_byte(double c) {
 
 }  // namespace
 
+namespace {
+constexpr int kMaxPixels = 16384;
+constexpr double kMinFocal = 1e-6;
+}  // namespace
+
+CameraIntrinsics CameraIntrinsics::from_config(const Config& s, const CameraIntrinsics& defaults) {
+  CameraIntrinsics c = defaults;
+  c.width = s.get_int("width", c.width, 1, kMaxPixels);
+  c.height = s.get_int("height", c.height, 1, kMaxPixels);
+  c.fx = s.get_double("fx", c.fx, kMinFocal);
+  c.fy = s.get_double("fy", c.fy, kMinFocal);
+  c.cx = s.get_double("cx", c.cx);
+  c.cy = s.get_double("cy", c.cy);
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    throw Error(where(s.file(), s.path()) + ": " + e.what());
+  }
+  return c;
+}
+
 void CameraIntrinsics::validate() const {
-  NERP_CHECK(width > 0 && height > 0, "camera.width/height: expected positive pixel counts, got " +
-                                          std::to_string(width) + " x " + std::to_string(height));
-  NERP_CHECK(fx > 0 && fy > 0,
-             "camera.fx/fy: expected positive focal lengths, got " + num(fx) + ", " + num(fy));
+  NERP_CHECK(width >= 1 && width <= kMaxPixels && height >= 1 && height <= kMaxPixels,
+             "camera.width/height: expected pixel counts in [1, " + std::to_string(kMaxPixels) +
+                 "], got " + std::to_string(width) + " x " + std::to_string(height));
+  NERP_CHECK(fx >= kMinFocal && fy >= kMinFocal && std::isfinite(fx) && std::isfinite(fy),
+             "camera.fx/fy: expected finite focal lengths >= " + num(kMinFocal) + ", got " +
+                 num(fx) + ", " + num(fy));
+}
+
+CameraPoseRanges CameraPoseRanges::from_config(const Config& s, const CameraPoseRanges& defaults) {
+  CameraPoseRanges r = defaults;
+  r.distance = read_range(s, "distance", r.distance, 1e-3, 100);
+  r.elevation_deg = read_range(s, "elevation_deg", r.elevation_deg, 1e-3, 90);
+  r.azimuth_deg = read_range(s, "azimuth_deg", r.azimuth_deg, -360, 360);
+  r.look_at_jitter = s.get_double("look_at_jitter", r.look_at_jitter, 0, 10);
+  return r;
+}
+
+DepthNoise DepthNoise::from_config(const Config& s) {
+  DepthNoise n;
+  n.sigma_const = s.get_double("sigma_const", 0, 0, 1);
+  n.sigma_quad = s.get_double("sigma_quad", 0, 0, 1);
+  n.dropout = s.get_double("dropout", 0, 0, 1);
+  return n;
 }
 
 CameraIntrinsics CameraIntrinsics::scaled(double f) const {

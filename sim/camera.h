@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "core/config.h"
 #include "core/rng.h"
 #include "core/tensor.h"
 #include "sim/scene_sampler.h"
@@ -18,7 +19,12 @@ struct CameraIntrinsics {
   int width = 640, height = 480;
   double fx = 600, fy = 600, cx = 319.5, cy = 239.5;
 
-  void validate() const;  // throws nerp::Error naming the field and value
+  // Keys as the fields (a config's `camera` section); absent keys keep `defaults`. The ranges
+  // are validate()'s. Throws nerp::Error "<file>: <section>: ..." naming the key.
+  static CameraIntrinsics from_config(const Config& camera, const CameraIntrinsics& defaults);
+  // width, height in [1, 16384] pixels, fx, fy >= 1e-6 (and finite); throws nerp::Error naming
+  // the field and value.
+  void validate() const;
   // The same camera at a lower resolution (factor in (0, 1]): datagen may render smaller.
   CameraIntrinsics scaled(double factor) const;
 };
@@ -29,6 +35,10 @@ struct CameraPoseRanges {
   Range elevation_deg{40, 75};   // above the table plane
   Range azimuth_deg{-180, 180};  // about the table's z axis, from +x
   double look_at_jitter = 0.05;  // look-at point uniform in +-this (x, y), metres
+
+  // Keys distance, elevation_deg, azimuth_deg ([lo, hi] each) and look_at_jitter of a
+  // `camera` section; absent keys keep `defaults`. Throws nerp::Error naming file and key.
+  static CameraPoseRanges from_config(const Config& camera, const CameraPoseRanges& defaults);
 };
 
 struct DepthNoise {
@@ -36,6 +46,9 @@ struct DepthNoise {
   double sigma_quad = 0;   // metres per metre^2 of depth (structured-light style growth)
   double dropout = 0;      // probability that a pixel returns no depth
   bool enabled() const { return sigma_const > 0 || sigma_quad > 0 || dropout > 0; }
+
+  // Keys as the fields, each in [0, 1], of a `camera.noise` section (absent: 0, no noise).
+  static DepthNoise from_config(const Config& noise);
 };
 
 struct RenderParams {

@@ -3,30 +3,14 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "sim/camera.h"
 
 namespace nerp::sim {
-namespace {
-
-// A [lo, hi] pair with lo_min <= lo <= hi.
-Range get_range(const Config& c, const std::string& key, Range def, double lo_min,
-                double hi_max = std::numeric_limits<double>::infinity()) {
-  const std::vector<double> v = c.get_double_list(key, {def.lo, def.hi}, lo_min, hi_max);
-  const std::string name = where(c.file(), c.path().empty() ? key : c.path() + "." + key);
-  NERP_CHECK(v.size() == 2,
-             name + ": expected [lo, hi], got " + std::to_string(v.size()) + " values");
-  NERP_CHECK(v[0] <= v[1], name + ": expected lo <= hi, got [" + std::to_string(v[0]) + ", " +
-                               std::to_string(v[1]) + "]");
-  return {v[0], v[1]};
-}
-
-}  // namespace
-
 std::int64_t DatagenParams::num_shards() const {
   return (problems + problems_per_shard - 1) / problems_per_shard;
 }
 
 DatagenParams DatagenParams::from_config(const Config& root) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   DatagenParams p;
   p.seed = static_cast<std::uint64_t>(root.get_int64("seed", 0, 0));
   p.problems = root.get_int64("problems", 7000, 1, 100'000'000);
@@ -51,8 +35,8 @@ DatagenParams DatagenParams::from_config(const Config& root) {
 
   const Config sc = root.section("scene");
   p.scene.num_objects = sc.get_int("num_objects", 5, 2, 8);
-  p.scene.table_size_x = get_range(sc, "table_size_x", {0.6, 0.9}, 1e-3, 100);
-  p.scene.table_size_y = get_range(sc, "table_size_y", {0.45, 0.7}, 1e-3, 100);
+  p.scene.table_size_x = read_range(sc, "table_size_x", {0.6, 0.9}, 1e-3, 100);
+  p.scene.table_size_y = read_range(sc, "table_size_y", {0.45, 0.7}, 1e-3, 100);
   p.scene.table_thickness = sc.get_double("table_thickness", 0.04, 1e-4, 10);
   p.scene.min_gap = sc.get_double("min_gap", 0.01, 0, 1);
   p.scene.edge_margin = sc.get_double("edge_margin", 0.01, 0, 1);
@@ -69,23 +53,10 @@ DatagenParams DatagenParams::from_config(const Config& root) {
   p.expert.reselect_each_step = ex.get_bool("reselect_each_step", false);
 
   const Config cam = root.section("camera");
-  CameraIntrinsics full;
-  full.width = cam.get_int("width", 640, 1, 16384);
-  full.height = cam.get_int("height", 480, 1, 16384);
-  full.fx = cam.get_double("fx", 600, 1e-6, kInf);
-  full.fy = cam.get_double("fy", 600, 1e-6, kInf);
-  full.cx = cam.get_double("cx", 319.5);
-  full.cy = cam.get_double("cy", 239.5);
-  p.full_camera = full;
-  p.camera = full.scaled(render_scale);
-  p.camera_poses.distance = get_range(cam, "distance", {0.7, 1.1}, 1e-3, 100);
-  p.camera_poses.elevation_deg = get_range(cam, "elevation_deg", {40, 75}, 1e-3, 90);
-  p.camera_poses.azimuth_deg = get_range(cam, "azimuth_deg", {-180, 180}, -360, 360);
-  p.camera_poses.look_at_jitter = cam.get_double("look_at_jitter", 0.05, 0, 10);
-  const Config noise = cam.section("noise");
-  p.render.noise.sigma_const = noise.get_double("sigma_const", 0, 0, 1);
-  p.render.noise.sigma_quad = noise.get_double("sigma_quad", 0, 0, 1);
-  p.render.noise.dropout = noise.get_double("dropout", 0, 0, 1);
+  p.full_camera = CameraIntrinsics::from_config(cam, CameraIntrinsics{});
+  p.camera = p.full_camera.scaled(render_scale);
+  p.camera_poses = CameraPoseRanges::from_config(cam, CameraPoseRanges{});
+  p.render.noise = DepthNoise::from_config(cam.section("noise"));
 
   // The remaining checks (objects that cannot fit on the largest table, ...) live with the
   // sampler; they name the key but not the file, so the file is added here.

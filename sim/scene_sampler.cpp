@@ -26,6 +26,16 @@ void check_range(const Range& r, const char* name) {
 
 }  // namespace
 
+Range read_range(const Config& c, const std::string& key, Range def, double lo_min, double hi_max) {
+  const std::vector<double> v = c.get_double_list(key, {def.lo, def.hi}, lo_min, hi_max);
+  const std::string name = where(c.file(), c.path().empty() ? key : c.path() + "." + key);
+  NERP_CHECK(v.size() == 2,
+             name + ": expected [lo, hi], got " + std::to_string(v.size()) + " values");
+  NERP_CHECK(v[0] <= v[1], name + ": expected lo <= hi, got [" + std::to_string(v[0]) + ", " +
+                               std::to_string(v[1]) + "]");
+  return {v[0], v[1]};
+}
+
 void SceneSamplerParams::validate() const {
   NERP_CHECK(
       num_objects >= 2 && num_objects <= 8,

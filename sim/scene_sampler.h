@@ -3,8 +3,11 @@
 // yaw) on a table of random size; the target gives every object the place of another one (a
 // derangement), so each goal is occupied at the start. A problem whose target arrangement
 // cannot be made collision-free within the attempt limits is reported as a failure, never a hang.
+#include <limits>
 #include <optional>
+#include <string>
 
+#include "core/config.h"
 #include "core/rng.h"
 #include "sim/scene.h"
 #include "sim/shape_sampler.h"
@@ -14,6 +17,11 @@ namespace nerp::sim {
 struct Range {
   double lo, hi;
 };
+
+// `key: [lo, hi]` of section c (absent: def), both within [lo_min, hi_max] and lo <= hi.
+// Throws nerp::Error "<file>: <section>.<key>: ..." otherwise.
+Range read_range(const Config& c, const std::string& key, Range def, double lo_min,
+                 double hi_max = std::numeric_limits<double>::infinity());
 
 struct SceneSamplerParams {
   int num_objects = 5;  // 2..8

@@ -27,20 +27,8 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
           : graph::NodePosition::Kind::kCentroid;
   c.samples.node_position.top_band =
       d.get_double("top_band", c.samples.node_position.top_band, 0.0, 1.0);
-  const Config f = d.section("features");
-  graph::AlignmentParams& a = c.samples.features;
-  a.max_cost = f.get_double("max_cost", a.max_cost, 1e-9, 1.0);
-  a.descriptor.hue_bins = f.get_int("hue_bins", a.descriptor.hue_bins, 1, 360);
-  a.descriptor.sat_bins = f.get_int("sat_bins", a.descriptor.sat_bins, 1, 360);
-  a.descriptor.value_bins = f.get_int("value_bins", a.descriptor.value_bins, 1, 360);
-  a.descriptor.weight_hue_sat = f.get_double("weight_hue_sat", a.descriptor.weight_hue_sat, 0.0);
-  a.descriptor.weight_value = f.get_double("weight_value", a.descriptor.weight_value, 0.0);
-  a.descriptor.weight_shape = f.get_double("weight_shape", a.descriptor.weight_shape, 0.0);
-  try {
-    a.validate();
-  } catch (const Error& e) {
-    throw Error(where(cfg.file(), "data.features") + ": " + e.what());
-  }
+  c.samples.features =
+      graph::AlignmentParams::from_config(d.section("features"), c.samples.features);
   return c;
 }
 
