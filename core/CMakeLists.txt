@@ -1,4 +1,5 @@
-# core/: the bottom layer. Depends on Eigen, yaml-cpp, nlohmann-json only.
+# core/: the bottom layer. Depends on Eigen, yaml-cpp, nlohmann-json, and (PRIVATE, inside
+# core/png.cpp only) OpenCV's PNG codec.
 file(GLOB NERP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_core STATIC ${NERP_CORE_SOURCES})
 target_include_directories(nerp_core PUBLIC ${CMAKE_SOURCE_DIR})
@@ -7,6 +8,10 @@ target_link_libraries(nerp_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlo
 if(NERP_OPENMP)
   target_link_libraries(nerp_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# core/png.cpp: the one PNG writer (encode in memory, then atomic_write).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+target_link_libraries(nerp_core PRIVATE ${OpenCV_LIBS})
+target_include_directories(nerp_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # Only log.cpp sees the version and revision: a PUBLIC definition would recompile every file of
 # every module whenever the git revision changes (each commit). The revision is read at build
 # time (cmake/git_rev.cmake writes generated/nerp_git_rev.h only when it changed).

@@ -1,15 +1,14 @@
 #include "plan/eval_chart.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/png.h"
 
 namespace nerp::plan {
 namespace {
@@ -119,13 +118,7 @@ void write_results_chart(const EvalSummary& s, const std::string& png_path) {
       cv::fillConvexPoly(img, diamond, ink, cv::LINE_AA);
     }
   }
-  std::vector<unsigned char> png;
-  try {
-    NERP_CHECK(cv::imencode(".png", img, png), png_path + ": cannot encode PNG");
-  } catch (const cv::Exception& e) {
-    throw Error(png_path + ": cannot encode PNG: " + e.what());
-  }
-  atomic_write(png_path, png.data(), png.size());
+  write_png(png_path, img.data, img.rows, img.cols, img.channels(), img.step);
 }
 
 }  // namespace nerp::plan

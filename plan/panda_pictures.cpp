@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 // Video needs OpenCV's videoio, which plan/CMakeLists.txt links only when it defines
 // NERP_WITH_VIDEOIO; without it the frames are PNGs only and video_error() says so.
@@ -13,6 +12,7 @@
 #endif
 
 #include "core/error.h"
+#include "core/png.h"
 #include "sim/panda_body.h"
 
 namespace nerp::plan {
@@ -222,13 +222,7 @@ void PandaPictureWriter::write_step(int step, const sim::PandaConfig& robot,
     char name[48];
     std::snprintf(name, sizeof name, "step-%02d-%03d.png", step, shown++);
     const std::string path = (fs::path(m.dir) / name).string();
-    bool ok = false;
-    try {
-      ok = cv::imwrite(path, bgr);
-    } catch (const cv::Exception& e) {
-      throw Error(path + ": cannot write the picture: " + e.what());
-    }
-    NERP_CHECK(ok, path + ": cannot write the picture");
+    write_png(path, bgr.data, bgr.rows, bgr.cols, bgr.channels(), bgr.step);
     ++m.pngs;
     m.to_video(bgr);
   }

@@ -1,13 +1,13 @@
 #include "plan/plan_pictures.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/png.h"
 #include "sim/problem_render.h"
 
 namespace nerp::plan {
@@ -17,13 +17,7 @@ const cv::Scalar kGoal(40, 160, 40), kStorage(0, 140, 255), kReject(40, 40, 220)
     kAccept(60, 180, 60), kInk(20, 20, 20);
 
 void save(const std::string& path, const cv::Mat& img) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception& e) {
-    throw Error(path + ": cannot write PNG: " + e.what());
-  }
-  if (!ok) throw Error(path + ": cannot write PNG");
+  write_png(path, img.data, img.rows, img.cols, img.channels(), img.step);
 }
 
 cv::Scalar bgr(const Eigen::Vector3f& rgb) {

@@ -1,25 +1,19 @@
 #include "sim/problem_pictures.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/png.h"
 
 namespace nerp::sim {
 namespace {
 
 void save(const std::string& path, const cv::Mat& img) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception& e) {
-    throw Error(path + ": cannot write PNG: " + e.what());
-  }
-  if (!ok) throw Error(path + ": cannot write PNG");
+  write_png(path, img.data, img.rows, img.cols, img.channels(), img.step);
 }
 
 cv::Scalar bgr(const Eigen::Vector3f& rgb) {

@@ -10,6 +10,8 @@ function(nerp_module_tests module)
   endif()
   add_executable(test_${module} ${sources})
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest_main)
+  # Shared helpers as "support/<file>.h" (tests/support/).
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # As for the nerp executable (tools/CMakeLists.txt): an Eigen function a test instantiates out
   # of line (aligned_malloc under -march=native) must not be exported, or libpcl binds to it.
   target_compile_options(test_${module} PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden)

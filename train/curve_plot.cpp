@@ -6,12 +6,12 @@
 #include <limits>
 #include <map>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
 
 #include "core/error.h"
+#include "core/png.h"
 
 namespace nerp::train {
 namespace {
@@ -175,10 +175,7 @@ void plot_curve_panels(const std::string& metrics_csv, const std::string& png_pa
     const int x = static_cast<int>(p % 2) * w, y = static_cast<int>(p / 2) * h;
     draw_panel(img, {x, y, w, h}, panels[p].title, series, panels[p].log_y);
   }
-  // Through a temp file and rename, like every other output.
-  const std::string tmp = png_path + ".tmp.png";
-  NERP_CHECK(cv::imwrite(tmp, img), png_path + ": cannot write PNG");
-  NERP_CHECK(std::rename(tmp.c_str(), png_path.c_str()) == 0, png_path + ": cannot rename");
+  write_png(png_path, img.data, img.rows, img.cols, img.channels(), img.step);
 }
 
 void plot_training_curves(const std::string& metrics_csv, const std::string& png_path) {

@@ -1,8 +1,6 @@
 #!/usr/bin/env bash
 # nerp bench train-step end to end: it runs, reports what it measured, and rejects bad options.
-set -u
-nerp="$1"
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 out=$("$nerp" bench train-step --batch 4 --objects 3 --steps 2 --warmup 1 2>&1) || fail "small run failed: $out"
 for word in "median" "graphs/s" "GFLOP/s achieved" "GEMM peak" "of peak" "peak memory"; do

@@ -1,13 +1,8 @@
 #!/usr/bin/env bash
 # nerp datagen / render / bench datagen end to end: same bytes whatever --jobs, resume redoes
 # only what is missing, bad configs fail before any work naming the key, pictures are written.
-set -u
-nerp="$1"
-fail() { echo "FAIL: $*"; exit 1; }
-here=$(cd "$(dirname "$0")" && pwd)
-config="$here/../../configs/datagen.yaml"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/../support/cli.bash" "$@"
+config="$root/configs/datagen.yaml"
 small=(--config "$config" --problems 12 -q scene.num_objects=3
        datagen.problems_per_shard=4 datagen.render_scale=0.25 datagen.points_per_object=64)
 sums() { (cd "$1" && sha256sum shard-*.h5); }

@@ -2,13 +2,7 @@
 # nerp eval end to end on a tiny problem set (2 problems of 2 objects, 1 seed, the expert and the
 # heuristic with the geometric collision test): results written, reruns refused without
 # --resume, resume runs nothing new, a missing set names its datagen command, exit codes.
-set -u
-nerp="$1"
-fail() { echo "FAIL: $*"; exit 1; }
-here=$(cd "$(dirname "$0")" && pwd)
-root="$here/../.."
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 "$nerp" eval --help >"$tmp/help" 2>&1 || fail "eval --help failed"
 for w in --config --out --jobs --resume --allow-version-change problems=50 results.md; do

@@ -3,12 +3,7 @@
 # model keys (scene-centred inputs, relative moves) are measured on a tiny generated dataset;
 # the report, nets.json and nets.png are written, the same seed gives the same bytes, and bad
 # input is refused with a message naming what is wrong.
-set -u
-nerp="$1"
-root="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 "$nerp" datagen --config "$root/configs/datagen.yaml" --out "$tmp/data" --problems 4 --seed 7 \
   --jobs 1 --quiet scene.num_objects=4 datagen.render_scale=0.25 datagen.points_per_object=64 \

@@ -2,12 +2,7 @@
 # nerp plan end to end on a tiny generated dataset with tiny, barely trained networks: the run
 # writes its log and pictures, the same seed gives the same decisions, a scene file works, and
 # bad input is refused with a clear message. `nerp bench plan` runs too.
-set -u
-nerp="$1"
-root="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 "$nerp" datagen --config "$root/configs/datagen.yaml" --out "$tmp/data" --problems 4 --seed 5 \
   --jobs 1 --quiet scene.num_objects=3 datagen.render_scale=0.25 datagen.points_per_object=32 \

@@ -3,12 +3,7 @@
 # moves out, plan.json names the executor and every step's failure mode, the arm's frames are
 # written; the executor can also come from the config, a bad name is refused, and
 # `nerp bench mppi` reports a control-step latency.
-set -u
-nerp="$1"
-root="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 cat >"$tmp/scene.yaml" <<'EOF'
 table: {size_x: 0.8, size_y: 0.6}

@@ -4,12 +4,7 @@
 # configs/plan/nerp.yaml) on a few small generated problems must solve them; the same run with
 # the core net's weights negated (a broken net) must not do as well, so the assertion is one a
 # broken net fails.
-set -u
-nerp="$1"
-root="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 "$nerp" datagen --config "$root/configs/datagen-val.yaml" --out "$tmp/eval/objects-5" -q \
   --problems 4 scene.num_objects=3 >"$tmp/log" 2>&1 || fail "datagen: $(cat "$tmp/log")"

@@ -2,12 +2,7 @@
 # nerp train with task: collision end to end on a tiny generated dataset: the run folder is
 # complete, a run extended with --resume equals a run that was never stopped (byte-identical
 # weights, same loss curve), and bad input is refused naming the file or key.
-set -u
-nerp="$1"
-root="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 "$nerp" datagen --config "$root/configs/datagen.yaml" --out "$tmp/data" --problems 4 --seed 5 \
   --jobs 1 --quiet scene.num_objects=3 datagen.render_scale=0.25 datagen.points_per_object=32 \

@@ -1,12 +1,7 @@
 #!/usr/bin/env bash
 # nerp train end to end on a tiny generated dataset: a run extended with --resume equals a run
 # that was never stopped (byte-identical weights, same loss curve), and bad input is refused.
-set -u
-nerp="$1"
-root="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../support/cli.bash" "$@"
 
 "$nerp" datagen --config "$root/configs/datagen.yaml" --out "$tmp/data" --problems 6 --seed 3 \
   --jobs 1 --quiet scene.num_objects=3 datagen.render_scale=0.25 datagen.points_per_object=32 \

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "core/atomic_file.h"
-#include "test_util.h"
+#include "support/test_util.h"
 
 namespace nerp {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "test_util.h"
+#include "support/test_util.h"
 
 namespace nerp {
 namespace {

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "core/atomic_file.h"
-#include "test_util.h"
+#include "support/test_util.h"
 
 namespace nerp::safetensors {
 namespace {

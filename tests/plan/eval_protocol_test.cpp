@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "../core/test_util.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "plan/eval_config.h"
 #include "plan/eval_harness.h"
 #include "sim/datagen_params.h"
+#include "support/test_util.h"
 
 namespace nerp::plan {
 namespace {

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "support/test_util.h"
 
 namespace nerp::plan {
 namespace {
@@ -446,15 +447,7 @@ TEST(Grasp, NeighbourInTheBowlBlocksTheRimThere) {
   }
 }
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(Grasp, BadInputIsAnError) {
   Rng rng(9);

@@ -15,6 +15,7 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "plan/smooth_noise.h"
+#include "support/test_util.h"
 
 namespace nerp::plan {
 namespace {
@@ -67,15 +68,7 @@ double mean_sq_second_difference(const MatD& X, int T) {
   return sum / static_cast<double>(n);
 }
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using test::error_of;
 
 TEST(SmoothNoise, PrecisionAndCovarianceMatchTheDefinition) {
   for (NoiseBoundary b : {NoiseBoundary::kFree, NoiseBoundary::kZero})

@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "core/log.h"
-#include "core/progress.h"
 #include "core/runtime.h"
+#include "core/stats.h"
 #include "plan/nerp_planner.h"
+#include "plan/plan_bench.h"
 #include "plan/plan_settings.h"
 #include "sim/dataset_reader.h"
-#include "sim/scene_sampler.h"
 #include "subcommands.h"
 #include "train/train_step_bench.h"
 
@@ -25,26 +25,6 @@ struct Args {
   long long seed = -1;
   bool quiet = false;
   std::vector<std::string> overrides;
-};
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
-
-struct Row {
-  int objects = 0, episodes = 0;
-  std::vector<int> successes;  // per success threshold
-  double actions = 0;          // summed over episodes
-  std::vector<double> total, perception, encoder, proposals, collision, goal;
-  double net_pairs = 0;
 };
 
 void run_bench(const Args& a) {
@@ -64,72 +44,18 @@ void run_bench(const Args& a) {
       st.planner.collision_points);
   plan::NerpPlanner planner(st.planner, models->planner_model(), models->collision_model());
   plan::TeleportExecutor teleport(st.teleport);
-
   std::unique_ptr<sim::DatasetReader> data;
-  std::vector<int> counts = a.objects;
   if (!a.data.empty()) {
     data = std::make_unique<sim::DatasetReader>(a.data);
     NERP_CHECK(data->size() > 0, a.data + ": the dataset holds no problems");
-    counts = {data->manifest().num_objects};
-    st.episode.view.camera = data->manifest().camera;
-    st.episode.view.render_scale = 1.0;
   }
   std::printf("%s: bench plan, %s, %d thread(s), %d decisions per size, %s\n",
               version_string().c_str(), planner.name().c_str(), runtime_threads(), a.decisions,
               data ? ("problems of " + a.data).c_str() : "generated scenes");
   std::printf("  %s\n  GEMM peak %.1f GFLOP/s (Eigen float 1600x512x512, same threads, median)\n",
               st.planner.summary().c_str(), peak);
-
-  std::vector<Row> rows;
-  for (const int k : counts) {
-    NERP_CHECK(k >= 2 && k <= 8, "--objects: expected counts in 2..8, got " + std::to_string(k));
-    Row row;
-    row.objects = k;
-    sim::SceneSamplerParams sp;
-    sp.num_objects = k;
-    sim::SceneSampler sampler(sp);
-    const Rng root = Rng(st.seed).split("bench-plan").split(static_cast<std::uint64_t>(k));
-    ProgressBar bar("plan " + std::to_string(k) + " objects", a.decisions);
-    if (a.quiet) ProgressBar::set_quiet(true);
-    const std::int64_t pairs0 = planner.collision_stats().net_pairs;
-    int decisions = 0;
-    for (std::int64_t i = 0; decisions < a.decisions && i < 10 * a.decisions; ++i) {
-      Rng rng = root.split(static_cast<std::uint64_t>(i));
-      sim::SceneSpec scene;
-      Eigen::Isometry3d pose;
-      if (data) {
-        const sim::Problem p = data->load(i % data->size());
-        scene = p.scene;
-        pose = p.observations.at(0).camera_pose;
-      } else {
-        std::optional<sim::SceneSpec> s = sampler.sample(rng);
-        if (!s) continue;
-        scene = std::move(*s);
-        pose = sim::RayCastCamera::sample_pose(st.episode.poses, rng);
-      }
-      const plan::EpisodeResult r = plan::run_episode(
-          scene, pose, planner, teleport, st.episode, rng,
-          [&](const plan::EpisodeStep& s, const plan::Perceived*, const sim::World&) {
-            const plan::DecisionTiming& t = s.decision.timing;
-            row.total.push_back(t.total);
-            row.perception.push_back(t.perception);
-            row.encoder.push_back(t.encoder);
-            row.proposals.push_back(t.proposals);
-            row.collision.push_back(t.collision);
-            row.goal.push_back(t.goal);
-            ++decisions;
-            bar.tick();
-          });
-      row.episodes += 1;
-      row.successes.resize(r.success.size());
-      for (std::size_t t = 0; t < r.success.size(); ++t) row.successes[t] += r.success[t];
-      row.actions += r.actions;
-    }
-    bar.finish();
-    row.net_pairs = static_cast<double>(planner.collision_stats().net_pairs - pairs0) /
-                    std::max<std::size_t>(1, row.total.size());
-    rows.push_back(std::move(row));
-  }
+  const std::vector<plan::PlanBenchRow> rows =
+      plan::bench_plan(st, planner, teleport, a.objects, a.decisions, data.get(), a.quiet);
   std::string radii;
   for (const double t : st.episode.thresholds)
     radii += (radii.empty() ? "" : "/") + std::to_string(static_cast<int>(std::lround(1000 * t)));
@@ -137,7 +63,11 @@ void run_bench(const Args& a) {
       "  objects  decisions  median total (p90)    perception  encoder  proposals  collision  "
       "goal     net pairs/dec  episodes  actions/ep  success@%smm\n",
       radii.c_str());
-  for (const Row& r : rows) {
+  for (const plan::PlanBenchRow& r : rows) {
+    if (r.total.empty()) {  // no decision: nothing to take a median of
+      std::printf("  %7d  no decisions\n", r.objects);
+      continue;
+    }
     std::string succ;
     for (const int n : r.successes) succ += (succ.empty() ? "" : "/") + std::to_string(n);
     std::printf(

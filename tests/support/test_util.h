@@ -1,5 +1,6 @@
 #pragma once
-// Helpers shared by the core tests: scratch folders and error-message checks.
+// Helpers shared by the tests of every module: scratch folders and error-message checks.
+// Included as "support/test_util.h" (tests/CMakeLists.txt puts tests/ on the include path).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,7 +18,7 @@ class ScratchDir {
   ScratchDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     path_ = std::filesystem::temp_directory_path() /
-            ("nerp_core_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+            ("nerp_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
              std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
