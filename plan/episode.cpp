@@ -44,105 +44,138 @@ EpisodeParams EpisodeParams::from_config(const Config& s) {
   return p;
 }
 
-EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& camera_pose,
-                          Policy& policy, Executor& executor, const EpisodeParams& params, Rng& rng,
-                          const StepObserver& observer) {
-  const int K = scene.size();
-  NERP_CHECK(K >= 1, "run_episode: the scene has no objects");
-  NERP_CHECK(
-      scene.initial.size() == scene.shapes.size() && scene.target.size() == scene.shapes.size(),
-      "run_episode: the scene needs an initial and a target pose for every object");
-  NERP_CHECK(!params.thresholds.empty(), "run_episode: no success thresholds");
-  sim::World world = sim::build_world(scene, scene.initial);
-  std::vector<int> world_ids(static_cast<std::size_t>(K));
-  for (int k = 0; k < K; ++k) world_ids[static_cast<std::size_t>(k)] = k + 1;
-  const std::vector<Eigen::Vector3d> centres = local_centres(scene);
+namespace {
 
-  // Separate streams for the camera noise and new poses, so that the policy's numbers do not
-  // depend on whether noise is on.
-  Rng noise_rng(rng.next_u64()), pose_rng(rng.next_u64());
-  Rng* noise = params.view.render.noise.enabled() ? &noise_rng : nullptr;
-  auto next_pose = [&] {
-    return params.new_pose_per_observation ? sim::RayCastCamera::sample_pose(params.poses, pose_rng)
-                                           : camera_pose;
-  };
-  PerceivedTarget target;  // the target view, rendered and segmented once
-  if (policy.uses_perception()) {
-    const sim::World target_world = sim::build_world(scene, scene.target);
-    const ViewGeometry view{params.view.camera.scaled(params.view.render_scale), next_pose()};
-    target = perceive_target(render_view(target_world, view.pose, params.view, noise),
-                             params.perception, &view);
+// One episode of run_episode, step by step (docs/design.md §8.1). Random streams, in the order
+// drawn: the camera noise's and the new poses' seeds from `rng` at construction, then per step
+// the policy's draws from `rng` and the executor's stream rng.split("execute").split(action).
+class EpisodeRun {
+ public:
+  EpisodeRun(const sim::SceneSpec& scene, const Eigen::Isometry3d& camera_pose, Policy& policy,
+             Executor& executor, const EpisodeParams& params, Rng& rng)
+      : scene_(scene),
+        camera_pose_(camera_pose),
+        policy_(policy),
+        executor_(executor),
+        p_(params),
+        rng_(rng),
+        K_(scene.size()),
+        world_(sim::build_world(scene, scene.initial)),
+        centres_(local_centres(scene)),
+        // Separate streams for the camera noise and new poses, so that the policy's numbers do
+        // not depend on whether noise is on.
+        noise_rng_(rng.next_u64()),
+        pose_rng_(rng.next_u64()) {
+    for (int k = 0; k < K_; ++k) world_ids_.push_back(k + 1);
+    if (policy_.uses_perception()) perceive_target_view();
   }
-  auto errors = [&] {  // (K) ||true centre - target centre||
-    std::vector<double> e(static_cast<std::size_t>(K));
-    for (int k = 0; k < K; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
-      e[kk] = (world.pose(world_ids[kk]) * centres[kk] - scene.target[kk].isometry() * centres[kk])
-                  .norm();
-    }
-    return e;
-  };
-  auto mean = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x;
-    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-  };
 
-  EpisodeResult res;
-  int h = -1, fails_in_row = 0;
-  std::vector<FailedMove> failed_moves;  // since the last successful execution
-  for (;;) {
-    const Eigen::Isometry3d pose = next_pose();
-    Perceived per;
-    double perception_s = 0;
-    if (policy.uses_perception()) {
+  EpisodeResult run(const StepObserver& observer) {
+    for (;;) {
+      EpisodeStep st;
+      Perceived per;
+      st.camera_pose = next_pose();
+      const double perception_s = observe(st.camera_pose, per);
+      if (ended(per)) break;
+      st.decision = decide(per, perception_s);
+      st.horizon_left = h_;
+      res_.decision_seconds.push_back(st.decision.timing.total);
+      if (st.decision.stop) {
+        res_.stopped_by_policy = true;
+        res_.end_reason = EndReason::kPolicyStop;
+        break;
+      }
+      carry_out(st, per);
+      account(st, per);
+      st.true_error = mean_of(errors());
+      res_.steps.push_back(st);
+      if (observer) observer(res_.steps.back(), policy_.uses_perception() ? &per : nullptr, world_);
+      if (fails_in_row_ >= p_.max_failed_executions) {
+        res_.end_reason = EndReason::kFailedExecutions;
+        break;
+      }
+    }
+    judge_success();
+    return std::move(res_);
+  }
+
+ private:
+  Rng* noise() { return p_.view.render.noise.enabled() ? &noise_rng_ : nullptr; }
+  Eigen::Isometry3d next_pose() {
+    return p_.new_pose_per_observation ? sim::RayCastCamera::sample_pose(p_.poses, pose_rng_)
+                                       : camera_pose_;
+  }
+
+  // The target view, rendered and segmented once (Algorithm 1 line 1, target side).
+  void perceive_target_view() {
+    const sim::World target_world = sim::build_world(scene_, scene_.target);
+    const ViewGeometry view{p_.view.camera.scaled(p_.view.render_scale), next_pose()};
+    target_ = perceive_target(render_view(target_world, view.pose, p_.view, noise()), p_.perception,
+                              &view);
+  }
+
+  // Perceives the world from `pose` into per (policies without perception: nothing); the
+  // seconds it took. The first time, sets the budget (Algorithm 1 lines 2-3).
+  double observe(const Eigen::Isometry3d& pose, Perceived& per) {
+    double seconds = 0;
+    if (policy_.uses_perception()) {
       const auto t0 = Clock::now();
-      const ViewGeometry view{params.view.camera.scaled(params.view.render_scale), pose};
-      per = perceive(render_view(world, pose, params.view, noise), target, params.perception,
-                     &view);
-      perception_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      const ViewGeometry view{p_.view.camera.scaled(p_.view.render_scale), pose};
+      per = perceive(render_view(world_, pose, p_.view, noise()), target_, p_.perception, &view);
+      seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     }
-    if (h < 0) {  // Algorithm 1 lines 2-3: the budget from the first segmentation
-      const int k = policy.uses_perception() ? static_cast<int>(per.current_segments.size()) : K;
-      h = params.horizon == HorizonMode::kTwiceObjects ? 2 * k : k + 1;
-      res.horizon = h;
+    if (h_ < 0) {
+      const int k = policy_.uses_perception() ? static_cast<int>(per.current_segments.size()) : K_;
+      h_ = p_.horizon == HorizonMode::kTwiceObjects ? 2 * k : k + 1;
+      res_.horizon = h_;
     }
-    if (policy.uses_perception() && per.num_nodes() == 0) {
-      res.end_reason = EndReason::kNoObjectPerceived;
-      break;
+    return seconds;
+  }
+
+  // Whether the episode ends before a decision: nothing perceived, or the budget spent
+  // (Algorithm 1 lines 4-5).
+  bool ended(const Perceived& per) {
+    if (policy_.uses_perception() && per.num_nodes() == 0) {
+      res_.end_reason = EndReason::kNoObjectPerceived;
+      return true;
     }
-    if (h <= 0) {
-      res.out_of_budget = true;
-      res.end_reason = EndReason::kOutOfBudget;
-      break;
+    if (h_ <= 0) {
+      res_.out_of_budget = true;
+      res_.end_reason = EndReason::kOutOfBudget;
+      return true;
     }
+    return false;
+  }
+
+  Decision decide(const Perceived& per, double perception_s) {
     DecisionContext ctx;
-    ctx.perceived = policy.uses_perception() ? &per : nullptr;
-    ctx.world = &world;
-    ctx.scene = &scene;
-    ctx.world_ids = &world_ids;
-    ctx.table = &scene.table;
-    ctx.horizon_left = h;
-    ctx.step = res.actions;
-    ctx.failed_moves = &failed_moves;
-    EpisodeStep st;
-    st.decision = policy.decide(ctx, rng);
-    st.decision.timing.perception = perception_s;
-    st.decision.timing.total += perception_s;
-    st.horizon_left = h;
-    st.camera_pose = pose;
-    res.decision_seconds.push_back(st.decision.timing.total);
-    if (st.decision.stop) {
-      res.stopped_by_policy = true;
-      res.end_reason = EndReason::kPolicyStop;
-      break;
-    }
+    ctx.perceived = policy_.uses_perception() ? &per : nullptr;
+    ctx.world = &world_;
+    ctx.scene = &scene_;
+    ctx.world_ids = &world_ids_;
+    ctx.table = &scene_.table;
+    ctx.horizon_left = h_;
+    ctx.step = res_.actions;
+    ctx.failed_moves = &failed_moves_;
+    Decision d = policy_.decide(ctx, rng_);
+    d.timing.perception = perception_s;
+    d.timing.total += perception_s;
+    return d;
+  }
+
+  // The decision's scene object, or -1 (the decision names none, or its node has none).
+  int object_of(const Decision& d, const Perceived& per) const {
+    return d.object >= 0 ? d.object
+           : d.node >= 0 && d.node < static_cast<int>(per.node_object.size())
+               ? per.node_object[static_cast<std::size_t>(d.node)]
+               : -1;
+  }
+
+  // Hands the decision to the executor, or records a failed step without an action.
+  void carry_out(EpisodeStep& st, const Perceived& per) {
     const Decision& d = st.decision;
-    st.object = d.object >= 0 ? d.object
-                : d.node >= 0 && d.node < static_cast<int>(per.node_object.size())
-                    ? per.node_object[static_cast<std::size_t>(d.node)]
-                    : -1;
-    if (st.object < 0 || st.object >= K) {
+    st.object = object_of(d, per);
+    if (st.object < 0 || st.object >= K_) {
       // No action to carry out (every proposal rejected, or no object under the segment): a
       // failed step that costs no budget.
       st.object = -1;
@@ -152,47 +185,94 @@ EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& 
       st.execution.failure = d.node < 0
                                  ? (d.reason.empty() ? to_string(st.execution.mode) : d.reason)
                                  : "no scene object under node " + std::to_string(d.node);
-      res.failure_modes[st.execution.mode] += 1;
-    } else {
-      ExecutionRequest req;
-      req.world_id = world_ids[static_cast<std::size_t>(st.object)];
-      req.delta = d.delta;
-      req.decision = &st.decision;
-      req.perceived = policy.uses_perception() ? &per : nullptr;
-      req.node = d.node;
-      Rng exec_rng = rng.split("execute").split(static_cast<std::uint64_t>(res.actions));
-      req.rng = &exec_rng;
-      st.execution = executor.execute(world, req);
-      if (!st.execution.ok)
-        res.failure_modes[st.execution.mode == FailureMode::kNone ? FailureMode::kOther
-                                                                  : st.execution.mode] += 1;
-      res.actions += 1;
+      res_.failure_modes[st.execution.mode] += 1;
+      return;
     }
-    if (st.execution.ok) {
-      h -= 1;
-      fails_in_row = 0;
-      failed_moves.clear();  // the scene changed: what failed may fit now
-    } else {
-      if (st.object >= 0 && d.node >= 0 && d.node < per.num_nodes()) {
-        const Vec3 from = per.graph.nodes.block<1, 3>(d.node, 0).transpose();
-        failed_moves.push_back({from, from + d.delta});
-      }
-      res.failed_executions += 1;
-      fails_in_row += 1;  // the horizon is given back (paper IV-C)
-    }
-    st.true_error = mean(errors());
-    res.steps.push_back(st);
-    if (observer) observer(res.steps.back(), policy.uses_perception() ? &per : nullptr, world);
-    if (fails_in_row >= params.max_failed_executions) {
-      res.end_reason = EndReason::kFailedExecutions;
-      break;
-    }
+    ExecutionRequest req;
+    req.world_id = world_ids_[static_cast<std::size_t>(st.object)];
+    req.delta = d.delta;
+    req.decision = &st.decision;
+    req.perceived = policy_.uses_perception() ? &per : nullptr;
+    req.node = d.node;
+    Rng exec_rng = rng_.split("execute").split(static_cast<std::uint64_t>(res_.actions));
+    req.rng = &exec_rng;
+    st.execution = executor_.execute(world_, req);
+    if (!st.execution.ok)
+      res_.failure_modes[st.execution.mode == FailureMode::kNone ? FailureMode::kOther
+                                                                 : st.execution.mode] += 1;
+    res_.actions += 1;
   }
-  const std::vector<double> e = errors();
-  res.final_error = mean(e);
-  res.max_error = *std::max_element(e.begin(), e.end());
-  for (const double tau : params.thresholds) res.success.push_back(res.max_error <= tau ? 1 : 0);
-  return res;
+
+  // Success spends one of the budget (line 33) and forgets the failed moves; a failure gives
+  // the horizon back (paper IV-C) and is remembered for failed_move_radius.
+  void account(const EpisodeStep& st, const Perceived& per) {
+    const Decision& d = st.decision;
+    if (st.execution.ok) {
+      h_ -= 1;
+      fails_in_row_ = 0;
+      failed_moves_.clear();  // the scene changed: what failed may fit now
+      return;
+    }
+    if (st.object >= 0 && d.node >= 0 && d.node < per.num_nodes()) {
+      const Vec3 from = per.graph.nodes.block<1, 3>(d.node, 0).transpose();
+      failed_moves_.push_back({from, from + d.delta});
+    }
+    res_.failed_executions += 1;
+    fails_in_row_ += 1;
+  }
+
+  std::vector<double> errors() const {  // (K) ||true centre - target centre||
+    std::vector<double> e(static_cast<std::size_t>(K_));
+    for (int k = 0; k < K_; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      e[kk] =
+          (world_.pose(world_ids_[kk]) * centres_[kk] - scene_.target[kk].isometry() * centres_[kk])
+              .norm();
+    }
+    return e;
+  }
+  static double mean_of(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  }
+
+  // Success on the true poses: every object's reference point within each threshold.
+  void judge_success() {
+    const std::vector<double> e = errors();
+    res_.final_error = mean_of(e);
+    res_.max_error = *std::max_element(e.begin(), e.end());
+    for (const double tau : p_.thresholds) res_.success.push_back(res_.max_error <= tau ? 1 : 0);
+  }
+
+  const sim::SceneSpec& scene_;
+  Eigen::Isometry3d camera_pose_;
+  Policy& policy_;
+  Executor& executor_;
+  const EpisodeParams& p_;
+  Rng& rng_;
+  int K_;
+  sim::World world_;
+  std::vector<int> world_ids_;
+  std::vector<Eigen::Vector3d> centres_;
+  Rng noise_rng_, pose_rng_;
+  PerceivedTarget target_;
+  EpisodeResult res_;
+  int h_ = -1, fails_in_row_ = 0;
+  std::vector<FailedMove> failed_moves_;  // since the last successful execution
+};
+
+}  // namespace
+
+EpisodeResult run_episode(const sim::SceneSpec& scene, const Eigen::Isometry3d& camera_pose,
+                          Policy& policy, Executor& executor, const EpisodeParams& params, Rng& rng,
+                          const StepObserver& observer) {
+  NERP_CHECK(scene.size() >= 1, "run_episode: the scene has no objects");
+  NERP_CHECK(
+      scene.initial.size() == scene.shapes.size() && scene.target.size() == scene.shapes.size(),
+      "run_episode: the scene needs an initial and a target pose for every object");
+  NERP_CHECK(!params.thresholds.empty(), "run_episode: no success thresholds");
+  return EpisodeRun(scene, camera_pose, policy, executor, params, rng).run(observer);
 }
 
 }  // namespace nerp::plan

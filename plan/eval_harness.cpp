@@ -21,7 +21,7 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "core/runtime.h"
-#include "plan/eval_chart.h"
+#include "plan/eval_outputs.h"
 #include "plan/model_bundle.h"
 #include "plan/nerp_planner.h"
 #include "plan/panda_executor.h"
@@ -366,59 +366,151 @@ void fill_record(const EpisodeResult& e, EpisodeRecord& r) {
   r.decision_seconds = e.decision_seconds;
 }
 
-std::string mm(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g mm", metres * 1000);
-  return buf;
-}
-
-// "teleport", or e.g. "teleport; panda for NeRP (Panda)".
-std::string executors_used(const EvalConfig& c) {
-  std::string panda;
-  for (const MethodSpec& m : c.methods)
-    if (m.executor == "panda") panda += (panda.empty() ? "" : ", ") + m.label;
-  return panda.empty() ? "teleport" : "teleport; panda for " + panda;
-}
-
-std::string preamble(const EvalConfig& c, const EvalReport& rep,
-                     const std::vector<sim::DatasetManifest>& manifests,
-                     const std::vector<EpisodeRecord>& records) {
-  std::string seeds;
-  for (const std::uint64_t s : c.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
-  std::string sets;
-  for (std::size_t k = 0; k < c.problem_sets.size(); ++k)
-    sets += (k ? "; " : "") + c.problem_sets[k].name + " (`" + c.problem_sets[k].data +
-            "`, datagen seed " + std::to_string(manifests[k].seed) + ", " +
-            std::to_string(manifests[k].num_objects) + " objects)";
-  const double primary = c.episode.thresholds[static_cast<std::size_t>(c.primary_threshold)];
-  std::string out = std::to_string(c.problems) + " problems per set x " +
-                    std::to_string(c.seeds.size()) + " evaluation seeds (" + seeds + "), `" +
-                    c.file + "`, " + version_string() + ". Problem sets: " + sets + ".\n\n";
-  out +=
-      "Success: every object's true centre within the radius of its target at the end of the "
-      "episode (executor: " +
-      executors_used(c) +
-      "). Planning steps (actions attempted) and final error (mean "
-      "distance of the objects to their targets, metres) over the episodes successful at " +
-      mm(primary) +
-      "; ± is the standard deviation over the seeds (Steps sd (episodes): over the "
-      "successful episodes, as the paper's ± on steps appears to be); the 95% interval is "
-      "Wilson's, from the successful episodes of all seeds pooled, and is the one to judge a "
-      "difference between rows by. Time per decision includes perception.\n";
-  if (rep.episodes_reused + rep.episodes_run < rep.episodes_total)
-    out += "\n**Incomplete:** " + std::to_string(rep.episodes_reused + rep.episodes_run) + " of " +
-           std::to_string(rep.episodes_total) +
-           " episodes recorded; rerun with --resume to finish.\n";
-  // Only after an explicit --allow-version-change can a folder hold several.
-  std::map<std::string, int> builds;
-  for (const EpisodeRecord& r : records)
-    builds[r.nerp_version.empty() ? "unrecorded" : r.nerp_version] += 1;
-  if (builds.size() > 1) {
-    out += "\n**Mixed builds:** the episodes come from";
-    for (const auto& [v, n] : builds) out += " " + v + " (" + std::to_string(n) + ")";
-    out += "; see eval.json `changes`.\n";
+// The problem sets of c with their manifests; warns when a set was rendered at another
+// camera than the evaluation renders.
+void load_sets(const EvalConfig& c, std::vector<std::vector<EvalProblem>>& problems,
+               std::vector<sim::DatasetManifest>& manifests) {
+  for (const ProblemSetSpec& s : c.problem_sets) {
+    problems.push_back(load_problem_set(s, c.problems));
+    manifests.push_back(sim::DatasetReader(s.data).manifest());
+    const sim::CameraIntrinsics want = c.episode.view.camera.scaled(c.episode.view.render_scale);
+    const sim::CameraIntrinsics& had = manifests.back().camera;
+    if (had.width != want.width || had.height != want.height || had.fx != want.fx)
+      logging::warn(s.data, ": rendered at ", had.width, "x", had.height, " fx ", had.fx,
+                    ", the evaluation renders ", want.width, "x", want.height, " fx ", want.fx);
   }
-  return out;
+}
+
+// Every (set, seed, problem, method) episode in that order; the ones `done` holds are counted
+// as reused, the others returned to run.
+std::vector<WorkItem> work_list(const EvalConfig& c,
+                                const std::vector<std::vector<EvalProblem>>& problems,
+                                const std::set<EpisodeRecord::Key>& done, EvalReport& rep) {
+  std::vector<WorkItem> todo;
+  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
+    for (const std::uint64_t seed : c.seeds)
+      for (std::size_t p = 0; p < problems[s].size(); ++p)
+        for (std::size_t m = 0; m < c.methods.size(); ++m) {
+          ++rep.episodes_total;
+          const EpisodeRecord::Key key{c.problem_sets[s].name, c.methods[m].name, seed,
+                                       problems[s][p].index};
+          if (done.count(key))
+            ++rep.episodes_reused;
+          else
+            todo.push_back({s, m, p, seed});
+        }
+  return todo;
+}
+
+// The work list on worker threads, each with its own policies and networks; every finished
+// episode is appended to the log at once. Stops early on Ctrl-C; rethrows the first error that
+// is not an episode's own (an episode that throws is recorded as a failure).
+class EvalWorkers {
+ public:
+  EvalWorkers(const EvalConfig& c, const std::vector<std::vector<EvalProblem>>& problems,
+              const std::vector<WorkItem>& todo, const Provenance& now, EpisodeLog& log,
+              EvalReport& rep, int jobs)
+      : c_(c), problems_(problems), todo_(todo), now_(now), log_(log), rep_(rep), jobs_(jobs) {}
+
+  // workers: one list of method instances per thread (c.methods order).
+  void run(std::vector<std::vector<std::unique_ptr<MethodInstance>>>& workers, bool progress) {
+    if (!progress) ProgressBar::set_quiet(true);
+    ProgressBar bar("eval", static_cast<std::int64_t>(todo_.size()));
+    bar_ = &bar;
+    std::vector<std::thread> threads;
+    const std::size_t n_threads =
+        std::min<std::size_t>(workers.size(), std::max<std::size_t>(todo_.size(), 1));
+    for (std::size_t k = 0; k < n_threads; ++k)
+      threads.emplace_back([this, &workers, k] { work(workers[k]); });
+    for (auto& t : threads) t.join();
+    bar.finish();
+    if (!progress) ProgressBar::set_quiet(false);
+    if (first_error_) std::rethrow_exception(first_error_);
+    rep_.episodes_run = run_;
+  }
+
+ private:
+  void work(std::vector<std::unique_ptr<MethodInstance>>& policies) {
+#ifdef _OPENMP
+    if (jobs_ > 1) omp_set_num_threads(1);  // this thread's OpenMP regions (PCL), as its GEMMs
+#endif
+    try {
+      for (std::size_t t; !stop_ && (t = next_.fetch_add(1)) < todo_.size();) {
+        if (interrupted()) {
+          stop_ = true;
+          break;
+        }
+        const EpisodeRecord r = episode(todo_[t], policies);
+        log_.append(r);
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          ++run_;
+          solved_ += r.success[static_cast<std::size_t>(c_.primary_threshold)] ? 1 : 0;
+          rep_.episode_errors += r.error.empty() ? 0 : 1;
+          bar_->set_postfix("solved " + std::to_string(solved_) + "/" + std::to_string(run_));
+        }
+        bar_->tick();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!first_error_) first_error_ = std::current_exception();
+      stop_ = true;
+    }
+  }
+
+  // One episode as its record; an nerp::Error inside it is the record's error.
+  EpisodeRecord episode(const WorkItem& w, std::vector<std::unique_ptr<MethodInstance>>& policies) {
+    const ProblemSetSpec& set = c_.problem_sets[w.set];
+    const MethodSpec& m = c_.methods[w.method];
+    const EvalProblem& p = problems_[w.set][w.problem];
+    EpisodeRecord r = make_record(set, m, w.seed, p, c_.episode.thresholds, now_);
+    const auto e0 = std::chrono::steady_clock::now();
+    try {
+      Rng rng = Rng(w.seed).split(static_cast<std::uint64_t>(p.index));
+      // A new executor per episode: the Panda keeps its arm where the last move left it, which
+      // must not carry over from whatever episode this worker ran before.
+      const std::unique_ptr<Executor> executor = make_executor(c_, m, *policies[w.method]);
+      fill_record(run_episode(p.scene, p.camera_pose, policies[w.method]->policy(), *executor,
+                              m.episode, rng),
+                  r);
+    } catch (const Error& e) {
+      r.error = e.what();
+      r.end_reason = to_string(EndReason::kError);
+      logging::warn(set.name, " ", m.name, " seed ", w.seed, " problem ", p.index, ": ", e.what());
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
+    return r;
+  }
+
+  const EvalConfig& c_;
+  const std::vector<std::vector<EvalProblem>>& problems_;
+  const std::vector<WorkItem>& todo_;
+  const Provenance& now_;
+  EpisodeLog& log_;
+  EvalReport& rep_;
+  int jobs_;
+  ProgressBar* bar_ = nullptr;
+  std::mutex mu_;  // guards first_error_, the counters
+  std::exception_ptr first_error_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> stop_{false};
+  std::int64_t solved_ = 0, run_ = 0;
+};
+
+// The records of the log that this configuration asks for (a log may hold more problems).
+std::vector<EpisodeRecord> wanted_records(const EvalConfig& c,
+                                          const std::vector<std::vector<EvalProblem>>& problems,
+                                          const std::vector<EpisodeRecord>& logged) {
+  std::set<EpisodeRecord::Key> wanted;
+  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
+    for (const std::uint64_t seed : c.seeds)
+      for (const EvalProblem& p : problems[s])
+        for (const MethodSpec& m : c.methods)
+          wanted.insert({c.problem_sets[s].name, m.name, seed, p.index});
+  std::vector<EpisodeRecord> records;
+  for (const EpisodeRecord& r : logged)
+    if (wanted.count(r.key())) records.push_back(r);
+  return records;
 }
 
 }  // namespace
@@ -435,15 +527,7 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   // Everything that can fail on bad input, before any work: datasets, then networks.
   std::vector<std::vector<EvalProblem>> problems;
   std::vector<sim::DatasetManifest> manifests;
-  for (const ProblemSetSpec& s : c.problem_sets) {
-    problems.push_back(load_problem_set(s, c.problems));
-    manifests.push_back(sim::DatasetReader(s.data).manifest());
-    const sim::CameraIntrinsics want = c.episode.view.camera.scaled(c.episode.view.render_scale);
-    const sim::CameraIntrinsics& had = manifests.back().camera;
-    if (had.width != want.width || had.height != want.height || had.fx != want.fx)
-      logging::warn(s.data, ": rendered at ", had.width, "x", had.height, " fx ", had.fx,
-                    ", the evaluation renders ", want.width, "x", want.height, " fx ", want.fx);
-  }
+  load_sets(c, problems, manifests);
   check_splits(c, manifests);
   check_model_folders(c);
   const int jobs = o.jobs;
@@ -472,133 +556,21 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
     logging::warn(log_path, ": dropped a torn last line (an episode interrupted mid-write)");
   std::set<EpisodeRecord::Key> done;
   for (const EpisodeRecord& r : log.records()) done.insert(r.key());
-  std::vector<WorkItem> todo;
-  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
-    for (const std::uint64_t seed : c.seeds)
-      for (std::size_t p = 0; p < problems[s].size(); ++p)
-        for (std::size_t m = 0; m < c.methods.size(); ++m) {
-          ++rep.episodes_total;
-          const EpisodeRecord::Key key{c.problem_sets[s].name, c.methods[m].name, seed,
-                                       problems[s][p].index};
-          if (done.count(key))
-            ++rep.episodes_reused;
-          else
-            todo.push_back({s, m, p, seed});
-        }
+  const std::vector<WorkItem> todo = work_list(c, problems, done, rep);
   atomic_write((fs::path(o.out_dir) / "config.yaml").string(), c.resolved);
   logging::info(version_string(), ": eval ", c.methods.size(), " methods x ", c.problem_sets.size(),
                 " sets x ", c.problems, " problems x ", c.seeds.size(),
                 " seeds = ", rep.episodes_total, " episodes (", rep.episodes_reused, " recorded, ",
                 todo.size(), " to run) on ", jobs, " workers -> ", o.out_dir);
 
-  std::mutex mu;  // guards first_error, the counters
-  std::exception_ptr first_error;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::int64_t solved = 0, run = 0;
-  if (!o.progress_bar) ProgressBar::set_quiet(true);
-  ProgressBar bar("eval", static_cast<std::int64_t>(todo.size()));
-  auto worker = [&](std::vector<std::unique_ptr<MethodInstance>>& policies) {
-#ifdef _OPENMP
-    if (jobs > 1) omp_set_num_threads(1);  // this thread's OpenMP regions (PCL), as its GEMMs
-#endif
-    try {
-      for (std::size_t t; !stop && (t = next.fetch_add(1)) < todo.size();) {
-        if (interrupted()) {
-          stop = true;
-          break;
-        }
-        const WorkItem& w = todo[t];
-        const ProblemSetSpec& set = c.problem_sets[w.set];
-        const MethodSpec& m = c.methods[w.method];
-        const EvalProblem& p = problems[w.set][w.problem];
-        EpisodeRecord r = make_record(set, m, w.seed, p, c.episode.thresholds, now);
-        const auto e0 = std::chrono::steady_clock::now();
-        try {
-          Rng rng = Rng(w.seed).split(static_cast<std::uint64_t>(p.index));
-          // A new executor per episode: the Panda keeps its arm where the last move left it,
-          // which must not carry over from whatever episode this worker ran before.
-          const std::unique_ptr<Executor> executor = make_executor(c, m, *policies[w.method]);
-          fill_record(run_episode(p.scene, p.camera_pose, policies[w.method]->policy(), *executor,
-                                  m.episode, rng),
-                      r);
-        } catch (const Error& e) {
-          r.error = e.what();
-          r.end_reason = to_string(EndReason::kError);
-          logging::warn(set.name, " ", m.name, " seed ", w.seed, " problem ", p.index, ": ",
-                        e.what());
-        }
-        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
-        log.append(r);
-        {
-          std::lock_guard<std::mutex> lock(mu);
-          ++run;
-          solved += r.success[static_cast<std::size_t>(c.primary_threshold)] ? 1 : 0;
-          rep.episode_errors += r.error.empty() ? 0 : 1;
-          bar.set_postfix("solved " + std::to_string(solved) + "/" + std::to_string(run));
-        }
-        bar.tick();
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mu);
-      if (!first_error) first_error = std::current_exception();
-      stop = true;
-    }
-  };
-  std::vector<std::thread> threads;
-  const std::size_t n_threads =
-      std::min<std::size_t>(workers.size(), std::max<std::size_t>(todo.size(), 1));
-  for (std::size_t k = 0; k < n_threads; ++k) threads.emplace_back(worker, std::ref(workers[k]));
-  for (auto& t : threads) t.join();
-  bar.finish();
-  if (!o.progress_bar) ProgressBar::set_quiet(false);
-  if (first_error) std::rethrow_exception(first_error);
-  rep.episodes_run = run;
+  EvalWorkers(c, problems, todo, now, log, rep, jobs).run(workers, o.progress_bar);
   rep.interrupted = rep.episodes_reused + rep.episodes_run < rep.episodes_total;
 
-  // Results over the episodes this configuration asks for (a log may hold more problems).
-  std::set<EpisodeRecord::Key> wanted;
-  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
-    for (const std::uint64_t seed : c.seeds)
-      for (const EvalProblem& p : problems[s])
-        for (const MethodSpec& m : c.methods)
-          wanted.insert({c.problem_sets[s].name, m.name, seed, p.index});
-  std::vector<EpisodeRecord> records;
-  for (const EpisodeRecord& r : log.records())
-    if (wanted.count(r.key())) records.push_back(r);
+  const std::vector<EpisodeRecord> records = wanted_records(c, problems, log.records());
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.summary =
       summarize(records, row_specs(c), c.episode.thresholds, c.primary_threshold, c.table, c.title);
-
-  json meta;
-  meta["nerp_version"] = version_string();
-  meta["config_file"] = c.file;
-  meta["config"] = c.resolved;
-  meta["seeds"] = c.seeds;
-  meta["problems"] = c.problems;
-  meta["jobs"] = jobs;
-  meta["episodes_total"] = rep.episodes_total;
-  meta["episodes_recorded"] = rep.episodes_reused + rep.episodes_run;
-  meta["complete"] = !rep.interrupted;
-  meta["seconds_this_run"] = rep.seconds;
-  meta["problem_sets"] = json::array();
-  for (std::size_t s = 0; s < c.problem_sets.size(); ++s)
-    meta["problem_sets"].push_back(
-        {{"name", c.problem_sets[s].name},
-         {"data", c.problem_sets[s].data},
-         {"datagen_seed", manifests[s].seed},
-         {"split",
-          c.problem_sets[s].split.empty() ? manifest_split(manifests[s]) : c.problem_sets[s].split},
-         {"datagen_version", manifests[s].nerp_version},
-         {"num_objects", manifests[s].num_objects},
-         {"first_problem", problems[s].front().index},
-         {"last_problem", problems[s].back().index}});
-  const fs::path dir(o.out_dir);
-  atomic_write((dir / "results.json").string(), results_json(rep.summary, meta.dump()));
-  atomic_write((dir / "results.csv").string(), results_csv(rep.summary));
-  atomic_write((dir / "results.md").string(),
-               results_markdown(rep.summary, preamble(c, rep, manifests, records)));
-  write_results_chart(rep.summary, (dir / "results.png").string());
+  detail::write_eval_outputs(c, rep, manifests, problems, records, jobs, o.out_dir);
   return rep;
 }
 

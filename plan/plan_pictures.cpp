@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "core/error.h"
 #include "core/png.h"
@@ -118,6 +119,87 @@ std::vector<Eigen::Isometry3d> object_poses(const sim::World& world, int num_obj
   return out;
 }
 
+namespace {
+
+// Each perceived node from above: a dot now, a cross at its target, a line between.
+void draw_nodes(cv::Mat& img, const TopDown& td, const Perceived& per) {
+  const Mat& nodes = per.graph.nodes;
+  for (Index i = 0; i < nodes.rows(); ++i) {
+    const Vec3 p = nodes.block<1, 3>(i, 0).transpose(), q = nodes.block<1, 3>(i, 3).transpose();
+    cv::line(img, td.px(p), td.px(q), cv::Scalar(140, 140, 140), 1, cv::LINE_AA);
+    cv::circle(img, td.px(p), 3, kInk, cv::FILLED, cv::LINE_AA);
+    cross(img, td.px(q), 4, kInk);
+  }
+}
+
+// The decision for node d.node at p: its proposals (circles accepted, crosses rejected), the
+// cost map of its placement points, and the chosen move as an arrow.
+void draw_decision(cv::Mat& img, const TopDown& td, const Decision& d, const Vec3& p) {
+  for (Index b = 0; b < d.proposals.rows(); ++b) {
+    const Vec3 q = p + d.proposals.row(b).transpose();
+    if (static_cast<std::size_t>(b) < d.rejected.size() && d.rejected[static_cast<std::size_t>(b)])
+      cross(img, td.px(q), 3, kReject);
+    else
+      cv::circle(img, td.px(q), 4, kAccept, 1, cv::LINE_AA);
+  }
+  // Cost map: bright (yellow) = cheap, dark (purple) = dear.
+  const float max_cost = d.placement_cost.size() > 0 ? d.placement_cost.maxCoeff() : 0.0f;
+  for (Index m = 0; m < d.placement_points.rows(); ++m) {
+    const float c = max_cost > 0 ? d.placement_cost(m) / max_cost : 0.0f;
+    cv::Mat one(1, 1, CV_8UC1, cv::Scalar(static_cast<int>(255 * (1 - c))));
+    cv::Mat colour;
+    cv::applyColorMap(one, colour, cv::COLORMAP_PLASMA);
+    const cv::Vec3b v = colour.at<cv::Vec3b>(0, 0);
+    cv::circle(img, td.px(Vec3(d.placement_points.row(m).transpose())), 3,
+               cv::Scalar(v[0], v[1], v[2]), cv::FILLED, cv::LINE_AA);
+  }
+  const cv::Scalar c = d.to_goal ? kGoal : kStorage;
+  const cv::Point a = td.px(p), b = td.px(Vec3(p + d.delta));
+  const double len = std::max(1.0, cv::norm(b - a));
+  cv::arrowedLine(img, a, b, c, 2, cv::LINE_AA, 0, std::min(0.3, 14.0 / len));
+}
+
+// The two caption lines under the map: what was decided, and what came of it.
+std::pair<std::string, std::string> step_caption(const StepPicture& in) {
+  const EpisodeStep& st = *in.step;
+  const Decision& d = st.decision;
+  char line1[256], line2[256];
+  if (d.node >= 0 && d.fallback)
+    std::snprintf(line1, sizeof line1,
+                  "step %d: object %d (node %d), delta (%+.3f, %+.3f) m, storage move by the "
+                  "fallback search (no rollout had a first step), planning %.3f s",
+                  in.index, st.object, d.node, d.delta.x(), d.delta.y(), d.timing.total);
+  else if (d.node >= 0)
+    std::snprintf(line1, sizeof line1,
+                  "step %d: object %d (node %d), delta (%+.3f, %+.3f) m, %s move, goal score "
+                  "%.2f, planning %.3f s; best of %d rollouts ends at e = %.3f m after %d steps",
+                  in.index, st.object, d.node, d.delta.x(), d.delta.y(),
+                  d.to_goal ? "goal" : "storage", d.goal_score, d.timing.total, d.rollouts,
+                  d.rollout_error, d.rollout_steps);
+  else
+    std::snprintf(line1, sizeof line1, "step %d: no action, planning %.3f s", in.index,
+                  d.timing.total);
+  std::snprintf(line2, sizeof line2, "%s; mean true error after the step %.4f m",
+                st.execution.ok ? "executed" : ("FAILED: " + st.execution.failure).c_str(),
+                st.true_error);
+  return {line1, line2};
+}
+
+// The caption lines and the key to the arrows, from row ly down.
+void draw_caption(cv::Mat& img, const StepPicture& in, int ly) {
+  const auto [line1, line2] = step_caption(in);
+  text(img, line1, {10, ly}, 0.45);
+  text(img, line2, {10, ly + 24}, 0.45);
+  const cv::Point key(10, ly + 50);
+  cv::arrowedLine(img, key, key + cv::Point(36, 0), kGoal, 2, cv::LINE_AA);
+  text(img, "goal move", key + cv::Point(44, 5), 0.45);
+  cv::arrowedLine(img, key + cv::Point(140, 0), key + cv::Point(176, 0), kStorage, 2, cv::LINE_AA);
+  text(img, "storage move; black outline: pose after the step; cost map bright = cheap",
+       key + cv::Point(184, 5), 0.45);
+}
+
+}  // namespace
+
 void write_step_picture(const StepPicture& in, const std::string& path) {
   NERP_CHECK(in.scene && in.step, "write_step_picture: scene and step are required");
   const sim::SceneSpec& scene = *in.scene;
@@ -147,75 +229,15 @@ void write_step_picture(const StepPicture& in, const std::string& path) {
 
   td.draw_table(img);
   draw_objects(img, td, scene, in.before, true);
-  if (in.perceived) {
-    const Mat& nodes = in.perceived->graph.nodes;
-    for (Index i = 0; i < nodes.rows(); ++i) {
-      const Vec3 p = nodes.block<1, 3>(i, 0).transpose(), q = nodes.block<1, 3>(i, 3).transpose();
-      cv::line(img, td.px(p), td.px(q), cv::Scalar(140, 140, 140), 1, cv::LINE_AA);
-      cv::circle(img, td.px(p), 3, kInk, cv::FILLED, cv::LINE_AA);
-      cross(img, td.px(q), 4, kInk);
-    }
-  }
-  if (in.perceived && d.node >= 0 && d.node < in.perceived->num_nodes()) {
-    const Vec3 p = in.perceived->graph.nodes.block<1, 3>(d.node, 0).transpose();
-    for (Index b = 0; b < d.proposals.rows(); ++b) {
-      const Vec3 q = p + d.proposals.row(b).transpose();
-      if (static_cast<std::size_t>(b) < d.rejected.size() &&
-          d.rejected[static_cast<std::size_t>(b)])
-        cross(img, td.px(q), 3, kReject);
-      else
-        cv::circle(img, td.px(q), 4, kAccept, 1, cv::LINE_AA);
-    }
-    // Cost map: bright (yellow) = cheap, dark (purple) = dear.
-    const float max_cost = d.placement_cost.size() > 0 ? d.placement_cost.maxCoeff() : 0.0f;
-    for (Index m = 0; m < d.placement_points.rows(); ++m) {
-      const float c = max_cost > 0 ? d.placement_cost(m) / max_cost : 0.0f;
-      cv::Mat one(1, 1, CV_8UC1, cv::Scalar(static_cast<int>(255 * (1 - c))));
-      cv::Mat colour;
-      cv::applyColorMap(one, colour, cv::COLORMAP_PLASMA);
-      const cv::Vec3b v = colour.at<cv::Vec3b>(0, 0);
-      cv::circle(img, td.px(Vec3(d.placement_points.row(m).transpose())), 3,
-                 cv::Scalar(v[0], v[1], v[2]), cv::FILLED, cv::LINE_AA);
-    }
-    const cv::Scalar c = d.to_goal ? kGoal : kStorage;
-    const cv::Point a = td.px(p), b = td.px(Vec3(p + d.delta));
-    const double len = std::max(1.0, cv::norm(b - a));
-    cv::arrowedLine(img, a, b, c, 2, cv::LINE_AA, 0, std::min(0.3, 14.0 / len));
-  }
+  if (in.perceived) draw_nodes(img, td, *in.perceived);
+  if (in.perceived && d.node >= 0 && d.node < in.perceived->num_nodes())
+    draw_decision(img, td, d, in.perceived->graph.nodes.block<1, 3>(d.node, 0).transpose());
   if (st.object >= 0 && st.execution.ok)
     cv::polylines(img,
                   td.footprint(scene.shapes[static_cast<std::size_t>(st.object)],
                                in.after[static_cast<std::size_t>(st.object)]),
                   true, kInk, 2, cv::LINE_AA);
-
-  char line1[256], line2[256];
-  if (d.node >= 0 && d.fallback)
-    std::snprintf(line1, sizeof line1,
-                  "step %d: object %d (node %d), delta (%+.3f, %+.3f) m, storage move by the "
-                  "fallback search (no rollout had a first step), planning %.3f s",
-                  in.index, st.object, d.node, d.delta.x(), d.delta.y(), d.timing.total);
-  else if (d.node >= 0)
-    std::snprintf(line1, sizeof line1,
-                  "step %d: object %d (node %d), delta (%+.3f, %+.3f) m, %s move, goal score "
-                  "%.2f, planning %.3f s; best of %d rollouts ends at e = %.3f m after %d steps",
-                  in.index, st.object, d.node, d.delta.x(), d.delta.y(),
-                  d.to_goal ? "goal" : "storage", d.goal_score, d.timing.total, d.rollouts,
-                  d.rollout_error, d.rollout_steps);
-  else
-    std::snprintf(line1, sizeof line1, "step %d: no action, planning %.3f s", in.index,
-                  d.timing.total);
-  std::snprintf(line2, sizeof line2, "%s; mean true error after the step %.4f m",
-                st.execution.ok ? "executed" : ("FAILED: " + st.execution.failure).c_str(),
-                st.true_error);
-  const int ly = td.origin.y + td.size().height + 28;
-  text(img, line1, {10, ly}, 0.45);
-  text(img, line2, {10, ly + 24}, 0.45);
-  const cv::Point key(10, ly + 50);
-  cv::arrowedLine(img, key, key + cv::Point(36, 0), kGoal, 2, cv::LINE_AA);
-  text(img, "goal move", key + cv::Point(44, 5), 0.45);
-  cv::arrowedLine(img, key + cv::Point(140, 0), key + cv::Point(176, 0), kStorage, 2, cv::LINE_AA);
-  text(img, "storage move; black outline: pose after the step; cost map bright = cheap",
-       key + cv::Point(184, 5), 0.45);
+  draw_caption(img, in, td.origin.y + td.size().height + 28);
   save(path, img);
 }
 
