@@ -9,9 +9,7 @@
 
 #include "autograd/ops.h"
 #include "core/atomic_file.h"
-#include "core/interrupt.h"
 #include "core/log.h"
-#include "core/progress.h"
 #include "core/runtime.h"
 #include "nn/checkpoint.h"
 #include "nn/state_dict.h"
@@ -19,6 +17,7 @@
 #include "train/collision_pairs_file.h"
 #include "train/curve_plot.h"
 #include "train/run_folder.h"
+#include "train/train_loop.h"
 
 namespace nerp::train {
 namespace {
@@ -32,26 +31,21 @@ const char* kCsvHeader =
 
 // Everything the loop needs to continue exactly where it stopped.
 struct LoopState {
-  std::int64_t step = 0;
-  int epoch = 0;
-  std::size_t pos = 0;  // pairs of this epoch's permutation already consumed
-  double best_val = std::numeric_limits<double>::infinity();
+  LoopPosition at;
   double sum_loss = 0, sum_acc = 0;  // running train loss and accuracy since the last log row
-  std::int64_t sum_count = 0;
-  double train_seconds = 0;  // loop time of earlier invocations
 };
 
 nn::CheckpointMeta to_meta(const LoopState& s, int num_points, double seconds) {
   nn::CheckpointMeta m;
-  m.step = s.step;
+  m.step = s.at.step;
   m.values["task"] = "collision";
   m.values["model.num_points"] = std::to_string(num_points);
-  m.values["train.epoch"] = std::to_string(s.epoch);
-  m.values["train.pos"] = std::to_string(s.pos);
-  m.values["train.best_val"] = exact(s.best_val);
+  m.values["train.epoch"] = std::to_string(s.at.epoch);
+  m.values["train.pos"] = std::to_string(s.at.pos);
+  m.values["train.best_val"] = exact(s.at.best_val);
   m.values["train.sum_loss"] = exact(s.sum_loss);
   m.values["train.sum_acc"] = exact(s.sum_acc);
-  m.values["train.sum_count"] = std::to_string(s.sum_count);
+  m.values["train.sum_count"] = std::to_string(s.at.sum_count);
   m.values["train.seconds"] = exact(seconds);
   return m;
 }
@@ -62,14 +56,14 @@ LoopState from_meta(const nn::CheckpointMeta& m, int num_points, const std::stri
              path + ": the run was trained with model.num_points " + points + ", the config says " +
                  std::to_string(num_points));
   LoopState s;
-  s.step = m.step;
-  s.epoch = static_cast<int>(parse_exact(m.values, "train.epoch", path));
-  s.pos = static_cast<std::size_t>(parse_exact(m.values, "train.pos", path));
-  s.best_val = parse_exact(m.values, "train.best_val", path);
+  s.at.step = m.step;
+  s.at.epoch = static_cast<int>(parse_exact(m.values, "train.epoch", path));
+  s.at.pos = static_cast<std::size_t>(parse_exact(m.values, "train.pos", path));
+  s.at.best_val = parse_exact(m.values, "train.best_val", path);
   s.sum_loss = parse_exact(m.values, "train.sum_loss", path);
   s.sum_acc = parse_exact(m.values, "train.sum_acc", path);
-  s.sum_count = static_cast<std::int64_t>(parse_exact(m.values, "train.sum_count", path));
-  s.train_seconds = parse_exact(m.values, "train.seconds", path);
+  s.at.sum_count = static_cast<std::int64_t>(parse_exact(m.values, "train.sum_count", path));
+  s.at.train_seconds = parse_exact(m.values, "train.seconds", path);
   return s;
 }
 
@@ -131,8 +125,8 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
     NERP_CHECK(!ckpt.empty(), run_dir + ": --resume needs a checkpoint in " +
                                   (dir / "checkpoints").string() + ", found none");
     st = from_meta(nn::load_checkpoint(ckpt, net, optim), cfg.num_points, ckpt);
-    truncate_metrics(metrics_path, st.step, kCsvHeader);
-    logging::info("resuming ", run_dir, " from step ", st.step, " (epoch ", st.epoch, ")");
+    truncate_metrics(metrics_path, st.at.step, kCsvHeader);
+    logging::info("resuming ", run_dir, " from step ", st.at.step, " (epoch ", st.at.epoch, ")");
   } else {
     atomic_write((dir / "config.yaml").string(), config_yaml);
     save_pairs((dir / "pairs.safetensors").string(), data);
@@ -146,17 +140,9 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
   const auto batch = static_cast<std::size_t>(cfg.batch);
   const auto steps_per_epoch = static_cast<std::int64_t>((n + batch - 1) / batch);
   CheckpointRing ring(run_dir, cfg.keep_checkpoints);
-  const auto loop_start = Clock::now();
-  auto loop_seconds = [&] {
-    return st.train_seconds + std::chrono::duration<double>(Clock::now() - loop_start).count();
-  };
+  TrainingLoop loop(st.at, steps_per_epoch * cfg.epochs, show_progress);
   auto save = [&](const std::string& path) {
-    nn::save_checkpoint(path, net, optim, to_meta(st, cfg.num_points, loop_seconds()));
-  };
-  auto save_step_checkpoint = [&] {
-    const std::string path = ring.path_for(st.step);
-    save(path);
-    ring.added(path);
+    nn::save_checkpoint(path, net, optim, to_meta(st, cfg.num_points, loop.train_seconds()));
   };
   CollisionMetrics last_val;
   bool have_val = false, plot_pending = false;
@@ -166,108 +152,86 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
         collision_logits(net, data.val, n_val, cfg.num_points, cfg.batch, val_input);
     last_val = collision_metrics(logits, data.val, cfg.threshold);
     have_val = plot_pending = true;
-    if (last_val.loss < st.best_val) {
-      st.best_val = last_val.loss;
+    if (last_val.loss < st.at.best_val) {
+      st.at.best_val = last_val.loss;
       save((dir / "best.safetensors").string());
     }
   };
-
-  ProgressBar bar("train", steps_per_epoch * cfg.epochs);
-  const bool was_quiet = ProgressBar::quiet();
-  if (!show_progress) ProgressBar::set_quiet(true);
-  bar.tick(st.step);
-  CollisionRunResult result;
-  auto window_start = Clock::now();
-  std::int64_t window_pairs = 0;
   const double cut = std::log(cfg.threshold / (1 - cfg.threshold));  // sigmoid(x) > t <=> x > cut
 
-  while (st.epoch < cfg.epochs && !result.interrupted) {
-    // The epoch's order and inputs depend only on the seed, the epoch and the position.
-    std::vector<std::size_t> order(n);
+  std::vector<std::size_t> order(n);
+  Rng epoch_input = input;
+  LoopSteps steps;
+  // The epoch's order and inputs depend only on the seed, the epoch and the position.
+  steps.begin_epoch = [&](int epoch) {
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    Rng epoch_rng = shuffle.split(static_cast<std::uint64_t>(st.epoch));
+    Rng epoch_rng = shuffle.split(static_cast<std::uint64_t>(epoch));
     epoch_rng.shuffle(order);
-    const Rng epoch_input = input.split(static_cast<std::uint64_t>(st.epoch));
-    while (st.pos < n) {
-      std::vector<std::size_t> idx;
-      std::vector<std::uint64_t> keys;
-      for (std::size_t i = st.pos; i < std::min(n, st.pos + batch); ++i) {
-        idx.push_back(order[i]);
-        keys.push_back(i);
-      }
-      const auto x =
-          collision_batch(data.train, idx, keys, cfg.num_points, epoch_input, cfg.augment_yaw);
-      const MatT<float> y = collision_labels(data.train, idx);  // (B, 1)
-      optim.zero_grad();
-      const ag::Var<float> logits = net.forward(x);  // (B, 1)
-      const ag::Var<float> loss = ag::bce_with_logits(logits, y);
-      const double l = loss.item();
-      NERP_CHECK(std::isfinite(l), "training diverged: loss is " + fmt(l) + " at step " +
-                                       std::to_string(st.step + 1));
-      std::int64_t right = 0;
-      for (Index k = 0; k < y.rows(); ++k)
-        right += (logits.value()(k, 0) > cut) == (y(k, 0) > 0.5f);
-      loss.backward();
-      optim.step();
-      st.pos += idx.size();
-      st.step += 1;
-      st.sum_loss += l;
-      st.sum_acc += static_cast<double>(right) / static_cast<double>(idx.size());
-      st.sum_count += 1;
-      window_pairs += static_cast<std::int64_t>(idx.size());
-      bar.tick();
-
-      const bool epoch_end = st.pos >= n;
-      const bool do_val = st.step % cfg.val_every == 0 || epoch_end;
-      if (do_val) validate();
-      if (st.step % cfg.log_every == 0 || do_val) {
-        const double secs = std::chrono::duration<double>(Clock::now() - window_start).count();
-        std::string row = std::to_string(st.step) + "," + std::to_string(st.epoch) + "," +
-                          fmt(st.sum_loss / st.sum_count) + "," + fmt(st.sum_acc / st.sum_count) +
-                          ",";
-        if (do_val && have_val)
-          for (double v : {last_val.loss, last_val.accuracy, last_val.precision, last_val.recall,
-                           last_val.auc, last_val.acc_near, last_val.acc_mid, last_val.acc_far})
-            row += fmt(v) + ",";
-        else
-          row += ",,,,,,,,";
-        row += fmt(cfg.optim.lr) + "," + fmt(window_pairs / std::max(secs, 1e-9)) + "\n";
-        append_line(metrics_path, row);
-        if (plot_pending) {
-          plot(metrics_path, (dir / "curves.png").string());
-          plot_pending = false;
-        }
-        bar.set_postfix(
-            "loss " + fmt(st.sum_loss / st.sum_count) +
-            (have_val ? " val " + fmt(last_val.loss) + " acc " + fmt(last_val.accuracy) : ""));
-        st.sum_loss = st.sum_acc = 0;
-        st.sum_count = 0;
-        window_pairs = 0;
-        window_start = Clock::now();
-      }
-      if (epoch_end) {
-        st.epoch += 1;
-        st.pos = 0;
-      }
-      if (st.step % cfg.checkpoint_every == 0 || epoch_end) save_step_checkpoint();
-      if (interrupted()) {
-        save_step_checkpoint();
-        result.interrupted = true;
-        break;
-      }
-      if (epoch_end) break;
+    epoch_input = input.split(static_cast<std::uint64_t>(epoch));
+  };
+  steps.train_step = [&] {
+    std::vector<std::size_t> idx;
+    std::vector<std::uint64_t> keys;
+    for (std::size_t i = st.at.pos; i < std::min(n, st.at.pos + batch); ++i) {
+      idx.push_back(order[i]);
+      keys.push_back(i);
     }
-  }
-  bar.finish();
-  if (!show_progress) ProgressBar::set_quiet(was_quiet);
+    const auto x =
+        collision_batch(data.train, idx, keys, cfg.num_points, epoch_input, cfg.augment_yaw);
+    const MatT<float> y = collision_labels(data.train, idx);  // (B, 1)
+    optim.zero_grad();
+    const ag::Var<float> logits = net.forward(x);  // (B, 1)
+    const ag::Var<float> loss = ag::bce_with_logits(logits, y);
+    const double l = loss.item();
+    NERP_CHECK(std::isfinite(l), "training diverged: loss is " + fmt(l) + " at step " +
+                                     std::to_string(st.at.step + 1));
+    std::int64_t right = 0;
+    for (Index k = 0; k < y.rows(); ++k) right += (logits.value()(k, 0) > cut) == (y(k, 0) > 0.5f);
+    loss.backward();
+    optim.step();
+    st.sum_loss += l;
+    st.sum_acc += static_cast<double>(right) / static_cast<double>(idx.size());
+    return idx.size();
+  };
+  steps.validate = validate;
+  steps.write_row = [&](bool validated, double pairs_per_s) {
+    const auto count = static_cast<double>(st.at.sum_count);
+    std::string row = std::to_string(st.at.step) + "," + std::to_string(st.at.epoch) + "," +
+                      fmt(st.sum_loss / count) + "," + fmt(st.sum_acc / count) + ",";
+    if (validated && have_val)
+      for (double v : {last_val.loss, last_val.accuracy, last_val.precision, last_val.recall,
+                       last_val.auc, last_val.acc_near, last_val.acc_mid, last_val.acc_far})
+        row += fmt(v) + ",";
+    else
+      row += ",,,,,,,,";
+    row += fmt(cfg.optim.lr) + "," + fmt(pairs_per_s) + "\n";
+    append_line(metrics_path, row);
+    if (plot_pending) {
+      plot(metrics_path, (dir / "curves.png").string());
+      plot_pending = false;
+    }
+    loop.bar().set_postfix(
+        "loss " + fmt(st.sum_loss / count) +
+        (have_val ? " val " + fmt(last_val.loss) + " acc " + fmt(last_val.accuracy) : ""));
+    st.sum_loss = st.sum_acc = 0;
+  };
+  steps.checkpoint = [&] {
+    const std::string path = ring.path_for(st.at.step);
+    save(path);
+    ring.added(path);
+  };
+
+  CollisionRunResult result;
+  result.interrupted = loop.run(LoopCadence::of(cfg), n, steps);
+  loop.finish();
   plot(metrics_path, (dir / "curves.png").string());
   const std::string model_path = (dir / "model.safetensors").string();
   // Every epoch ends with a checkpoint, so a finished run needs only the inference weights.
   if (!result.interrupted) nn::save_weights(net, model_path);
   if (!have_val) validate();
-  result.steps = st.step;
+  result.steps = st.at.step;
   result.val = last_val;
-  result.train_seconds = loop_seconds();
+  result.train_seconds = loop.train_seconds();
   result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
 
   nlohmann::json run;
@@ -275,8 +239,8 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
   run["nerp_version"] = version_string();
   run["seed"] = cfg.seed;
   run["status"] = result.interrupted ? "interrupted" : "finished";
-  run["steps"] = st.step;
-  run["epochs"] = st.epoch;
+  run["steps"] = st.at.step;
+  run["epochs"] = st.at.epoch;
   run["train_pairs"] = data.train.size();
   run["train_clouds"] = data.train.num_clouds();
   run["val_pairs"] = data.val.size();

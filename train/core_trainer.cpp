@@ -9,15 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
-#include "core/interrupt.h"
 #include "core/log.h"
-#include "core/progress.h"
 #include "core/runtime.h"
 #include "nn/checkpoint.h"
 #include "nn/state_dict.h"
 #include "train/collate.h"
 #include "train/curve_plot.h"
 #include "train/run_folder.h"
+#include "train/train_loop.h"
 
 namespace nerp::train {
 namespace {
@@ -30,35 +29,35 @@ const char* kCsvHeader =
 
 // Everything the loop needs to continue exactly where it stopped.
 struct LoopState {
-  std::int64_t step = 0;
-  int epoch = 0;
-  std::size_t pos = 0;  // samples of this epoch's permutation already consumed
-  double best_val = std::numeric_limits<double>::infinity();
+  LoopPosition at;
   double sum[4] = {0, 0, 0, 0};  // running train losses since the last log row
-  std::int64_t sum_count = 0;
 };
 
-nn::CheckpointMeta to_meta(const LoopState& s, const Rng& dropout) {
+nn::CheckpointMeta to_meta(const LoopState& s, const Rng& dropout, double seconds) {
   nn::CheckpointMeta m;
-  m.step = s.step;
-  m.values["train.epoch"] = std::to_string(s.epoch);
-  m.values["train.pos"] = std::to_string(s.pos);
-  m.values["train.best_val"] = exact(s.best_val);
+  m.step = s.at.step;
+  m.values["train.epoch"] = std::to_string(s.at.epoch);
+  m.values["train.pos"] = std::to_string(s.at.pos);
+  m.values["train.best_val"] = exact(s.at.best_val);
   for (int k = 0; k < 4; ++k) m.values["train.sum" + std::to_string(k)] = exact(s.sum[k]);
-  m.values["train.sum_count"] = std::to_string(s.sum_count);
+  m.values["train.sum_count"] = std::to_string(s.at.sum_count);
+  m.values["train.seconds"] = exact(seconds);
   m.values["rng.dropout"] = dropout.state();
   return m;
 }
 
 LoopState from_meta(const nn::CheckpointMeta& m, Rng& dropout, const std::string& path) {
   LoopState s;
-  s.step = m.step;
-  s.epoch = static_cast<int>(parse_exact(m.values, "train.epoch", path));
-  s.pos = static_cast<std::size_t>(parse_exact(m.values, "train.pos", path));
-  s.best_val = parse_exact(m.values, "train.best_val", path);
+  s.at.step = m.step;
+  s.at.epoch = static_cast<int>(parse_exact(m.values, "train.epoch", path));
+  s.at.pos = static_cast<std::size_t>(parse_exact(m.values, "train.pos", path));
+  s.at.best_val = parse_exact(m.values, "train.best_val", path);
   for (int k = 0; k < 4; ++k)
     s.sum[k] = parse_exact(m.values, "train.sum" + std::to_string(k), path);
-  s.sum_count = static_cast<std::int64_t>(parse_exact(m.values, "train.sum_count", path));
+  s.at.sum_count = static_cast<std::int64_t>(parse_exact(m.values, "train.sum_count", path));
+  // Checkpoints written before the loop time was stored count their earlier time as 0.
+  s.at.train_seconds =
+      m.values.count("train.seconds") ? parse_exact(m.values, "train.seconds", path) : 0.0;
   auto it = m.values.find("rng.dropout");
   NERP_CHECK(it != m.values.end(), path + ": checkpoint metadata lacks 'rng.dropout'");
   dropout.set_state(it->second);
@@ -93,8 +92,8 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
     NERP_CHECK(!ckpt.empty(), run_dir + ": --resume needs a checkpoint in " +
                                   (dir / "checkpoints").string() + ", found none");
     st = from_meta(nn::load_checkpoint(ckpt, model, optim), dropout, ckpt);
-    truncate_metrics(metrics_path, st.step, kCsvHeader);
-    logging::info("resuming ", run_dir, " from step ", st.step, " (epoch ", st.epoch, ")");
+    truncate_metrics(metrics_path, st.at.step, kCsvHeader);
+    logging::info("resuming ", run_dir, " from step ", st.at.step, " (epoch ", st.at.epoch, ")");
   } else {
     atomic_write((dir / "config.yaml").string(), config_yaml);
     atomic_write(metrics_path, std::string(kCsvHeader));
@@ -105,14 +104,10 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
       static_cast<std::int64_t>((n + static_cast<std::size_t>(cfg.batch) - 1) / cfg.batch);
   const std::int64_t total_steps = steps_per_epoch * cfg.epochs;
   CheckpointRing ring(run_dir, cfg.keep_checkpoints);
+  TrainingLoop loop(st.at, total_steps, show_progress);
 
   auto save = [&](const std::string& path) {
-    nn::save_checkpoint(path, model, optim, to_meta(st, dropout));
-  };
-  auto save_step_checkpoint = [&] {
-    const std::string path = ring.path_for(st.step);
-    save(path);
-    ring.added(path);
+    nn::save_checkpoint(path, model, optim, to_meta(st, dropout, loop.train_seconds()));
   };
   CoreMetrics last_val;
   bool have_val = false;
@@ -122,96 +117,77 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
     last_val = evaluate(model, val, cfg.batch);
     have_val = true;
     plot_pending = true;
-    if (last_val.loss < st.best_val) {
-      st.best_val = last_val.loss;
+    if (last_val.loss < st.at.best_val) {
+      st.at.best_val = last_val.loss;
       save((dir / "best.safetensors").string());
     }
   };
 
-  ProgressBar bar("train", total_steps);
-  if (!show_progress) ProgressBar::set_quiet(true);
-  bar.tick(st.step);
-  CoreRunResult result;
-  auto window_start = std::chrono::steady_clock::now();
-  std::int64_t window_graphs = 0;
-
-  while (st.epoch < cfg.epochs && !result.interrupted) {
-    // The epoch's order depends only on the seed and the epoch: nothing to store for resume.
-    std::vector<std::int32_t> order(n);
+  std::vector<std::int32_t> order(n);
+  LoopSteps steps;
+  // The epoch's order depends only on the seed and the epoch: nothing to store for resume.
+  steps.begin_epoch = [&](int epoch) {
     for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::int32_t>(i);
-    Rng epoch_rng = shuffle.split(static_cast<std::uint64_t>(st.epoch));
+    Rng epoch_rng = shuffle.split(static_cast<std::uint64_t>(epoch));
     epoch_rng.shuffle(order);
-    while (st.pos < n) {
-      std::vector<const CoreSample*> part;
-      for (std::size_t i = st.pos; i < std::min(n, st.pos + cfg.batch); ++i)
-        part.push_back(&train[order[i]]);
-      CoreBatch b = collate(part);
-      if (cfg.goal_negatives.count > 0) {
-        Rng step_rng = negatives.split(static_cast<std::uint64_t>(st.step));
-        add_goal_negatives(b, cfg.goal_negatives, step_rng);
-      }
-      optim.zero_grad();
-      const auto loss = model.loss(b.graphs, ag::Var<float>(b.x), b.targets, dropout);
-      const double parts[4] = {loss.total.item(), loss.selector.item(), loss.delta.item(),
-                               loss.goal.item()};
-      NERP_CHECK(std::isfinite(parts[0]), "training diverged: loss is " + fmt(parts[0]) +
-                                              " at step " + std::to_string(st.step + 1));
-      loss.total.backward();
-      optim.step();
-      st.pos += part.size();
-      st.step += 1;
-      for (int k = 0; k < 4; ++k) st.sum[k] += parts[k];
-      st.sum_count += 1;
-      window_graphs += static_cast<std::int64_t>(part.size());
-      bar.tick();
-
-      const bool epoch_end = st.pos >= n;
-      const bool do_val = st.step % cfg.val_every == 0 || epoch_end;
-      if (do_val) validate();
-      if (st.step % cfg.log_every == 0 || do_val) {
-        const double secs =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - window_start).count();
-        std::string row = std::to_string(st.step) + "," + std::to_string(st.epoch) + ",";
-        for (int k = 0; k < 4; ++k) row += fmt(st.sum[k] / st.sum_count) + ",";
-        if (do_val && have_val)
-          row += fmt(last_val.loss) + "," + fmt(last_val.selector_top1) + "," +
-                 fmt(last_val.delta_error_goal) + "," + fmt(last_val.delta_error_storage) + "," +
-                 fmt(last_val.goal_auc) + ",";
-        else
-          row += ",,,,,";
-        row += fmt(cfg.optim.lr) + "," + fmt(window_graphs / std::max(secs, 1e-9)) + "\n";
-        append_line(metrics_path, row);
-        if (plot_pending) {
-          plot_training_curves(metrics_path, (dir / "curves.png").string());
-          plot_pending = false;
-        }
-        bar.set_postfix("loss " + fmt(st.sum[0] / st.sum_count) +
-                        (have_val ? " val " + fmt(last_val.loss) : ""));
-        for (double& s : st.sum) s = 0;
-        st.sum_count = 0;
-        window_graphs = 0;
-        window_start = std::chrono::steady_clock::now();
-      }
-      if (epoch_end) {
-        st.epoch += 1;
-        st.pos = 0;
-      }
-      if (st.step % cfg.checkpoint_every == 0 || epoch_end) save_step_checkpoint();
-      if (interrupted()) {
-        save_step_checkpoint();
-        result.interrupted = true;
-        break;
-      }
-      if (epoch_end) break;
+  };
+  steps.train_step = [&] {
+    std::vector<const CoreSample*> part;
+    for (std::size_t i = st.at.pos; i < std::min(n, st.at.pos + cfg.batch); ++i)
+      part.push_back(&train[order[i]]);
+    CoreBatch b = collate(part);
+    if (cfg.goal_negatives.count > 0) {
+      Rng step_rng = negatives.split(static_cast<std::uint64_t>(st.at.step));
+      add_goal_negatives(b, cfg.goal_negatives, step_rng);
     }
-  }
-  bar.finish();
+    optim.zero_grad();
+    const auto loss = model.loss(b.graphs, ag::Var<float>(b.x), b.targets, dropout);
+    const double parts[4] = {loss.total.item(), loss.selector.item(), loss.delta.item(),
+                             loss.goal.item()};
+    NERP_CHECK(std::isfinite(parts[0]), "training diverged: loss is " + fmt(parts[0]) +
+                                            " at step " + std::to_string(st.at.step + 1));
+    loss.total.backward();
+    optim.step();
+    for (int k = 0; k < 4; ++k) st.sum[k] += parts[k];
+    return part.size();
+  };
+  steps.validate = validate;
+  steps.write_row = [&](bool validated, double graphs_per_s) {
+    const auto count = static_cast<double>(st.at.sum_count);
+    std::string row = std::to_string(st.at.step) + "," + std::to_string(st.at.epoch) + ",";
+    for (int k = 0; k < 4; ++k) row += fmt(st.sum[k] / count) + ",";
+    if (validated && have_val)
+      row += fmt(last_val.loss) + "," + fmt(last_val.selector_top1) + "," +
+             fmt(last_val.delta_error_goal) + "," + fmt(last_val.delta_error_storage) + "," +
+             fmt(last_val.goal_auc) + ",";
+    else
+      row += ",,,,,";
+    row += fmt(cfg.optim.lr) + "," + fmt(graphs_per_s) + "\n";
+    append_line(metrics_path, row);
+    if (plot_pending) {
+      plot_training_curves(metrics_path, (dir / "curves.png").string());
+      plot_pending = false;
+    }
+    loop.bar().set_postfix("loss " + fmt(st.sum[0] / count) +
+                           (have_val ? " val " + fmt(last_val.loss) : ""));
+    for (double& x : st.sum) x = 0;
+  };
+  steps.checkpoint = [&] {
+    const std::string path = ring.path_for(st.at.step);
+    save(path);
+    ring.added(path);
+  };
+
+  CoreRunResult result;
+  result.interrupted = loop.run(LoopCadence::of(cfg), n, steps);
+  loop.finish();
   plot_training_curves(metrics_path, (dir / "curves.png").string());
   // Every epoch ends with a checkpoint, so a finished run needs only the inference weights.
   if (!result.interrupted) nn::save_weights(model, (dir / "model.safetensors").string());
   if (!have_val) validate();
-  result.steps = st.step;
+  result.steps = st.at.step;
   result.val = last_val;
+  result.train_seconds = loop.train_seconds();
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
@@ -219,12 +195,13 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   run["nerp_version"] = version_string();
   run["seed"] = cfg.seed;
   run["status"] = result.interrupted ? "interrupted" : "finished";
-  run["steps"] = st.step;
-  run["epochs"] = st.epoch;
+  run["steps"] = st.at.step;
+  run["epochs"] = st.at.epoch;
   run["train_samples"] = train.size();
   run["val_samples"] = val.size();
   run["parameters"] = model.num_parameters();
   run["threads"] = runtime_threads();
+  run["train_seconds"] = result.train_seconds;
   run["final_val"] = {{"loss", last_val.loss},
                       {"selector_top1", last_val.selector_top1},
                       {"delta_error_goal_m", last_val.delta_error_goal},

@@ -28,6 +28,7 @@ struct CoreRunResult {
   bool interrupted = false;  // stopped by Ctrl-C after saving a checkpoint
   CoreMetrics val;           // validation metrics at the end (or at the interruption)
   double seconds = 0;        // wall time of this invocation
+  double train_seconds = 0;  // wall time of the loop over all invocations of the run
 };
 
 // requires: `train` non-empty. Without resume, `run_dir` must not hold a run already (nothing is
