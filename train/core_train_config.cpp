@@ -1,24 +1,13 @@
 #include "train/core_train_config.h"
 
+#include "nn/net_config.h"
 #include "train/train_config_common.h"
 
 namespace nerp::train {
 
 CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   CoreTrainConfig c;
-  const Config m = cfg.section("model");
-  c.model.hidden = m.get_int("hidden", c.model.hidden, 1, 8192);
-  c.model.selector_hidden = m.get_int_list("selector_hidden", c.model.selector_hidden, 1, 8192);
-  c.model.delta_hidden = m.get_int_list("delta_hidden", c.model.delta_hidden, 1, 8192);
-  c.model.goal_hidden = m.get_int_list("goal_hidden", c.model.goal_hidden, 1, 8192);
-  c.model.delta_dropout = m.get_double("delta_dropout", c.model.delta_dropout, 0.0, 0.95);
-  c.model.coordinate_scale = m.get_double("coordinate_scale", c.model.coordinate_scale, 0.0, 100.0);
-  c.model.relative_delta = m.get_bool("relative_delta", c.model.relative_delta);
-  c.model.occupancy_features = m.get_bool("occupancy_features", c.model.occupancy_features);
-  c.model.storage_delta_weight =
-      m.get_double("storage_delta_weight", c.model.storage_delta_weight, 1e-3, 1e3);
-  NERP_CHECK(!c.model.delta_hidden.empty(),
-             cfg.file() + ": model.delta_hidden: expected at least one hidden layer");
+  c.model = nn::read_nerp_net_config(cfg.section("model"));
 
   c.optim = read_adagrad_options(cfg.section("optim"), c.optim);
 
@@ -44,20 +33,8 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
           : graph::NodePosition::Kind::kCentroid;
   c.samples.node_position.top_band =
       d.get_double("top_band", c.samples.node_position.top_band, 0.0, 1.0);
-  const Config f = d.section("features");
-  graph::AlignmentParams& a = c.samples.features;
-  a.max_cost = f.get_double("max_cost", a.max_cost, 1e-9, 1.0);
-  a.descriptor.hue_bins = f.get_int("hue_bins", a.descriptor.hue_bins, 1, 360);
-  a.descriptor.sat_bins = f.get_int("sat_bins", a.descriptor.sat_bins, 1, 360);
-  a.descriptor.value_bins = f.get_int("value_bins", a.descriptor.value_bins, 1, 360);
-  a.descriptor.weight_hue_sat = f.get_double("weight_hue_sat", a.descriptor.weight_hue_sat, 0.0);
-  a.descriptor.weight_value = f.get_double("weight_value", a.descriptor.weight_value, 0.0);
-  a.descriptor.weight_shape = f.get_double("weight_shape", a.descriptor.weight_shape, 0.0);
-  try {
-    a.validate();
-  } catch (const Error& e) {
-    throw Error(where(cfg.file(), "data.features") + ": " + e.what());
-  }
+  c.samples.features =
+      graph::AlignmentParams::from_config(d.section("features"), c.samples.features);
   return c;
 }
 

@@ -35,8 +35,8 @@ struct Staged {
     pp.segmentation.method = graph::SegmentationMethod::kOracle;
     pp.alignment = AlignmentMethod::kOracle;
     const graph::ObservedCloud now =
-        train::render_view(world, test::test_camera(), test::test_view(), nullptr);
-    const graph::ObservedCloud target = train::render_view(
+        render_view(world, test::test_camera(), test::test_view(), nullptr);
+    const graph::ObservedCloud target = render_view(
         sim::build_world(scene, scene.target), test::test_camera(), test::test_view(), nullptr);
     per = perceive(now, target, pp);
     for (int i = 0; i < per.num_nodes(); ++i)
@@ -541,6 +541,34 @@ TEST(PandaExecutor, ConfigKeys) {
   }
   EXPECT_THROW(PandaExecutorParams::from_config(Config::parse("lift_height: -1\n", "p.yaml")),
                Error);
+}
+
+// The ik and grasp subsections are read by their structs' own readers, whose ranges are their
+// validate()'s: a value a file may not give, code may not give either (and the other way).
+TEST(PandaExecutor, SubsectionRangesAreTheStructsOwn) {
+  auto error_in = [](const std::string& yaml) {
+    try {
+      PandaExecutorParams::from_config(Config::parse(yaml, "panda.yaml"));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
+           {"ik: {damping_bias: 0}\n", "ik.damping_bias"},
+           {"ik: {max_iterations: 0}\n", "ik.max_iterations"},
+           {"grasp: {num_offsets: 51}\n", "grasp.num_offsets"},
+           {"grasp: {max_opening: 0.09}\n", "grasp.max_opening"}}) {
+    const std::string what = error_in(yaml);
+    EXPECT_NE(what.find("panda.yaml: " + key), std::string::npos) << yaml << ": " << what;
+  }
+  EXPECT_EQ(error_in("ik: {damping_bias: 1}\ngrasp: {num_offsets: 50}\n"), "");
+  sim::IkOptions ik;
+  ik.damping_bias = 0;
+  EXPECT_THROW(ik.validate(), Error);
+  GraspParams g;
+  g.num_offsets = 51;
+  EXPECT_THROW(g.validate(), Error);
 }
 
 }  // namespace
