@@ -53,9 +53,15 @@ CoreSample labelled(const sim::Problem& problem, std::size_t k, Mat nodes, std::
   s.selected = selected;
   s.step = static_cast<std::int32_t>(k);
   s.objects = std::move(objects);
-  for (const std::int32_t o : s.objects)
-    s.radius.push_back(
-        static_cast<float>(problem.scene.shapes[static_cast<std::size_t>(o)].radius));
+  // Footprints for storage targets (data.storage_target), when the problem has its shapes (a
+  // hand-made problem may give only the views; storage_region then refuses the sample).
+  const auto& shapes = problem.scene.shapes;
+  const bool sized = std::all_of(s.objects.begin(), s.objects.end(), [&](std::int32_t o) {
+    return o >= 0 && static_cast<std::size_t>(o) < shapes.size();
+  });
+  if (sized)
+    for (const std::int32_t o : s.objects)
+      s.radius.push_back(static_cast<float>(shapes[static_cast<std::size_t>(o)].radius));
   s.table_half = {static_cast<float>(problem.scene.table.half_x()),
                   static_cast<float>(problem.scene.table.half_y())};
   s.delta = problem.steps[k].translation.cast<float>();

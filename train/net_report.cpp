@@ -1,6 +1,5 @@
 #include "train/net_report.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -8,8 +7,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/png.h"
 #include "core/progress.h"
 #include "core/rng.h"
 #include "core/stats.h"
@@ -421,9 +420,7 @@ void plot_report(const NetReport& r, const NetReportOptions& o, const std::strin
               {"storage moves", r.storage_scores, blue}},
              0.0, 1.0, false,
              {{0.0, "0"}, {0.25, "0.25"}, {0.5, "0.5"}, {0.75, "0.75"}, {1.0, "1"}});
-  std::vector<uchar> bytes;
-  NERP_CHECK(cv::imencode(".png", img, bytes), png + ": cannot encode PNG");
-  atomic_write(png, bytes.data(), bytes.size());
+  write_png(png, img.data, img.rows, img.cols, img.channels(), img.step);
 }
 
 }  // namespace nerp::train
