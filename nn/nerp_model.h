@@ -39,8 +39,8 @@ struct NerpNetConfig {
   //    kOccupancyCap): o_i = min_{j != i} ||p_T,i - p_t,j||, b_i = min_{j != i} ||p_t,i - p_T,j||.
   //    Whether the goal of the moved object is occupied decides between a goal move and a
   //    storage move (the expert's rule), and a k-GNN reads it only as a learned comparison of
-  //    every pair of nodes: without it the δ head proposes about one goal move in seven as if
-  //    it were a storage move (README, "The networks, measured").
+  //    every pair of nodes: without it the δ head proposed a tenth or more of the goal moves as
+  //    if they were storage moves (p90 error 8.7 cm; README, "The networks, measured").
   bool occupancy_features = false;
   static constexpr double kOccupancyCap = 1.0;  // metres (more than any table's diagonal half)
 

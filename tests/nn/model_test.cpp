@@ -140,10 +140,13 @@ TEST(NerpModel, StorageDeltaWeightWeighsStorageMovesInTheMean) {
   EXPECT_NEAR(loss.delta.item(), num / den, 1e-12);
 }
 
-TEST(NerpModel, ScaledRelativeLossGradientsMatchFiniteDifferences) {
-  Rng rng(11);
+// The joint loss of a model built from `config` against finite differences, in double
+// precision with dropout on (its masks drawn from one fixed seed per evaluation).
+void expect_loss_gradients_match(const nn::NerpNetConfig& config, std::uint64_t seed,
+                                 std::uint64_t mask_seed) {
+  Rng rng(seed);
   Rng init = rng.split("init");
-  nn::NerpModel<double> model(scaled_relative_config(), init);
+  nn::NerpModel<double> model(config, init);
   model.train();
   const std::vector<int> counts{4, 1, 2, 3};
   const auto batch = nn::GraphBatch::build(counts);
@@ -152,11 +155,15 @@ TEST(NerpModel, ScaledRelativeLossGradientsMatchFiniteDifferences) {
   for (const auto& p : model.named_parameters()) inputs.push_back(*p.var);
   const Var<double> x(random_features(rng, batch.num_nodes()));
   auto f = [&](std::vector<Var<double>>&) {
-    Rng mask(77);
+    Rng mask(mask_seed);
     return model.loss(batch, x, targets, mask).total;
   };
   const auto res = ag::gradcheck(f, inputs, 1e-6, 1e-5, 1e-8);
   EXPECT_TRUE(res.ok) << res.report;
+}
+
+TEST(NerpModel, ScaledRelativeLossGradientsMatchFiniteDifferences) {
+  expect_loss_gradients_match(scaled_relative_config(), 11, 77);
 }
 
 // Scene-centred inputs: moving the whole scene on the table changes nothing the nets output
@@ -260,22 +267,7 @@ TEST(NerpModel, OccupancyColumnsAreDistancesToOtherNodesInUnitsOfS) {
 }
 
 TEST(NerpModel, OccupancyLossGradientsMatchFiniteDifferences) {
-  Rng rng(14);
-  Rng init = rng.split("init");
-  nn::NerpModel<double> model(occupancy_config(), init);
-  model.train();
-  const std::vector<int> counts{4, 1, 2, 3};
-  const auto batch = nn::GraphBatch::build(counts);
-  auto targets = random_targets(rng, counts);
-  std::vector<Var<double>> inputs;
-  for (const auto& p : model.named_parameters()) inputs.push_back(*p.var);
-  const Var<double> x(random_features(rng, batch.num_nodes()));
-  auto f = [&](std::vector<Var<double>>&) {
-    Rng mask(78);
-    return model.loss(batch, x, targets, mask).total;
-  };
-  const auto res = ag::gradcheck(f, inputs, 1e-6, 1e-5, 1e-8);
-  EXPECT_TRUE(res.ok) << res.report;
+  expect_loss_gradients_match(occupancy_config(), 14, 78);
 }
 
 }  // namespace

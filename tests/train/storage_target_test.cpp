@@ -5,6 +5,7 @@
 #include "autograd/gradcheck.h"
 #include "core/config.h"
 #include "core/error.h"
+#include "nn/nn_test_util.h"
 #include "train/collate.h"
 #include "train/core_train_config.h"
 
@@ -12,15 +13,6 @@ namespace nerp {
 namespace {
 
 using ag::Var;
-
-nn::NerpNetConfig tiny() {
-  nn::NerpNetConfig c;
-  c.hidden = 8;
-  c.selector_hidden = {8, 6};
-  c.delta_hidden = {8, 7, 6, 5};
-  c.goal_hidden = {8, 6};
-  return c;
-}
 
 // Three objects on a 0.8 x 0.6 table; node 0 is moved. goal: a goal or a storage move.
 train::CoreSample sample(bool goal) {
@@ -57,7 +49,7 @@ TEST(StorageTarget, StorageRowsAreMovedToTheNearestFreeSpotAndGoalRowsKeepTheirL
   const train::CoreBatch b = train::collate({&storage, &goal}, on);
   ASSERT_EQ(b.targets.storage_free.size(), 2u);
   Rng init(3), unused(0);
-  nn::NerpModel<float> model(tiny(), init);
+  nn::NerpModel<float> model(test::small_config(), init);
   model.eval();
   const auto loss = model.loss(b.graphs, Var<float>(b.x), b.targets, unused);
   const Mat& pred = loss.delta_pred.value();
@@ -94,7 +86,7 @@ TEST(StorageTarget, DeltaLossMatchesFiniteDifferences) {
   t.goal = fb.targets.goal.cast<double>();
   t.storage_free = fb.targets.storage_free;
   Rng init(4);
-  nn::NerpModel<double> model(tiny(), init);
+  nn::NerpModel<double> model(test::small_config(), init);
   model.train();
   std::vector<Var<double>> inputs;
   for (const auto& p : model.named_parameters()) inputs.push_back(*p.var);
