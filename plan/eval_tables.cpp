@@ -114,6 +114,110 @@ std::optional<PaperRow> paper_row(const std::string& table, const std::string& k
   return r->second;
 }
 
+namespace {
+
+using SeedEpisodes = std::map<std::uint64_t, std::vector<const EpisodeRecord*>>;
+
+// The episodes of one row (its problem set and method), by seed. Every one must have been
+// recorded with the table's thresholds, or the success columns would mix definitions.
+SeedEpisodes episodes_by_seed(const std::vector<EpisodeRecord>& records, const RowSpec& spec,
+                              const std::vector<double>& thresholds) {
+  SeedEpisodes by_seed;
+  for (const EpisodeRecord& r : records) {
+    if (r.problem_set != spec.problem_set || r.method != spec.method) continue;
+    NERP_CHECK(r.thresholds == thresholds, "summarize: episode (" + r.problem_set + ", " +
+                                               r.method + ", seed " + std::to_string(r.seed) +
+                                               ", problem " + std::to_string(r.problem) +
+                                               ") was recorded with other success thresholds");
+    by_seed[r.seed].push_back(&r);
+  }
+  return by_seed;
+}
+
+// Samples pooled over a row's seeds: per-episode ones (steps, error of successes; bounds) and
+// one value per seed (success rate at each threshold, mean steps, error, decision time).
+struct RowPools {
+  std::vector<double> steps, error, bounds, over_bound;
+  std::vector<std::vector<double>> rate;  // [threshold][seed]
+  std::vector<double> seed_steps, seed_error, seed_time;
+};
+
+// One seed's metrics (steps and error over the episodes solved at the primary threshold); adds
+// its counts to `row` and its samples to `pools`.
+SeedMetrics seed_metrics(std::uint64_t seed, const std::vector<const EpisodeRecord*>& eps,
+                         int primary, ResultRow& row, RowPools& pools) {
+  const std::size_t T = pools.rate.size();
+  SeedMetrics m;
+  m.seed = seed;
+  m.episodes = static_cast<int>(eps.size());
+  std::vector<int> wins(T, 0);
+  std::vector<double> steps, error, times;
+  for (const EpisodeRecord* e : eps) {
+    m.errors += e->error.empty() ? 0 : 1;
+    row.out_of_budget += e->out_of_budget ? 1 : 0;
+    row.failed_executions += e->failed_executions;
+    for (const auto& [mode, n] : e->failure_modes) row.failure_modes[mode] += n;
+    for (std::size_t k = 0; k < T; ++k) wins[k] += e->success[k] ? 1 : 0;
+    times.insert(times.end(), e->decision_seconds.begin(), e->decision_seconds.end());
+    if (e->min_moves >= 0) pools.bounds.push_back(e->min_moves);
+    if (!e->success[static_cast<std::size_t>(primary)]) continue;
+    steps.push_back(e->actions);
+    error.push_back(e->final_error);
+    if (e->min_moves > 0) {
+      pools.over_bound.push_back(static_cast<double>(e->actions) / e->min_moves);
+      row.successes_at_bound += e->actions <= e->min_moves ? 1 : 0;
+    }
+  }
+  for (std::size_t k = 0; k < T; ++k) {
+    m.success_rate.push_back(static_cast<double>(wins[k]) / m.episodes);
+    pools.rate[k].push_back(m.success_rate.back());
+    row.successes[k] += wins[k];
+  }
+  m.successes = static_cast<int>(steps.size());
+  m.steps = mean_of(steps);
+  m.final_error = mean_of(error);
+  m.decision_seconds = mean_of(times);
+  m.decisions = static_cast<int>(times.size());
+  pools.seed_steps.push_back(m.steps);
+  pools.seed_error.push_back(m.final_error);
+  pools.seed_time.push_back(m.decision_seconds);
+  pools.steps.insert(pools.steps.end(), steps.begin(), steps.end());
+  pools.error.insert(pools.error.end(), error.begin(), error.end());
+  return m;
+}
+
+ResultRow summarize_row(const std::vector<EpisodeRecord>& records, const RowSpec& spec,
+                        const std::vector<double>& thresholds, int primary,
+                        const std::string& table) {
+  const std::size_t T = thresholds.size();
+  ResultRow row;
+  row.spec = spec;
+  row.paper = paper_row(table, spec.paper_key);
+  row.successes.assign(T, 0);
+  RowPools pools;
+  pools.rate.resize(T);
+  for (const auto& [seed, eps] : episodes_by_seed(records, spec, thresholds)) {
+    SeedMetrics m = seed_metrics(seed, eps, primary, row, pools);
+    row.episodes += m.episodes;
+    row.errors += m.errors;
+    row.seeds.push_back(std::move(m));
+  }
+  for (std::size_t k = 0; k < T; ++k) {
+    row.success_rate.push_back(mean_std(pools.rate[k]));
+    row.wilson.push_back(wilson_interval(row.successes[k], row.episodes));
+  }
+  row.min_moves = mean_std(pools.bounds);
+  row.steps_over_bound = mean_std(pools.over_bound);
+  row.steps = mean_std(pools.seed_steps);
+  row.final_error = mean_std(pools.seed_error);
+  row.decision_seconds = mean_std(pools.seed_time);
+  row.steps_spread = mean_std(pools.steps);
+  row.error_spread = mean_std(pools.error);
+  return row;
+}
+
+}  // namespace
+
 EvalSummary summarize(const std::vector<EpisodeRecord>& records, const std::vector<RowSpec>& specs,
                       const std::vector<double>& thresholds, int primary, const std::string& table,
                       const std::string& title) {
@@ -124,78 +228,8 @@ EvalSummary summarize(const std::vector<EpisodeRecord>& records, const std::vect
   out.title = title;
   out.thresholds = thresholds;
   out.primary = primary;
-  const std::size_t T = thresholds.size();
-  for (const RowSpec& spec : specs) {
-    ResultRow row;
-    row.spec = spec;
-    row.paper = paper_row(table, spec.paper_key);
-    std::map<std::uint64_t, std::vector<const EpisodeRecord*>> by_seed;
-    for (const EpisodeRecord& r : records) {
-      if (r.problem_set != spec.problem_set || r.method != spec.method) continue;
-      NERP_CHECK(r.thresholds == thresholds, "summarize: episode (" + r.problem_set + ", " +
-                                                 r.method + ", seed " + std::to_string(r.seed) +
-                                                 ", problem " + std::to_string(r.problem) +
-                                                 ") was recorded with other success thresholds");
-      by_seed[r.seed].push_back(&r);
-    }
-    std::vector<double> pooled_steps, pooled_error, bounds, over_bound;
-    std::vector<std::vector<double>> rate(T);
-    row.successes.assign(T, 0);
-    std::vector<double> seed_steps, seed_error, seed_time;
-    for (const auto& [seed, eps] : by_seed) {
-      SeedMetrics m;
-      m.seed = seed;
-      m.episodes = static_cast<int>(eps.size());
-      std::vector<int> wins(T, 0);
-      std::vector<double> steps, error, times;
-      for (const EpisodeRecord* e : eps) {
-        m.errors += e->error.empty() ? 0 : 1;
-        row.out_of_budget += e->out_of_budget ? 1 : 0;
-        row.failed_executions += e->failed_executions;
-        for (const auto& [mode, n] : e->failure_modes) row.failure_modes[mode] += n;
-        for (std::size_t k = 0; k < T; ++k) wins[k] += e->success[k] ? 1 : 0;
-        times.insert(times.end(), e->decision_seconds.begin(), e->decision_seconds.end());
-        if (e->min_moves >= 0) bounds.push_back(e->min_moves);
-        if (!e->success[static_cast<std::size_t>(primary)]) continue;
-        steps.push_back(e->actions);
-        error.push_back(e->final_error);
-        if (e->min_moves > 0) {
-          over_bound.push_back(static_cast<double>(e->actions) / e->min_moves);
-          row.successes_at_bound += e->actions <= e->min_moves ? 1 : 0;
-        }
-      }
-      for (std::size_t k = 0; k < T; ++k) {
-        m.success_rate.push_back(static_cast<double>(wins[k]) / m.episodes);
-        rate[k].push_back(m.success_rate.back());
-        row.successes[k] += wins[k];
-      }
-      m.successes = static_cast<int>(steps.size());
-      m.steps = mean_of(steps);
-      m.final_error = mean_of(error);
-      m.decision_seconds = mean_of(times);
-      m.decisions = static_cast<int>(times.size());
-      seed_steps.push_back(m.steps);
-      seed_error.push_back(m.final_error);
-      seed_time.push_back(m.decision_seconds);
-      pooled_steps.insert(pooled_steps.end(), steps.begin(), steps.end());
-      pooled_error.insert(pooled_error.end(), error.begin(), error.end());
-      row.episodes += m.episodes;
-      row.errors += m.errors;
-      row.seeds.push_back(std::move(m));
-    }
-    for (std::size_t k = 0; k < T; ++k) {
-      row.success_rate.push_back(mean_std(rate[k]));
-      row.wilson.push_back(wilson_interval(row.successes[k], row.episodes));
-    }
-    row.min_moves = mean_std(bounds);
-    row.steps_over_bound = mean_std(over_bound);
-    row.steps = mean_std(seed_steps);
-    row.final_error = mean_std(seed_error);
-    row.decision_seconds = mean_std(seed_time);
-    row.steps_spread = mean_std(pooled_steps);
-    row.error_spread = mean_std(pooled_error);
-    out.rows.push_back(std::move(row));
-  }
+  for (const RowSpec& spec : specs)
+    out.rows.push_back(summarize_row(records, spec, thresholds, primary, table));
   return out;
 }
 

@@ -1,8 +1,6 @@
 #include "plan/grasp_params.h"
 
-#include <sstream>
-
-#include "core/error.h"
+#include "core/field_check.h"
 #include "sim/panda_kinematics.h"
 
 namespace nerp::plan {
@@ -40,10 +38,7 @@ GraspParams GraspParams::from_config(const Config& s, const GraspParams& default
 
 void GraspParams::validate(const std::string& prefix) const {
   auto check = [&](bool ok, const char* name, double v, const char* expected) {
-    if (ok) return;
-    std::ostringstream s;
-    s << prefix << name << ": expected " << expected << ", got " << v;
-    throw Error(s.str());
+    require_field(ok, prefix, name, v, expected);
   };
   // Lengths are metres, at most 1 (a tabletop gripper); every check fails on NaN.
   auto positive = [&](double v, const char* name) {

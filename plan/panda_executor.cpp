@@ -180,9 +180,7 @@ struct PandaExecutor::Impl {
 
 PandaExecutor::PandaExecutor(const PandaExecutorParams& params, const PairCollisionModel* collision)
     : impl_(std::make_unique<Impl>()) {
-  params.ik.validate();
-  params.grasp.validate();
-  params.mppi.validate(sim::kPandaDof);
+  params.validate();
   impl_->params = params;
   impl_->collision = collision;
   impl_->robot = params.robot;

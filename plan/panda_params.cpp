@@ -1,6 +1,9 @@
 #include "plan/panda_params.h"
 
 #include <numbers>
+#include <variant>
+
+#include "core/field_check.h"
 
 namespace nerp::plan {
 
@@ -17,44 +20,93 @@ sim::PandaConfig PandaExecutorParams::robot_for(const sim::TableSpec& table) con
   return c;
 }
 
+namespace {
+
+using P = PandaExecutorParams;
+
+// The numeric settings with their ranges: the one source of truth for from_config (which reads
+// them in this order) and validate().
+struct NumericField {
+  const char* key;
+  std::variant<double P::*, int P::*> member;
+  double lo, hi;
+};
+
+const NumericField kFields[] = {
+    {"approach_height", &P::approach_height, 0.0, 1.0},
+    {"lift_height", &P::lift_height, 0.0, 1.0},
+    {"waypoint_tolerance", &P::waypoint_tolerance, 1e-5, 0.1},
+    {"max_control_steps", &P::max_control_steps, 1, 100000},
+    {"arm_clearance", &P::arm_clearance, 0.0, 0.2},
+    {"grasp_contact_depth", &P::grasp_contact_depth, 0.0, 0.05},
+    {"collision_threshold", &P::collision_threshold, 0.0, 1.0},
+    {"collision_margin", &P::collision_margin, 0.0, 1.0},
+    {"max_placements", &P::max_placements, 1, 4096},
+    {"goal_weight", &P::goal_weight, 0.0, 1e9},
+    {"clearance_weight", &P::clearance_weight, 0.0, 1e12},
+    {"contact_cost", &P::contact_cost, 0.0, 1e12},
+    {"net_cost", &P::net_cost, 0.0, 1e12},
+    {"net_time_stride", &P::net_time_stride, 1, 1000},
+    {"max_net_pairs", &P::max_net_pairs, 0, 1 << 20},
+    {"cloud_points", &P::cloud_points, 0, 1 << 20},
+    {"finish_joint_tolerance", &P::finish_joint_tolerance, 1e-4, 1.0},
+    {"line_step", &P::line_step, 1e-4, 0.1},
+    {"settle_drop", &P::settle_drop, 0.0, 0.5},
+    {"max_rest_height", &P::max_rest_height, 0.0, 1.0},
+};
+constexpr double kMaxBaseOffset = 2.0;  // metres beside the table
+constexpr double kMaxBaseCoord = 10.0;  // metres from the table's centre
+constexpr double kMaxBaseYawDeg = 360.0;
+
+double value_of(const P& p, const NumericField& f) {
+  return std::visit([&](auto member) { return double(p.*member); }, f.member);
+}
+
+void read_field(const Config& s, P& p, const NumericField& f) {
+  if (const auto* d = std::get_if<double P::*>(&f.member))
+    p.** d = s.get_double(f.key, p.**d, f.lo, f.hi);
+  else {
+    int P::*i = std::get<int P::*>(f.member);
+    p.*i = s.get_int(f.key, p.*i, int(f.lo), int(f.hi));
+  }
+}
+
+}  // namespace
+
 PandaExecutorParams PandaExecutorParams::from_config(const Config& s) {
   PandaExecutorParams p;
   const Config robot = s.section("robot");
-  p.base_offset = robot.get_double("base_offset", p.base_offset, 0.0, 2.0);
+  p.base_offset = robot.get_double("base_offset", p.base_offset, 0.0, kMaxBaseOffset);
   if (robot.has("base_x") || robot.has("base_y") || robot.has("base_yaw_deg")) {
     p.base_beside_table = false;
-    const double bx = robot.get_double("base_x", p.robot.base.translation().x(), -10.0, 10.0);
-    const double by = robot.get_double("base_y", p.robot.base.translation().y(), -10.0, 10.0);
-    const double yaw = robot.get_double("base_yaw_deg", 0.0, -360.0, 360.0);
+    const double bx =
+        robot.get_double("base_x", p.robot.base.translation().x(), -kMaxBaseCoord, kMaxBaseCoord);
+    const double by =
+        robot.get_double("base_y", p.robot.base.translation().y(), -kMaxBaseCoord, kMaxBaseCoord);
+    const double yaw = robot.get_double("base_yaw_deg", 0.0, -kMaxBaseYawDeg, kMaxBaseYawDeg);
     p.robot.base = Eigen::Translation3d(bx, by, 0) *
                    Eigen::AngleAxisd(yaw * std::numbers::pi / 180, Eigen::Vector3d::UnitZ());
   }
   p.ik = sim::IkOptions::from_config(s.section("ik"), p.ik);
   p.grasp = GraspParams::from_config(s.section("grasp"), p.grasp);
   p.mppi = MppiParams::from_config(s.section("mppi"), sim::kPandaDof);
-  p.approach_height = s.get_double("approach_height", p.approach_height, 0.0, 1.0);
-  p.lift_height = s.get_double("lift_height", p.lift_height, 0.0, 1.0);
-  p.waypoint_tolerance = s.get_double("waypoint_tolerance", p.waypoint_tolerance, 1e-5, 0.1);
-  p.max_control_steps = s.get_int("max_control_steps", p.max_control_steps, 1, 100000);
-  p.arm_clearance = s.get_double("arm_clearance", p.arm_clearance, 0.0, 0.2);
-  p.grasp_contact_depth = s.get_double("grasp_contact_depth", p.grasp_contact_depth, 0.0, 0.05);
-  p.collision_threshold = s.get_double("collision_threshold", p.collision_threshold, 0.0, 1.0);
-  p.collision_margin = s.get_double("collision_margin", p.collision_margin, 0.0, 1.0);
-  p.max_placements = s.get_int("max_placements", p.max_placements, 1, 4096);
+  for (const NumericField& f : kFields) read_field(s, p, f);
   p.record_frames = s.get_bool("record_frames", p.record_frames);
-  p.goal_weight = s.get_double("goal_weight", p.goal_weight, 0.0, 1e9);
-  p.clearance_weight = s.get_double("clearance_weight", p.clearance_weight, 0.0, 1e12);
-  p.contact_cost = s.get_double("contact_cost", p.contact_cost, 0.0, 1e12);
-  p.net_cost = s.get_double("net_cost", p.net_cost, 0.0, 1e12);
-  p.net_time_stride = s.get_int("net_time_stride", p.net_time_stride, 1, 1000);
-  p.max_net_pairs = s.get_int("max_net_pairs", p.max_net_pairs, 0, 1 << 20);
-  p.cloud_points = s.get_int("cloud_points", p.cloud_points, 0, 1 << 20);
-  p.finish_joint_tolerance =
-      s.get_double("finish_joint_tolerance", p.finish_joint_tolerance, 1e-4, 1.0);
-  p.line_step = s.get_double("line_step", p.line_step, 1e-4, 0.1);
-  p.settle_drop = s.get_double("settle_drop", p.settle_drop, 0.0, 0.5);
-  p.max_rest_height = s.get_double("max_rest_height", p.max_rest_height, 0.0, 1.0);
   return p;
+}
+
+void PandaExecutorParams::validate(const std::string& prefix) const {
+  require_in_range(prefix, "robot.base_offset", base_offset, 0.0, kMaxBaseOffset);
+  if (!base_beside_table) {
+    const Eigen::Vector3d t = robot.base.translation();
+    require_in_range(prefix, "robot.base_x", t.x(), -kMaxBaseCoord, kMaxBaseCoord);
+    require_in_range(prefix, "robot.base_y", t.y(), -kMaxBaseCoord, kMaxBaseCoord);
+  }
+  ik.validate(prefix + "ik.");
+  grasp.validate(prefix + "grasp.");
+  mppi.validate(sim::kPandaDof);
+  for (const NumericField& f : kFields)
+    require_in_range(prefix, f.key, value_of(*this, f), f.lo, f.hi);
 }
 
 }  // namespace nerp::plan

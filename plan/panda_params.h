@@ -61,7 +61,10 @@ struct PandaExecutorParams {
   // Keys as the fields plus robot.{base_x, base_y, base_yaw_deg, base_offset}, and the sections
   // ik.* (sim::IkOptions::from_config), grasp.* (GraspParams::from_config), mppi.*
   // (MppiParams::from_config). Throws nerp::Error naming the file and key.
+  // Ranges are those of from_config (one table in panda_params.cpp); the executor's
+  // constructor calls this, so params built in code meet the same checks as a config's.
   static PandaExecutorParams from_config(const Config& section);
+  void validate(const std::string& prefix = "panda.") const;  // throws nerp::Error naming it
 };
 
 }  // namespace nerp::plan

@@ -2,21 +2,16 @@
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCapsuleShape.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
-#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
-#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "core/error.h"
+#include "sim/bullet_util.h"
 
 namespace nerp::sim {
 namespace {
-
-constexpr btScalar kBoxMargin = btScalar(1e-4);  // as sim/world.cpp: surfaces within 0.1 mm
 
 // A capsule fixed in one chain frame: segment ends in that frame.
 struct CapsuleSpec {
@@ -57,29 +52,8 @@ double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   return g.norm();
 }
 
-btVector3 bt(const Eigen::Vector3d& v) {
-  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
-}
-btTransform bt(const Eigen::Isometry3d& p) {
-  const Eigen::Quaterniond q(p.linear());
-  return btTransform(
-      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
-      bt(Eigen::Vector3d(p.translation())));
-}
-
-double gjk_distance(const btConvexShape& a, const btTransform& ta, const btConvexShape& b,
-                    const btTransform& tb) {
-  btVoronoiSimplexSolver simplex;
-  btGjkEpaPenetrationDepthSolver epa;
-  btGjkPairDetector gjk(&a, &b, &simplex, &epa);
-  btGjkPairDetector::ClosestPointInput in;
-  in.m_transformA = ta;
-  in.m_transformB = tb;
-  in.m_maximumDistanceSquared = BT_LARGE_FLOAT;
-  btPointCollector out;
-  gjk.getClosestPoints(in, out, nullptr);
-  return out.m_hasResult ? double(out.m_distance) : std::numeric_limits<double>::infinity();
-}
+using bullet::bt;
+using bullet::gjk_distance;
 
 // Capsule along segment a-b as a Bullet shape pose (its local z along the segment, centred).
 btTransform capsule_pose(const PandaCapsule& c) {
@@ -159,7 +133,8 @@ PandaDistance PandaBody::table_distance(const PandaGeometry& g, const TableSpec&
   };
   btBoxShape table(
       btVector3(btScalar(t.half_x()), btScalar(t.half_y()), btScalar(t.thickness / 2)));
-  table.setMargin(kBoxMargin);  // Bullet's default 4 cm margin exceeds a thin top's half height
+  table.setMargin(
+      bullet::kMargin);  // Bullet's default 4 cm margin exceeds a thin top's half height
   const btTransform table_pose(btQuaternion::getIdentity(),
                                btVector3(0, 0, btScalar(-t.thickness / 2)));
   PandaDistance best;
@@ -198,7 +173,7 @@ PandaDistance PandaBody::table_distance(const PandaGeometry& g, const TableSpec&
         d = lowest;
       } else {
         btBoxShape box(bt(b.half));
-        box.setMargin(kBoxMargin);
+        box.setMargin(bullet::kMargin);
         d = gjk_distance(box, bt(b.pose), table, table_pose);
       }
     }

@@ -2,10 +2,9 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 
-#include "core/error.h"
+#include "core/field_check.h"
 
 namespace nerp::sim {
 namespace {
@@ -38,10 +37,7 @@ IkOptions IkOptions::from_config(const Config& s, const IkOptions& defaults) {
 
 void IkOptions::validate(const std::string& prefix) const {
   auto check = [&](bool ok, const char* name, double v, const char* expected) {
-    if (ok) return;
-    std::ostringstream s;
-    s << prefix << name << ": expected " << expected << ", got " << v;
-    throw Error(s.str());
+    require_field(ok, prefix, name, v, expected);
   };
   // Written so that NaN fails every check.
   check(max_iterations >= 1 && max_iterations <= 100000, "max_iterations", max_iterations,

@@ -1,8 +1,6 @@
 #include "sim/world.h"
 
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
-#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
 #include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -13,34 +11,14 @@
 #include <string>
 
 #include "core/error.h"
+#include "sim/bullet_util.h"
 
 namespace nerp::sim {
 namespace {
 
-// Small margins keep Bullet's surfaces within 0.1 mm of the analytic ones (docs/design.md §13).
-// Box and cylinder keep their outer size (Bullet shrinks the core); hulls and cones grow by it.
-constexpr btScalar kMargin = btScalar(1e-4);
-
-btVector3 bt(const Eigen::Vector3d& v) {
-  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
-}
-Eigen::Vector3d eig(const btVector3& v) {
-  return Eigen::Vector3d(v.x(), v.y(), v.z());
-}
-
-btTransform bt(const Eigen::Isometry3d& p) {
-  const Eigen::Quaterniond q(p.linear());
-  return btTransform(
-      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
-      bt(Eigen::Vector3d(p.translation())));
-}
-Eigen::Isometry3d eig(const btTransform& t) {
-  const btQuaternion q = t.getRotation();
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-  p.translation() = eig(t.getOrigin());
-  return p;
-}
+using bullet::bt;
+using bullet::eig;
+using bullet::kMargin;
 
 // An exact ellipsoid for GJK/EPA by its support function, S^2 d / |S d| (S = diag(semi-axes)).
 // Bullet has none, and a fine hull of one made support queries (a linear scan of its points)
@@ -266,19 +244,6 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> World::bounds(int id) const {
 
 namespace {
 
-double gjk_distance(const btConvexShape* a, const btTransform& ta, const btConvexShape* b,
-                    const btTransform& tb, btVoronoiSimplexSolver& simplex,
-                    btGjkEpaPenetrationDepthSolver& epa) {
-  btGjkPairDetector gjk(a, b, &simplex, &epa);
-  btGjkPairDetector::ClosestPointInput in;
-  in.m_transformA = ta;
-  in.m_transformB = tb;
-  in.m_maximumDistanceSquared = BT_LARGE_FLOAT;
-  btPointCollector out;
-  gjk.getClosestPoints(in, out, nullptr);
-  return out.m_hasResult ? double(out.m_distance) : std::numeric_limits<double>::infinity();
-}
-
 // Minimum signed distance over the part pairs of two objects. Shortcuts, all exact for what the
 // callers ask: when the objects' hulls are farther apart than `enough`, that lower bound is
 // returned; part pairs whose bounds are farther apart than max_distance are skipped; and it
@@ -291,7 +256,7 @@ double min_part_distance(const Object& oa, const Object& ob, double max_distance
   btGjkEpaPenetrationDepthSolver epa;
   const btTransform ta = bt(oa.pose), tb = bt(ob.pose);
   if (oa.parts.size() > 1 || ob.parts.size() > 1) {
-    const double hull = gjk_distance(oa.hull.get(), ta, ob.hull.get(), tb, simplex, epa);
+    const double hull = bullet::gjk_distance(*oa.hull, ta, *ob.hull, tb, simplex, epa);
     if (hull > enough) return hull;
   }
   double best = std::numeric_limits<double>::infinity();
@@ -303,8 +268,8 @@ double min_part_distance(const Object& oa, const Object& ob, double max_distance
       // the minimum; overlapping bounds (gap 0) can always hold a deeper penetration.
       const double gap = aabb_gap(alo, ahi, blo, bhi);
       if (gap > max_distance || (gap > 0 && gap > best)) continue;
-      best = std::min(best, gjk_distance(oa.parts[i].get(), oa.part_world[i], ob.parts[j].get(),
-                                         ob.part_world[j], simplex, epa));
+      best = std::min(best, bullet::gjk_distance(*oa.parts[i], oa.part_world[i], *ob.parts[j],
+                                                 ob.part_world[j], simplex, epa));
       if (best < stop_below) return best;
     }
   }
@@ -324,7 +289,7 @@ double min_probe_distance(const Object& o, const btConvexShape& probe, const btT
   btVoronoiSimplexSolver simplex;
   btGjkEpaPenetrationDepthSolver epa;
   if (o.parts.size() > 1) {
-    const double hull = gjk_distance(o.hull.get(), bt(o.pose), &probe, tp, simplex, epa);
+    const double hull = bullet::gjk_distance(*o.hull, bt(o.pose), probe, tp, simplex, epa);
     if (hull > max_distance) return hull;
   }
   double best = std::numeric_limits<double>::infinity();
@@ -332,7 +297,7 @@ double min_probe_distance(const Object& o, const btConvexShape& probe, const btT
     const double gap = aabb_gap(o.part_aabb[i].first, o.part_aabb[i].second, plo, phi);
     if (gap > max_distance || (gap > 0 && gap > best)) continue;
     best =
-        std::min(best, gjk_distance(o.parts[i].get(), o.part_world[i], &probe, tp, simplex, epa));
+        std::min(best, bullet::gjk_distance(*o.parts[i], o.part_world[i], probe, tp, simplex, epa));
   }
   return std::isfinite(best) ? best : std::max(far, max_distance + 1e-9);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "core/error.h"
@@ -569,6 +570,44 @@ TEST(PandaExecutor, SubsectionRangesAreTheStructsOwn) {
   GraspParams g;
   g.num_offsets = 51;
   EXPECT_THROW(g.validate(), Error);
+}
+
+// The executor's own fields: one range table serves the reader and validate(), so the value a
+// file is refused for is refused from code too, under the same key, and the bounds are accepted.
+TEST(PandaExecutor, ValidateSharesTheReadersRanges) {
+  EXPECT_NO_THROW(PandaExecutorParams().validate());
+  auto code_error = [](auto set) {
+    PandaExecutorParams p;
+    set(p);
+    try {
+      p.validate();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(code_error([](auto& p) { p.lift_height = -1; }).find("panda.lift_height"),
+            std::string::npos);
+  EXPECT_NE(code_error([](auto& p) { p.max_control_steps = 0; }).find("panda.max_control_steps"),
+            std::string::npos);
+  EXPECT_NE(code_error([](auto& p) {
+              p.collision_threshold = std::nan("");
+            }).find("panda.collision_threshold: expected a value in [0, 1], got nan"),
+            std::string::npos);
+  EXPECT_NE(code_error([](auto& p) { p.ik.damping_bias = 0; }).find("panda.ik.damping_bias"),
+            std::string::npos);
+  EXPECT_NE(code_error([](auto& p) { p.base_offset = 3; }).find("panda.robot.base_offset"),
+            std::string::npos);
+  EXPECT_EQ(code_error([](auto& p) { p.max_control_steps = 100000; }), "");
+  EXPECT_THROW(
+      PandaExecutorParams::from_config(Config::parse("max_control_steps: 100001\n", "p.yaml")),
+      Error);
+  EXPECT_EQ(PandaExecutorParams::from_config(Config::parse("max_control_steps: 100000\n", "p.yaml"))
+                .max_control_steps,
+            100000);
+  PandaExecutorParams bad;
+  bad.line_step = 0;
+  EXPECT_THROW(PandaExecutor(bad, nullptr), Error);
 }
 
 }  // namespace
