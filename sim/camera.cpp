@@ -24,15 +24,40 @@ std::uint8_t to_byte(double c) {
 
 namespace {
 constexpr int kMaxPixels = 16384;
-constexpr double kMinFocal = 1e-6;
+// Fields of view a tabletop RGB-D camera can have (an L515 has 70 x 55 degrees): the focal
+// lengths follow from them and the image size. Outside, a frame shows nothing useful (1e300
+// pixels of focal length sees a point) or is folded over (a FOV near 180 degrees).
+constexpr double kMinFovDeg = 5, kMaxFovDeg = 170;
+
+// Focal lengths (pixels) for an image `pixels` wide that give the field-of-view range.
+std::pair<double, double> focal_range(int pixels) {
+  auto focal = [&](double fov_deg) { return pixels / (2 * std::tan(fov_deg * M_PI / 360)); };
+  return {focal(kMaxFovDeg), focal(kMinFovDeg)};
+}
+
+void check_focal(const char* key, double f, int pixels) {
+  const auto [lo, hi] = focal_range(pixels);
+  NERP_CHECK(f >= lo && f <= hi, std::string("camera.") + key + ": expected a focal length in [" +
+                                     num(lo) + ", " + num(hi) + "] pixels (a field of view of " +
+                                     num(kMinFovDeg) + " to " + num(kMaxFovDeg) + " degrees at " +
+                                     std::to_string(pixels) + " pixels), got " + num(f));
+}
+
+// The principal point within one image size of the image (a crop may move it outside).
+void check_centre(const char* key, double c, int pixels) {
+  NERP_CHECK(c >= -pixels && c <= 2.0 * pixels,
+             std::string("camera.") + key + ": expected a principal point in [" +
+                 std::to_string(-pixels) + ", " + std::to_string(2 * pixels) + "] pixels, got " +
+                 num(c));
+}
 }  // namespace
 
 CameraIntrinsics CameraIntrinsics::from_config(const Config& s, const CameraIntrinsics& defaults) {
   CameraIntrinsics c = defaults;
   c.width = s.get_int("width", c.width, 1, kMaxPixels);
   c.height = s.get_int("height", c.height, 1, kMaxPixels);
-  c.fx = s.get_double("fx", c.fx, kMinFocal);
-  c.fy = s.get_double("fy", c.fy, kMinFocal);
+  c.fx = s.get_double("fx", c.fx);
+  c.fy = s.get_double("fy", c.fy);
   c.cx = s.get_double("cx", c.cx);
   c.cy = s.get_double("cy", c.cy);
   try {
@@ -47,9 +72,11 @@ void CameraIntrinsics::validate() const {
   NERP_CHECK(width >= 1 && width <= kMaxPixels && height >= 1 && height <= kMaxPixels,
              "camera.width/height: expected pixel counts in [1, " + std::to_string(kMaxPixels) +
                  "], got " + std::to_string(width) + " x " + std::to_string(height));
-  NERP_CHECK(fx >= kMinFocal && fy >= kMinFocal && std::isfinite(fx) && std::isfinite(fy),
-             "camera.fx/fy: expected finite focal lengths >= " + num(kMinFocal) + ", got " +
-                 num(fx) + ", " + num(fy));
+  // Comparisons written so that NaN and inf fail them.
+  check_focal("fx", fx, width);
+  check_focal("fy", fy, height);
+  check_centre("cx", cx, width);
+  check_centre("cy", cy, height);
 }
 
 CameraPoseRanges CameraPoseRanges::from_config(const Config& s, const CameraPoseRanges& defaults) {
@@ -172,9 +199,14 @@ RgbdFrame RayCastCamera::render(const World& world, const RenderParams& params,
 
 PointCloud frame_to_cloud(const RgbdFrame& f, bool include_table) {
   const CameraIntrinsics& k = f.intrinsics;
+  // One test decides which pixels count and which are written: a NaN or inf depth is no
+  // return (a second, different test here once wrote past the end of the buffer).
+  auto keep = [&](float z, std::int32_t id) {
+    return z > 0 && std::isfinite(z) && (include_table || id != 0);
+  };
   Eigen::Index count = 0;
   for (Eigen::Index i = 0; i < f.depth.size(); ++i)
-    count += f.depth.data()[i] > 0 && (include_table || f.instance.data()[i] != 0);
+    count += keep(f.depth.data()[i], f.instance.data()[i]);
   PointCloud c;
   c.points.resize(count, 3);
   c.ids.resize(count);
@@ -185,7 +217,7 @@ PointCloud frame_to_cloud(const RgbdFrame& f, bool include_table) {
     for (int u = 0; u < f.width; ++u) {
       const float z = f.depth(v, u);
       const std::int32_t id = f.instance(v, u);
-      if (z <= 0 || (!include_table && id == 0)) continue;
+      if (!keep(z, id)) continue;
       const Eigen::Vector3f p(static_cast<float>((u - k.cx) / k.fx) * z,
                               static_cast<float>((v - k.cy) / k.fy) * z, z);
       c.points.row(j) = (pose * p).transpose();

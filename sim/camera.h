@@ -22,8 +22,9 @@ struct CameraIntrinsics {
   // Keys as the fields (a config's `camera` section); absent keys keep `defaults`. The ranges
   // are validate()'s. Throws nerp::Error "<file>: <section>: ..." naming the key.
   static CameraIntrinsics from_config(const Config& camera, const CameraIntrinsics& defaults);
-  // width, height in [1, 16384] pixels, fx, fy >= 1e-6 (and finite); throws nerp::Error naming
-  // the field and value.
+  // width, height in [1, 16384] pixels; fx, fy the focal lengths of a 5 to 170 degree field of
+  // view over width, height; cx, cy finite, within one image size of the image. Throws
+  // nerp::Error naming the field, the range and the value.
   void validate() const;
   // The same camera at a lower resolution (factor in (0, 1]): datagen may render smaller.
   CameraIntrinsics scaled(double factor) const;
@@ -98,7 +99,7 @@ class RayCastCamera {
 };
 
 // Back-projects the pixels with depth into the table frame; include_table = false drops the
-// table's points (instance 0).
+// table's points (instance 0). A depth that is not finite and > 0 is no return.
 PointCloud frame_to_cloud(const RgbdFrame& frame, bool include_table = true);
 
 }  // namespace nerp::sim

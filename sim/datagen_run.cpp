@@ -45,7 +45,8 @@ DatasetManifest blank_manifest(const DatagenParams& p, const std::string& config
 }
 
 // The shards of an earlier run in `dir` that can be kept: recorded in progress.json (or a
-// finished manifest.json) and present with the recorded size.
+// finished manifest.json) and present with the recorded size and SHA-256 (a shard damaged in
+// place keeps its size).
 std::vector<ShardEntry> finished_shards(const std::string& dir, const DatasetManifest& want) {
   const fs::path progress = fs::path(dir) / "progress.json",
                  manifest = fs::path(dir) / "manifest.json";
@@ -65,7 +66,8 @@ std::vector<ShardEntry> finished_shards(const std::string& dir, const DatasetMan
   for (const ShardEntry& e : had.shards) {
     std::error_code ec;
     const auto size = fs::file_size(fs::path(dir) / e.file, ec);
-    if (!ec && static_cast<std::int64_t>(size) == e.bytes && e.shard < want.num_shards)
+    if (!ec && static_cast<std::int64_t>(size) == e.bytes && e.shard < want.num_shards &&
+        sha256_file((fs::path(dir) / e.file).string()) == e.sha256)
       keep.push_back(e);
     else
       logging::info(e.file, ": missing or changed, will be redone");
@@ -155,9 +157,17 @@ DatagenReport run_datagen(const DatagenParams& params, const DatagenRunOptions& 
         }
         if (stop) break;  // the unfinished shard is redone by the next run
         e.written = static_cast<std::int64_t>(problems.size());
+        // Written as <shard>.tmp and renamed when complete: a kill leaves a .tmp (removed by the
+        // next run), a failed write (a full disk) removes it here.
         const fs::path final_path = fs::path(dir) / e.file;
         const std::string tmp = final_path.string() + ".tmp";
-        write_shard(tmp, h, problems);
+        try {
+          write_shard(tmp, h, problems);
+        } catch (...) {
+          std::error_code ignored;
+          fs::remove(tmp, ignored);
+          throw;
+        }
         problems = {};
         e.sha256 = sha256_file(tmp);
         e.bytes = static_cast<std::int64_t>(fs::file_size(tmp));

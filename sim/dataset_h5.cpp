@@ -1,5 +1,7 @@
 #include "sim/dataset_h5.h"
 
+#include <cerrno>
+#include <cstring>
 #include <mutex>
 
 #include "core/error.h"
@@ -8,9 +10,15 @@ namespace nerp::sim::h5 {
 namespace {
 
 // HDF5 prints its own error stack on stderr by default; our errors say what failed instead.
+// No atexit clean-up either: after a write that failed (a full disk), H5Fclose fails too and
+// leaves the file half-closed, and HDF5 1.10's clean-up at exit then crashed on it. The
+// process's exit releases what HDF5 holds; every file nerp opens is closed by its Handle.
 void silence_hdf5() {
   static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  std::call_once(once, [] {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  });
 }
 
 hid_t check(hid_t id, const std::string& path, const std::string& what) {
@@ -20,6 +28,19 @@ hid_t check(hid_t id, const std::string& path, const std::string& what) {
 
 void check(herr_t status, const std::string& path, const std::string& what, int) {
   if (status < 0) throw Error(path + ": HDF5: " + what + " failed");
+}
+
+// A call that touches the disk, with the system's reason when it fails: a full disk says "No
+// space left on device", not only "writing ... failed". errno is cleared first, so a reason is
+// only given when this call set one.
+template <typename Call>
+auto check_io(const std::string& path, const std::string& what, Call call) {
+  errno = 0;
+  const auto r = call();
+  if (r < 0)
+    throw Error(path + ": HDF5: " + what + " failed" +
+                (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
+  return r;
 }
 
 Handle plist(hid_t cls, const std::string& path) {
@@ -57,10 +78,15 @@ File File::create(const std::string& path) {
   Handle fapl = plist(H5P_FILE_ACCESS, path);
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), path,
         "H5Pset_libver_bounds", 0);
-  Handle f(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), path,
-                 "creating the file"),
+  Handle f(check_io(path, "creating the file",
+                    [&] { return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()); }),
            &H5Fclose);
   return File(std::move(f), path);
+}
+
+void File::close() {
+  check_io(path_, "closing the file (writing its metadata)",
+           [&] { return H5Fclose(file_.release()); });
 }
 
 File File::open(const std::string& path) {
@@ -88,7 +114,9 @@ void File::write_raw(const std::string& name, hid_t mem, hid_t file_type, const 
             &H5Dclose);
   hsize_t n = 1;
   for (hsize_t d : dims) n *= d;
-  if (n > 0) check(H5Dwrite(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), path_, what, 0);
+  if (n > 0)
+    check_io(path_, what,
+             [&] { return H5Dwrite(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data); });
 }
 
 std::vector<hsize_t> File::dims(const std::string& name) const {

@@ -24,6 +24,11 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   ~Handle();
   hid_t get() const { return id_; }
+  hid_t release() {  // the caller closes it now
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
 
  private:
   hid_t id_ = -1;
@@ -63,6 +68,9 @@ class File {
  public:
   // Creates (truncates) `path` for writing. throws nerp::Error naming the path.
   static File create(const std::string& path);
+  // Closes a created file, flushing its metadata; throws nerp::Error naming the path and the
+  // system's reason when that fails (the destructor alone would ignore a failed flush).
+  void close();
   // Opens `path` read-only. throws nerp::Error naming the path.
   static File open(const std::string& path);
 

@@ -159,6 +159,7 @@ void write_shard(const std::string& path, const ShardHeader& h,
   f.write("cloud_visible_points", visible);
   f.write("cloud_xyz", xyz.data(), D{cl, pp, 3});
   f.write("cloud_rgb", rgb.data(), D{cl, pp, 3});
+  f.close();
 }
 
 struct ShardReader::Impl {

@@ -141,8 +141,12 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
   const auto steps_per_epoch = static_cast<std::int64_t>((n + batch - 1) / batch);
   CheckpointRing ring(run_dir, cfg.keep_checkpoints);
   TrainingLoop loop(st.at, steps_per_epoch * cfg.epochs, show_progress);
-  auto save = [&](const std::string& path) {
-    nn::save_checkpoint(path, net, optim, to_meta(st, cfg.num_points, loop.train_seconds()));
+  // A checkpoint carries the training time so far (resume continues the count); best.safetensors
+  // is an output and carries none, so the same config and seed give the same bytes.
+  auto save = [&](const std::string& path, bool with_time = true) {
+    nn::CheckpointMeta meta = to_meta(st, cfg.num_points, loop.train_seconds());
+    if (!with_time) meta.values.erase("train.seconds");
+    nn::save_checkpoint(path, net, optim, meta);
   };
   CollisionMetrics last_val;
   bool have_val = false, plot_pending = false;
@@ -154,7 +158,7 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
     have_val = plot_pending = true;
     if (last_val.loss < st.at.best_val) {
       st.at.best_val = last_val.loss;
-      save((dir / "best.safetensors").string());
+      save((dir / "best.safetensors").string(), /*with_time=*/false);
     }
   };
   const double cut = std::log(cfg.threshold / (1 - cfg.threshold));  // sigmoid(x) > t <=> x > cut

@@ -106,8 +106,12 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   CheckpointRing ring(run_dir, cfg.keep_checkpoints);
   TrainingLoop loop(st.at, total_steps, show_progress);
 
-  auto save = [&](const std::string& path) {
-    nn::save_checkpoint(path, model, optim, to_meta(st, dropout, loop.train_seconds()));
+  // A checkpoint carries the training time so far (resume continues the count); best.safetensors
+  // is an output and carries none, so the same config and seed give the same bytes.
+  auto save = [&](const std::string& path, bool with_time = true) {
+    nn::CheckpointMeta meta = to_meta(st, dropout, loop.train_seconds());
+    if (!with_time) meta.values.erase("train.seconds");
+    nn::save_checkpoint(path, model, optim, meta);
   };
   CoreMetrics last_val;
   bool have_val = false;
@@ -119,7 +123,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
     plot_pending = true;
     if (last_val.loss < st.at.best_val) {
       st.at.best_val = last_val.loss;
-      save((dir / "best.safetensors").string());
+      save((dir / "best.safetensors").string(), /*with_time=*/false);
     }
   };
 

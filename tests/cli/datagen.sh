@@ -25,6 +25,11 @@ out=$("$nerp" datagen "${small[@]}" --seed 3 --jobs 2 --out "$tmp/a" 2>&1) || fa
 grep -q "1 shards made, 2 reused" <<<"$out" || fail "resume did not redo exactly one shard: $out"
 [[ "$(sums "$tmp/a")" == "$before" ]] || fail "resumed shard differs"
 cmp -s "$tmp/a/manifest.json" "$tmp/b/manifest.json" || fail "manifest differs after resume"
+# A shard damaged in place (same size) is found by its SHA-256 and redone, to the same bytes.
+printf 'XXXX' | dd of="$tmp/a/shard-00000.h5" bs=1 seek=2000 conv=notrunc 2>/dev/null
+out=$("$nerp" datagen "${small[@]}" --seed 3 --jobs 2 --out "$tmp/a" 2>&1) || fail "resume after damage failed: $out"
+grep -q "1 shards made, 2 reused" <<<"$out" || fail "damaged shard not redone: $out"
+[[ "$(sums "$tmp/a")" == "$before" ]] || fail "redone shard differs"
 # Another seed into the same folder is refused.
 msg=$("$nerp" datagen "${small[@]}" --seed 4 --out "$tmp/a" 2>&1) && fail "other seed accepted"
 grep -q "another seed (3)" <<<"$msg" || fail "other-seed error does not say seed: $msg"
@@ -56,6 +61,9 @@ bad() {  # expected-text, args...
 bad "scene.table_size_x" "scene.table_size_x=[-0.6, 0.9]"
 bad "datagen.points_per_object" "datagen.points_per_object=-1"
 bad "camera.width" "camera.width=-640"
+bad "camera.cx: expected a principal point" "camera.cx=.inf"
+bad "camera.fx: expected a focal length" "camera.fx=1e300"
+bad "camera.fy: expected a number" "camera.fy=.nan"
 bad "scene.num_objects" scene.num_objects=8 "scene.table_size_x=[0.1, 0.1]" "scene.table_size_y=[0.1, 0.1]"
 bad "scene.num_objects" scene.num_objects=9
 bad "scene.num_objcts" scene.num_objcts=3

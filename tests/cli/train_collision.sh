@@ -33,6 +33,9 @@ cmp -s "$tmp/straight/pairs.safetensors" "$tmp/resumed/pairs.safetensors" ||
   fail "the same seed made other pairs"
 cmp -s "$tmp/straight/model.safetensors" "$tmp/resumed/model.safetensors" ||
   fail "resumed weights differ from the uninterrupted run"
+# best.safetensors holds no wall-clock time: the same bytes however the run was split.
+cmp -s "$tmp/straight/best.safetensors" "$tmp/resumed/best.safetensors" ||
+  fail "best.safetensors differs between the uninterrupted and the resumed run"
 diff <(cut -d, -f1-12 "$tmp/straight/metrics.csv") <(cut -d, -f1-12 "$tmp/resumed/metrics.csv") \
   >/dev/null || fail "resumed loss curve differs"
 

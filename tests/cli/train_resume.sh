@@ -24,6 +24,9 @@ done
   fail "resume failed: $(cat "$tmp/log2")"
 cmp -s "$tmp/straight/model.safetensors" "$tmp/resumed/model.safetensors" ||
   fail "resumed weights differ from the uninterrupted run"
+# best.safetensors holds no wall-clock time: the same bytes however the run was split.
+cmp -s "$tmp/straight/best.safetensors" "$tmp/resumed/best.safetensors" ||
+  fail "best.safetensors differs between the uninterrupted and the resumed run"
 diff <(cut -d, -f1-11 "$tmp/straight/metrics.csv") <(cut -d, -f1-11 "$tmp/resumed/metrics.csv") \
   >/dev/null || fail "resumed loss curve differs"
 

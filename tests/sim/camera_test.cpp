@@ -5,6 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <tuple>
+#include <vector>
 
 #include "core/error.h"
 #include "sim/ray_intersect.h"
@@ -143,15 +146,57 @@ TEST(Camera, RenderSpeed) {
 }
 
 TEST(Camera, BadIntrinsicsAreRejected) {
-  CameraIntrinsics k;
-  k.fx = -1;
-  try {
-    RayCastCamera cam(k, Eigen::Isometry3d::Identity());
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("camera.fx/fy"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos);
+  // Each value a config or code may give that leaves no usable frame: refused, naming the key.
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::tuple<std::string, double, std::string>> bad = {
+      {"fx", -1, "camera.fx"},          {"fx", inf, "camera.fx"},
+      {"fx", 1e300, "camera.fx"},       {"fy", std::nan(""), "camera.fy"},
+      {"fy", 0.1, "camera.fy"},         {"cx", inf, "camera.cx"},
+      {"cy", -inf, "camera.cy"},        {"cx", 1e6, "camera.cx"},
+      {"cy", std::nan(""), "camera.cy"}};
+  for (const auto& [field, value, key] : bad) {
+    CameraIntrinsics k;
+    (field == "fx" ? k.fx : field == "fy" ? k.fy : field == "cx" ? k.cx : k.cy) = value;
+    try {
+      RayCastCamera cam(k, Eigen::Isometry3d::Identity());
+      ADD_FAILURE() << field << " = " << value << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key + ": expected"), std::string::npos) << e.what();
+    }
   }
+  // The config reader names the file; a realistic camera passes.
+  try {
+    CameraIntrinsics::from_config(Config::parse("camera: {cx: .inf}\n", "d.yaml").section("camera"),
+                                  {});
+    ADD_FAILURE() << "cx: .inf accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("d.yaml"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(CameraIntrinsics().validate());
+  CameraIntrinsics l515;
+  l515.fx = l515.fy = 640 / (2 * std::tan(35 * M_PI / 180));  // 70 degrees
+  EXPECT_NO_THROW(l515.validate());
+}
+
+// A NaN or inf depth is no return: the cloud holds exactly the finite positive depths (a count
+// and a fill that disagreed once wrote past the buffer).
+TEST(Camera, NonFiniteDepthIsNoReturn) {
+  RgbdFrame f;
+  f.width = 4;
+  f.height = 2;
+  f.intrinsics.width = 4;
+  f.intrinsics.height = 2;
+  f.intrinsics.fx = f.intrinsics.fy = 2;
+  f.intrinsics.cx = 1.5;
+  f.intrinsics.cy = 0.5;
+  f.depth.resize(2, 4);
+  f.depth << 1, std::nanf(""), 0, -1, std::numeric_limits<float>::infinity(), 2, 1, 1;
+  f.instance = MatT<std::int32_t>::Constant(2, 4, 1);
+  f.rgb = RgbImage::Zero(8, 3);
+  const PointCloud c = frame_to_cloud(f);
+  ASSERT_EQ(c.points.rows(), 4);
+  EXPECT_TRUE(c.points.allFinite());
+  EXPECT_FLOAT_EQ(c.points(1, 2), 2);
 }
 
 TEST(RayIntersect, ConeAndHullAreExact) {
