@@ -358,7 +358,7 @@ YAML::Node load_with_base(const std::string& path, std::vector<std::string>& cha
 // ---- Config ---------------------------------------------------------------------------------
 
 Config::Config() : Config(std::make_shared<State>(), "") {
-  state_->file = "<empty>";
+  state_->file = "(built-in defaults, no --config)";
   state_->root = YAML::Node(YAML::NodeType::Map);
 }
 
@@ -402,6 +402,7 @@ void Config::apply_override(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw Error(what + ": invalid YAML value: " + e.msg);
   }
+  check_size(value, what);
   check_keys(what, value, join(prefix_, key));
   if (const auto blocked = set_path(state_->root, parts, unshare(value)))
     throw Error(what + ": '" + *blocked + "' is " +

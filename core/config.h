@@ -32,7 +32,8 @@ namespace nerp {
 
 class Config {
  public:
-  // An empty configuration (every getter returns its default), named "<empty>" in messages.
+  // An empty configuration (every getter returns its default), named "(built-in defaults, no
+  // --config)" in messages: a command run without --config reads one.
   Config();
 
   // Parses a YAML file. A top-level `base:` key inherits another config file (as Hydra's

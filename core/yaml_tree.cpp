@@ -108,7 +108,37 @@ YAML::Node unshare(const YAML::Node& n) {
   return out;
 }
 
+namespace {
+
+// Bounds on what a config may be. Configs are a few hundred nodes; the limits only stop a small
+// file whose aliases expand without bound (a "billion laughs": nine aliases of nine aliases ...),
+// which would otherwise take the memory of the machine when it is walked or unshared.
+constexpr std::size_t kMaxTextBytes = std::size_t(16) << 20;
+constexpr std::size_t kMaxExpandedNodes = 1000000;
+
+// Counts the nodes of the tree with aliases expanded, stopping at the limit.
+void count_expanded(const YAML::Node& n, std::size_t& count, const std::string& name) {
+  if (++count > kMaxExpandedNodes)
+    throw Error(name + ": more than " + std::to_string(kMaxExpandedNodes) +
+                " values once its aliases (*name) are expanded; a config is far smaller (an "
+                "alias bomb?)");
+  if (n.IsMap())
+    for (const auto& kv : n) count_expanded(kv.second, count, name);
+  else if (n.IsSequence())
+    for (const auto& child : n) count_expanded(child, count, name);
+}
+
+}  // namespace
+
+void check_size(const YAML::Node& n, const std::string& name) {
+  std::size_t count = 0;
+  count_expanded(n, count, name);
+}
+
 YAML::Node parse_map(const std::string& text, const std::string& name) {
+  if (text.size() > kMaxTextBytes)
+    throw Error(name + ": " + std::to_string(text.size()) + " bytes; a config may have at most " +
+                std::to_string(kMaxTextBytes) + " bytes");
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -121,6 +151,7 @@ YAML::Node parse_map(const std::string& text, const std::string& name) {
   if (!root.IsDefined() || root.IsNull()) return YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap())
     throw Error(name + ": the top level must be a map of keys, got " + describe(root));
+  check_size(root, name);
   check_keys(name, root, "");
   return unshare(root);
 }

@@ -36,7 +36,15 @@ void load_parameters(Module<T>& module, const safetensors::File& file, const std
     NERP_CHECK(it->second.shape == p.shape, source + ": tensor '" + name + "' has shape " +
                                                 shape_text(it->second.shape) +
                                                 ", the model expects " + shape_text(p.shape));
+    const safetensors::DType dt = it->second.dtype;
+    NERP_CHECK(dt == safetensors::DType::F16 || dt == safetensors::DType::F32 ||
+                   dt == safetensors::DType::F64,
+               source + ": tensor '" + name + "' is " + safetensors::dtype_name(dt) +
+                   "; weights are floating point (F16, F32 or F64)");
     values.push_back(safetensors::to_matrix<T>(it->second, p.var->rows(), p.var->cols(), name));
+    // A diverged run's weights would plan garbage with exit 0; refuse them by name.
+    NERP_CHECK(values.back().allFinite(),
+               source + ": tensor '" + name + "' holds NaN or inf values (a diverged run?)");
   }
   for (const auto& [name, t] : file.tensors)
     if (name.rfind(prefix, 0) == 0 && !expected.count(name))

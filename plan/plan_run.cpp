@@ -164,11 +164,30 @@ void report_frames(const PandaPictureWriter& frames, const std::string& out) {
                 frames.video_error().c_str());
 }
 
+// The output folder holds this plan only: a previous plan's step pictures would otherwise sit
+// beside the new ones. --force removes what a plan writes (nothing else) before starting.
+void prepare_out(const std::string& out, bool force) {
+  if (!fs::exists(out)) return;
+  NERP_CHECK(fs::is_directory(out), "--out " + out + ": exists and is not a folder");
+  if (fs::is_empty(out)) return;
+  NERP_CHECK(force, "--out " + out +
+                        ": the folder exists and is not empty (a previous plan's files would mix "
+                        "with this one's); choose another, or pass --force to replace them");
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    const bool step_png = name.starts_with("step-") && name.ends_with(".png");
+    if (step_png || name == "plan.json" || name == "config.yaml" || name == "episode.png" ||
+        name == "plan.avi" || name == "frames")
+      fs::remove_all(e.path());
+  }
+}
+
 }  // namespace
 
 PlanRunResult run_plan(const PlanRunOptions& o, PlanSettings& st, const Config& resolved) {
   NERP_CHECK(o.data.empty() != o.scene.empty(),
              "give exactly one of --data DIR (with --problem I) and --scene FILE");
+  prepare_out(o.out, o.force);
   configure_runtime(st.planner.threads);
   const bool use_net = st.planner.collision == CollisionMode::kNet;
   NERP_CHECK(!use_net || !o.collision.empty(),

@@ -21,7 +21,8 @@ struct PlanRunOptions {
   std::string data;
   std::int64_t problem = 0;
   std::string scene;
-  std::string out;       // created
+  std::string out;       // created; an existing non-empty folder needs force
+  bool force = false;    // replace a previous plan's files in out (they are removed first)
   bool pictures = true;  // step and episode PNGs, the Panda's frames and video
 };
 
@@ -37,7 +38,8 @@ struct PlanRunResult {
 // config as read (written to config.yaml and plan.json). With options.data the episode's
 // stream is nerp eval's, Rng(seed).split(problem), so that a recorded eval episode replays.
 // Prints one line per decision to stdout.
-// throws: nerp::Error for bad options or inputs, and when the first observation shows no
+// throws: nerp::Error for bad options or inputs (an existing non-empty out without force), and
+//         when the first observation shows no
 //         object that matches the target view (after writing plan.json).
 PlanRunResult run_plan(const PlanRunOptions& options, PlanSettings& settings,
                        const Config& resolved);

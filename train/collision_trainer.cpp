@@ -120,16 +120,24 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
   nn::Adagrad<float> optim(net.named_parameters(), cfg.optim);
 
   LoopState st;
-  if (resume) {
-    const std::string ckpt = latest_checkpoint(run_dir);
-    NERP_CHECK(!ckpt.empty(), run_dir + ": --resume needs a checkpoint in " +
-                                  (dir / "checkpoints").string() + ", found none");
+  // A run stopped before its first checkpoint (a full disk, a kill) resumes from step 0: the net
+  // starts from the seeded init, so that is the uninterrupted run.
+  const std::string ckpt = resume ? latest_checkpoint(run_dir) : std::string();
+  const std::string pairs_path = (dir / "pairs.safetensors").string();
+  if (resume && ckpt.empty()) {
+    NERP_CHECK(fs::exists(dir / "config.yaml"),
+               run_dir + ": --resume needs a run folder (config.yaml and checkpoints/), found " +
+                   "neither");
+    logging::info(run_dir, ": no checkpoint yet, starting from step 0 with its config.yaml");
+    if (!fs::exists(pairs_path)) save_pairs(pairs_path, data);
+    truncate_metrics(metrics_path, -1, kCsvHeader);
+  } else if (resume) {
     st = from_meta(nn::load_checkpoint(ckpt, net, optim), cfg.num_points, ckpt);
     truncate_metrics(metrics_path, st.at.step, kCsvHeader);
     logging::info("resuming ", run_dir, " from step ", st.at.step, " (epoch ", st.at.epoch, ")");
   } else {
     atomic_write((dir / "config.yaml").string(), config_yaml);
-    save_pairs((dir / "pairs.safetensors").string(), data);
+    save_pairs(pairs_path, data);
     atomic_write(metrics_path, std::string(kCsvHeader));
   }
 

@@ -87,10 +87,16 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   nn::Adagrad<float> optim(model.named_parameters(), cfg.optim);
 
   LoopState st;
-  if (resume) {
-    const std::string ckpt = latest_checkpoint(run_dir);
-    NERP_CHECK(!ckpt.empty(), run_dir + ": --resume needs a checkpoint in " +
-                                  (dir / "checkpoints").string() + ", found none");
+  // A run stopped before its first checkpoint (a full disk, a kill) resumes from step 0: the
+  // nets start from the seeded init, so that is the uninterrupted run.
+  const std::string ckpt = resume ? latest_checkpoint(run_dir) : std::string();
+  if (resume && ckpt.empty()) {
+    NERP_CHECK(fs::exists(dir / "config.yaml"),
+               run_dir + ": --resume needs a run folder (config.yaml and checkpoints/), found " +
+                   "neither");
+    logging::info(run_dir, ": no checkpoint yet, starting from step 0 with its config.yaml");
+    truncate_metrics(metrics_path, -1, kCsvHeader);
+  } else if (resume) {
     st = from_meta(nn::load_checkpoint(ckpt, model, optim), dropout, ckpt);
     truncate_metrics(metrics_path, st.at.step, kCsvHeader);
     logging::info("resuming ", run_dir, " from step ", st.at.step, " (epoch ", st.at.epoch, ")");

@@ -1,5 +1,7 @@
 #include "train/run_folder.h"
 
+#include <charconv>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -88,12 +90,21 @@ void truncate_metrics(const std::string& path, std::int64_t step, const std::str
     atomic_write(path, header);
     return;
   }
-  std::string line, out;
+  std::string line, out = header;
   std::getline(in, line);
-  out = line + "\n";
-  while (std::getline(in, line)) {
+  NERP_CHECK(line + "\n" == header,
+             path + ": line 1: expected the header of this run's metrics ('" +
+                 header.substr(0, header.find(',')) + ",...'), found '" + line.substr(0, 40) + "'");
+  for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    if (std::stoll(line.substr(0, line.find(','))) <= step) out += line + "\n";
+    std::int64_t row_step = 0;
+    const char* end = line.data() + line.find(',');
+    const auto [ptr, ec] = std::from_chars(line.data(), end, row_step);
+    NERP_CHECK(ec == std::errc() && ptr == end && line.find(',') != std::string::npos,
+               path + ": line " + std::to_string(number) +
+                   ": expected a row starting with its step number, found '" + line.substr(0, 40) +
+                   "'");
+    if (row_step <= step) out += line + "\n";
   }
   atomic_write(path, out);
 }

@@ -67,6 +67,14 @@ EOF
 "$nerp" plan --model "$tmp/core" --scene "$tmp/scene.yaml" --out "$tmp/scene" --config "$cfg" \
   -q "${small[@]}" planner.collision=none >"$tmp/s.txt" 2>&1 || fail "scene plan: $(cat "$tmp/s.txt")"
 grep -q "2 objects" "$tmp/s.txt" || fail "scene file not used: $(cat "$tmp/s.txt")"
+# A folder that holds a plan is not written into again without --force, which replaces it.
+msg=$(run "$tmp/a" 2>&1) && fail "a second plan into a plan's folder was accepted"
+grep -q "pass --force" <<<"$msg" || fail "existing --out error unclear: $msg"
+touch "$tmp/a/step-99.png" "$tmp/a/notes.txt"
+run "$tmp/a" --force >/dev/null 2>&1 || fail "plan --force failed"
+[[ ! -e "$tmp/a/step-99.png" ]] || fail "--force kept a previous plan's step picture"
+[[ -e "$tmp/a/notes.txt" ]] || fail "--force removed a file that is not a plan's"
+[[ -s "$tmp/a/plan.json" ]] || fail "--force wrote no plan.json"
 
 expect_error() {  # expect_error WORD command...: exit code 2 and WORD in the message
   local word="$1"; shift
@@ -79,7 +87,7 @@ p=("$nerp" plan --model "$tmp/core" --data "$tmp/data" --out "$tmp/x" --config "
 expect_error "out of range" "${p[@]}" --problem 4 planner.collision=none
 expect_error "collision RUN" "${p[@]}" --problem 0
 expect_error "planner.n_rollout" "${p[@]}" --problem 0 planner.n_rollout=3
-expect_error "no objects" "${p[@]}" --problem 0 planner.collision=none \
+expect_error "no objects" "${p[@]/#$tmp\/x/$tmp/no-objects}" --problem 0 planner.collision=none \
   episode.perception.segmentation.method=oracle episode.perception.segmentation.oracle_min_points=100000
 cp -r "$tmp/core" "$tmp/wrong" && sed -i 's/hidden: 16/hidden: 24/' "$tmp/wrong/config.yaml"
 expect_error "encoder." "$nerp" plan --model "$tmp/wrong" --data "$tmp/data" --problem 0 \

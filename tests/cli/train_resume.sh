@@ -43,6 +43,21 @@ expect_error "config.yaml" "$nerp" train --resume "$tmp/nothing-here"
 expect_error "encoder." "$nerp" train --resume "$tmp/resumed" model.hidden=24 train.epochs=4
 expect_error "manifest" "$nerp" train --config "$cfg" --data "$tmp/no-data" --out "$tmp/y"
 [[ ! -e "$tmp/x/checkpoints" ]] || fail "a refused run left files behind"
+# A resumed run continues on its own dataset; another --data is refused, naming both.
+cp -r "$tmp/data" "$tmp/data2"
+expect_error "trains on $tmp/data" "$nerp" train --resume "$tmp/resumed" --data "$tmp/data2"
+# A damaged metrics.csv is named with its line, not "internal error: stoll".
+cp -r "$tmp/resumed" "$tmp/damaged"
+printf 'garbage,row\n' >>"$tmp/damaged/metrics.csv"
+expect_error "metrics.csv: line" "$nerp" train --resume "$tmp/damaged" train.epochs=4
+# A run stopped before its first checkpoint (only config.yaml, a partial metrics.csv) resumes
+# from step 0 to the uninterrupted run's weights.
+mkdir -p "$tmp/early"
+cp "$tmp/straight/config.yaml" "$tmp/early/"
+head -1 "$tmp/straight/metrics.csv" >"$tmp/early/metrics.csv"
+"$nerp" train --resume "$tmp/early" --quiet >"$tmp/log3" 2>&1 || fail "resume without a checkpoint: $(cat "$tmp/log3")"
+cmp -s "$tmp/straight/model.safetensors" "$tmp/early/model.safetensors" ||
+  fail "a run resumed from no checkpoint differs from the uninterrupted one"
 # nerp export: half-precision weights, same tensor names, about half the size.
 "$nerp" export --run "$tmp/straight" --out "$tmp/exported" >/dev/null 2>&1 || fail "export failed"
 for f in config.yaml run.json model.safetensors; do
@@ -54,4 +69,10 @@ half=$(stat -c %s "$tmp/exported/model.safetensors")
 grep -q '"F16"' <(head -c 4000 "$tmp/exported/model.safetensors") || fail "export is not F16"
 grep -q '"F32"' <(head -c 4000 "$tmp/exported/model.safetensors") && fail "export kept F32 tensors"
 expect_error "not a finished training run" "$nerp" export --run "$tmp/nothing-here" --out "$tmp/z"
+# Export never replaces a model or a run's weights silently.
+expect_error "not empty" "$nerp" export --run "$tmp/straight" --out "$tmp/exported"
+"$nerp" export --run "$tmp/straight" --out "$tmp/exported" --force >/dev/null 2>&1 || fail "export --force failed"
+before=$(sha256sum <"$tmp/straight/model.safetensors")
+expect_error "the run folder itself" "$nerp" export --run "$tmp/straight" --out "$tmp/straight" --force
+[[ "$(sha256sum <"$tmp/straight/model.safetensors")" == "$before" ]] || fail "export changed the run's weights"
 echo "train_resume: ok"

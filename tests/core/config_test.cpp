@@ -331,5 +331,33 @@ TEST(ConfigBase, MissingFilesCyclesAndBadFormsNameTheFile) {
   EXPECT_ERROR_HAS(Config::load(dir.file("typo.yaml")), "base.sectoins");
 }
 
+// A few hundred bytes of aliases that expand nine-fold per level (9^7 values) are refused in
+// bounded time and memory, in a file and in an override; aliases that stay small still work.
+TEST(Config, AliasBombsAndHugeFilesAreRefused) {
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'h'; ++c) {
+    const char prev = static_cast<char>(c - 1);
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int k = 0; k < 9; ++k) bomb += std::string(k ? ", " : "") + "*" + prev;
+    bomb += "]\n";
+  }
+  EXPECT_LT(bomb.size(), 1000u);
+  EXPECT_ERROR_HAS(Config::parse(bomb, "bomb.yaml"), "bomb.yaml", "alias");
+  // The same in one override value: [&a [x, ...], &b [*a, ...], ..., [*h, ...]].
+  std::string value = "[&a [x, x, x, x, x, x, x, x, x]";
+  for (char c = 'b'; c <= 'i'; ++c) {
+    const char prev = static_cast<char>(c - 1);
+    value += std::string(", ") + (c < 'i' ? std::string("&") + c + " " : std::string()) + "[";
+    for (int k = 0; k < 9; ++k) value += std::string(k ? ", " : "") + "*" + prev;
+    value += "]";
+  }
+  value += "]";
+  Config c = Config::parse("seed: 1\n", "small.yaml");
+  EXPECT_ERROR_HAS(c.apply_override("x=" + value), "alias");
+  const Config ok = Config::parse("base: &b {lr: 0.1}\ntrain: *b\n", "ok.yaml");
+  EXPECT_DOUBLE_EQ(ok.get_double("train.lr", 0), 0.1);
+  EXPECT_ERROR_HAS(Config::parse(std::string(17 << 20, ' '), "huge.yaml"), "huge.yaml", "at most");
+}
+
 }  // namespace
 }  // namespace nerp

@@ -1,8 +1,10 @@
 // Checkpoints: round trip, resume equivalence, and every bad-file case.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "core/atomic_file.h"
 #include "nn/checkpoint.h"
@@ -164,6 +166,36 @@ TEST_F(CheckpointTest, BadFilesFailWithClearErrorsAndChangeNothing) {
                {"wide.safetensors", "selector.layers.0"});
   EXPECT_TRUE(same_params(target, reference)) << "a failed load must not change the model";
   EXPECT_EQ(topt.step_count("selector.layers.0.weight"), 0);
+}
+
+// Weights a planner must never run with: NaN or inf values (a diverged run) and integer tensors
+// are refused by name, and the model keeps its weights.
+TEST_F(CheckpointTest, NonFiniteOrIntegerWeightsAreRefused) {
+  Rng init(8);
+  Model m(test::small_config(), init);
+  safetensors::File f;
+  nn::save_parameters(m, f);
+  Rng init2(9);
+  Model target(test::small_config(), init2);
+  Rng init3(9);
+  Model reference(test::small_config(), init3);
+  const std::string name = "selector.layers.0.weight";
+  ASSERT_TRUE(f.tensors.count(name));
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    safetensors::File g = f;
+    safetensors::Tensor& t = g.tensors.at(name);
+    std::memcpy(t.data.data() + 4 * 3, &bad, 4);
+    expect_error([&] { nn::load_parameters(target, g, "nan.safetensors"); },
+                 {"nan.safetensors", name, "NaN or inf"});
+  }
+  safetensors::File g = f;
+  safetensors::Tensor& t = g.tensors.at(name);
+  t.dtype = safetensors::DType::I32;  // same byte size as F32
+  expect_error([&] { nn::load_parameters(target, g, "int.safetensors"); },
+               {"int.safetensors", name, "I32", "floating point"});
+  EXPECT_TRUE(same_params(target, reference)) << "a refused load must not change the model";
+  EXPECT_NO_THROW(nn::load_parameters(target, f, "good.safetensors"));
 }
 
 }  // namespace

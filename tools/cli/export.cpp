@@ -15,13 +15,31 @@ namespace {
 
 struct ExportArgs {
   std::string run, out, dtype = "f16";
+  bool force = false;
 };
+
+// The model folder may not be the run (its float32 weights would become the F16 copy) nor hold
+// anything already, unless --force says to replace an earlier export.
+void check_destination(const ExportArgs& a) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  NERP_CHECK(!fs::equivalent(a.run, a.out, ec),
+             "--out " + a.out + ": this is the run folder itself (--run " + a.run +
+                 "); export writes a separate model folder");
+  if (!fs::exists(a.out)) return;
+  NERP_CHECK(fs::is_directory(a.out), "--out " + a.out + ": exists and is not a folder");
+  NERP_CHECK(a.force || fs::is_empty(a.out),
+             "--out " + a.out +
+                 ": the folder exists and is not empty; choose another, or pass --force to "
+                 "replace the model in it");
+}
 
 void run_export(const ExportArgs& a) {
   namespace fs = std::filesystem;
   const fs::path run(a.run), out(a.out);
   for (const char* f : {"config.yaml", "model.safetensors"})
     NERP_CHECK(fs::exists(run / f), a.run + ": not a finished training run (no " + f + ")");
+  check_destination(a);
   const safetensors::DType dtype =
       a.dtype == "f16" ? safetensors::DType::F16 : safetensors::DType::F32;
   const safetensors::File in = safetensors::read((run / "model.safetensors").string());
@@ -38,6 +56,8 @@ void run_export(const ExportArgs& a) {
       continue;
     }
     const Mat m = safetensors::to_matrix<float>(t, 1, static_cast<Index>(t.numel()), name);
+    NERP_CHECK(m.allFinite(), (run / "model.safetensors").string() + ": tensor '" + name +
+                                  "' holds NaN or inf values (a diverged run?)");
     w.tensors[name] = safetensors::from_matrix<float>(m, t.shape, dtype);
   }
   fs::create_directories(out);
@@ -60,7 +80,10 @@ void register_export(CLI::App& app) {
       "config.yaml, run.json and model.safetensors with the weights in half precision (default) "
       "or float32. `nerp plan --model DIR` and `nerp eval` read such folders as they read runs.");
   cmd->add_option("--run", a->run, "Training run folder")->required();
-  cmd->add_option("--out", a->out, "Model folder to write (created)")->required();
+  cmd->add_option("--out", a->out,
+                  "Model folder to write (created; an existing non-empty one needs --force)")
+      ->required();
+  cmd->add_flag("--force", a->force, "Replace the model in an existing --out folder");
   cmd->add_option("--dtype", a->dtype, "Weight precision on disk")
       ->check(CLI::IsMember({"f16", "f32"}))
       ->capture_default_str();

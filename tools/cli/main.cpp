@@ -1,6 +1,8 @@
 // nerp: one executable, one subcommand per file (tools/cli/*.cpp).
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <new>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -30,6 +32,15 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const nerp::Error& e) {
     std::fprintf(stderr, "nerp: error: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be made or written (a file in the way, no permission,
+    // a full disk): the user's to fix, so an error, not an internal one. Path first, as ours.
+    std::fprintf(stderr, "nerp: error: %s: %s\n", e.path1().string().c_str(),
+                 e.code().message().c_str());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "nerp: error: out of memory\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "nerp: internal error: %s\n", e.what());

@@ -34,7 +34,7 @@ struct Args {
   std::string model, collision, data, scene, out, config, executor;
   long long problem = 0;
   long long seed = -1;
-  bool no_pictures = false, quiet = false;
+  bool force = false, no_pictures = false, quiet = false;
   std::vector<std::string> overrides;
 };
 
@@ -83,6 +83,7 @@ void run_plan(const Args& a) {
   o.problem = a.problem;
   o.scene = a.scene;
   o.out = a.out;
+  o.force = a.force;
   o.pictures = !a.no_pictures;
   const plan::PlanRunResult r = plan::run_plan(o, st, resolved);
   print_result(r, st.episode.thresholds, a.out);
@@ -110,7 +111,9 @@ void register_plan(CLI::App& app) {
   c->add_option("--problem", a->problem, "Stored problem index in --data, 0-based")
       ->capture_default_str();
   c->add_option("--scene", a->scene, kSceneHelp);
-  c->add_option("--out", a->out, "Output folder (created)")->required();
+  c->add_option("--out", a->out, "Output folder (created; an existing non-empty one needs --force)")
+      ->required();
+  c->add_flag("--force", a->force, "Replace a previous plan's files in --out");
   c->add_option("--config", a->config,
                 "Plan config (e.g. configs/plan/nerp.yaml); default: built-in defaults");
   c->add_option("--seed", a->seed,

@@ -57,8 +57,10 @@ void run_collision(const TrainArgs& a, Config& cfg, bool resume, const std::stri
   if (!resume) train::refuse_existing_run(run_dir);
   install_interrupt_handler();
   train::CollisionData data;
-  if (resume) {
-    const std::string pairs_path = (std::filesystem::path(run_dir) / "pairs.safetensors").string();
+  const std::string pairs_path = (std::filesystem::path(run_dir) / "pairs.safetensors").string();
+  // A run stopped before its pairs were saved (a full disk) makes them again: they depend only
+  // on the dataset, the pairs.* settings and the seed.
+  if (resume && std::filesystem::exists(pairs_path)) {
     logging::info(version_string(), ": reading ", pairs_path, " and its clouds from ", data_dir);
     data = train::load_pairs(pairs_path, data_dir, !a.quiet);
     // The pairs are the run's data: a config that would have made other pairs is a mistake.
@@ -116,7 +118,16 @@ void run_train(const TrainArgs& a) {
   NERP_CHECK(!config_path.empty(), "--config FILE is required for a new run");
   Config cfg = Config::load(config_path);
   for (const auto& o : a.overrides) cfg.apply_override(o);
-  // The dataset path becomes part of the resolved config, so --resume needs no --data.
+  // The dataset path becomes part of the resolved config, so --resume needs no --data; a
+  // resumed run continues on its own dataset (config.yaml would otherwise name the wrong one).
+  if (resume && !a.data.empty()) {
+    const std::string had = cfg.get_string("data.path", "");
+    std::error_code ec;
+    NERP_CHECK(had.empty() || had == a.data || fs::equivalent(had, a.data, ec),
+               "--data " + a.data + ": the run in " + run_dir + " trains on " + had +
+                   " (its config.yaml data.path); a resumed run continues on its own dataset "
+                   "(leave --data out, or start a new run with --out)");
+  }
   if (!a.data.empty()) cfg.apply_override("data.path=" + nlohmann::json(a.data).dump());
   const std::string data_dir = cfg.get_string("data.path", "");
   NERP_CHECK(!data_dir.empty(), "--data DIR is required (or data.path in the config)");
