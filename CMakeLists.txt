@@ -16,6 +16,7 @@ option(NERP_NATIVE "Generate code for this machine's CPU (-march=native); ~3.5x 
 option(NERP_OPENMP "Use OpenMP so Eigen's GEMM runs on all cores" ON)
 option(NERP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NERP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(NERP_FUZZ "Build only core, sim and the libFuzzer targets (clang; tools/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 # GCC 12 reports false positives inside its own AVX-512 intrinsics when Eigen's kernels are
@@ -30,6 +31,11 @@ if(NERP_NATIVE)
 endif()
 if(NERP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # With ASan at -O1 (tools/sanitize.sh) GCC 12 also reports -Wuninitialized inside its own
+  # AVX-512 intrinsics ("__Y = __Y", the intended undefined vector); none is in our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 # Eigen's own asserts are noise in Release; our ops check shapes themselves (in Release too).
@@ -47,6 +53,14 @@ endif()
 set(NERP_VERSION_STRING "${PROJECT_VERSION}")
 
 # Each module is one library; its CMakeLists lists what it may depend on (docs/design.md §3).
+if(NERP_FUZZ)
+  # The fuzz targets need only the readers' modules (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_subdirectory(core)
+  add_subdirectory(sim)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 foreach(module core autograd nn graph sim train plan)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -10,9 +10,20 @@
 #include <omp.h>
 #endif
 
+#include "core/log.h"
+
 namespace nerp {
 
+void warn_if_oversubscribed(int count, const char* what) {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (cores > 0 && count > cores)
+    logging::warn(what, " = ", count, " threads on a machine with ", cores,
+                  " cores: they share the cores and run slower than ", cores,
+                  " would (the default uses one per core)");
+}
+
 void configure_runtime(int threads) {
+  warn_if_oversubscribed(threads, "threads");
   if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
   if (threads <= 0) threads = 1;
 #ifdef _OPENMP

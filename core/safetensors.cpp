@@ -247,8 +247,9 @@ void write(const std::string& path, const File& file) {
   atomic_write(path, buf);
 }
 
-File read(const std::string& path) {
-  const std::string bytes = read_file(path);
+File read(const std::string& path) { return parse(read_file(path), path); }
+
+File parse(const std::string& bytes, const std::string& path) {
   if (bytes.size() < 8)
     throw Error(path + ": truncated file (" + std::to_string(bytes.size()) +
                 " bytes; the 8-byte header length alone needs 8)");

@@ -36,6 +36,9 @@ void write(const std::string& path, const File& file);
 // problem, e.g. "model.safetensors: tensor 'w': data_offsets [0, 12] do not match shape [2, 3]
 // of F32 (24 bytes)".
 File read(const std::string& path);
+// The same checks on bytes in memory (read() is parse(read_file(path), path)); `path` names
+// them in errors. The fuzz target tests/fuzz/fuzz_safetensors.cpp drives it.
+File parse(const std::string& bytes, const std::string& path);
 
 // Conversions between Eigen matrices and tensors. `shape` defaults to {rows, cols}; it may be any
 // shape with the same element count (e.g. {cols} for a bias row). F32 and F64 are converted to

@@ -34,3 +34,5 @@ foreach(script ${NERP_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:nerp>)
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
 endforeach()
+# Fuzz targets, replaying their seed corpus (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)

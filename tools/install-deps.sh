@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages nerp needs to build and test. Idempotent: quiet and quick
 # when everything is present. Pass --fixtures to also install what tools/make_fixtures.py needs
-# (PyTorch; OpenBLAS's threaded build, or torch falls back to the slow reference BLAS).
+# (PyTorch; OpenBLAS's threaded build, or torch falls back to the slow reference BLAS), or
+# --fuzz for what tools/fuzz.sh needs (clang and its libFuzzer runtime).
 set -euo pipefail
 
 BUILD_PKGS=(
@@ -15,9 +16,11 @@ BUILD_PKGS=(
   python3                     # the CLI tests read JSON outputs with it
 )
 FIXTURE_PKGS=(python3 python3-numpy python3-torch libopenblas0-pthread)
+FUZZ_PKGS=(clang libclang-rt-14-dev)   # tools/fuzz.sh: clang's libFuzzer, ASan and UBSan
 
 want=("${BUILD_PKGS[@]}")
 if [[ "${1:-}" == "--fixtures" ]]; then want+=("${FIXTURE_PKGS[@]}"); fi
+if [[ "${1:-}" == "--fuzz" ]]; then want+=("${FUZZ_PKGS[@]}"); fi
 
 missing=()
 for p in "${want[@]}"; do

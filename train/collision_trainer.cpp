@@ -227,11 +227,7 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
         (have_val ? " val " + fmt(last_val.loss) + " acc " + fmt(last_val.accuracy) : ""));
     st.sum_loss = st.sum_acc = 0;
   };
-  steps.checkpoint = [&] {
-    const std::string path = ring.path_for(st.at.step);
-    save(path);
-    ring.added(path);
-  };
+  steps.checkpoint = [&] { ring.save(st.at.step, [&](const std::string& p) { save(p); }); };
 
   CollisionRunResult result;
   result.interrupted = loop.run(LoopCadence::of(cfg), n, steps);

@@ -182,11 +182,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
                            (have_val ? " val " + fmt(last_val.loss) : ""));
     for (double& x : st.sum) x = 0;
   };
-  steps.checkpoint = [&] {
-    const std::string path = ring.path_for(st.at.step);
-    save(path);
-    ring.added(path);
-  };
+  steps.checkpoint = [&] { ring.save(st.at.step, [&](const std::string& p) { save(p); }); };
 
   CoreRunResult result;
   result.interrupted = loop.run(LoopCadence::of(cfg), n, steps);

@@ -41,6 +41,13 @@ class CheckpointRing {
   std::string path_for(std::int64_t step) const;
   // Records a written checkpoint and deletes the oldest beyond `keep`.
   void added(const std::string& path);
+  // path_for(step), write(path), added(path): the whole checkpoint of a training loop.
+  template <typename Write>
+  void save(std::int64_t step, Write&& write) {
+    const std::string path = path_for(step);
+    write(path);
+    added(path);
+  }
 
  private:
   std::string dir_;

@@ -6,6 +6,7 @@
 #include "core/interrupt.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "core/runtime.h"
 #include "datagen_config.h"
 #include "sim/datagen_run.h"
 #include "subcommands.h"
@@ -53,6 +54,7 @@ void register_datagen(CLI::App& app) {
     install_interrupt_handler();
     sim::DatagenRunOptions opts;
     opts.out_dir = a->out;
+    warn_if_oversubscribed(a->jobs, "--jobs");
     opts.jobs = a->jobs;
     opts.config_dump = cfg.dump();
     opts.progress_bar = !a->quiet;

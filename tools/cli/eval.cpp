@@ -5,6 +5,7 @@
 
 #include "core/interrupt.h"
 #include "core/log.h"
+#include "core/runtime.h"
 #include "plan/eval_harness.h"
 #include "subcommands.h"
 
@@ -68,6 +69,7 @@ void register_eval(CLI::App& app) {
     install_interrupt_handler();
     plan::EvalOptions opts;
     opts.out_dir = a->out;
+    warn_if_oversubscribed(a->jobs, "--jobs");
     opts.jobs = a->jobs;
     opts.resume = a->resume;
     opts.allow_version_change = a->allow_version_change;
