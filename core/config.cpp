@@ -398,7 +398,7 @@ void Config::apply_override(const std::string& assignment) {
     throw Error(what + ": missing value after '=' (write key=\"\" for an empty string)");
   YAML::Node value;
   try {
-    value = YAML::Load(value_text);
+    value = load_bounded(value_text, what);
   } catch (const YAML::Exception& e) {
     throw Error(what + ": invalid YAML value: " + e.msg);
   }

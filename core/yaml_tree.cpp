@@ -115,33 +115,61 @@ namespace {
 // which would otherwise take the memory of the machine when it is walked or unshared.
 constexpr std::size_t kMaxTextBytes = std::size_t(16) << 20;
 constexpr std::size_t kMaxExpandedNodes = 1000000;
+// Nesting depth: configs nest a handful of levels. The walks below recurse, and an anchor
+// redefined with an alias to itself ("f: &f [*f]", found by tests/fuzz/fuzz_config.cpp) makes
+// yaml-cpp build a node that contains itself, which would recurse until the stack overflows.
+constexpr int kMaxDepth = 100;
 
-// Counts the nodes of the tree with aliases expanded, stopping at the limit.
-void count_expanded(const YAML::Node& n, std::size_t& count, const std::string& name) {
+// Counts the nodes of the tree with aliases expanded, stopping at the limits.
+void count_expanded(const YAML::Node& n, std::size_t& count, int depth, const std::string& name) {
   if (++count > kMaxExpandedNodes)
     throw Error(name + ": more than " + std::to_string(kMaxExpandedNodes) +
                 " values once its aliases (*name) are expanded; a config is far smaller (an "
                 "alias bomb?)");
+  if (depth > kMaxDepth)
+    throw Error(name + ": nested deeper than " + std::to_string(kMaxDepth) +
+                " levels (or an alias that contains itself)");
   if (n.IsMap())
-    for (const auto& kv : n) count_expanded(kv.second, count, name);
+    for (const auto& kv : n) count_expanded(kv.second, count, depth + 1, name);
   else if (n.IsSequence())
-    for (const auto& child : n) count_expanded(child, count, name);
+    for (const auto& child : n) count_expanded(child, count, depth + 1, name);
+}
+
+// yaml-cpp's parser recurses once per open bracket of a flow collection ("[[[[..."), so text
+// nested too deeply would overflow the stack before any tree exists to check. A conservative
+// scan (brackets inside quotes count too; no config comes near the limit).
+void check_flow_depth(const std::string& text, const std::string& name) {
+  int depth = 0;
+  for (const char c : text) {
+    if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth)
+        throw Error(name + ": brackets nested deeper than " + std::to_string(kMaxDepth) +
+                    " levels");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
 }
 
 }  // namespace
 
 void check_size(const YAML::Node& n, const std::string& name) {
   std::size_t count = 0;
-  count_expanded(n, count, name);
+  count_expanded(n, count, 0, name);
 }
 
-YAML::Node parse_map(const std::string& text, const std::string& name) {
+YAML::Node load_bounded(const std::string& text, const std::string& name) {
   if (text.size() > kMaxTextBytes)
     throw Error(name + ": " + std::to_string(text.size()) + " bytes; a config may have at most " +
                 std::to_string(kMaxTextBytes) + " bytes");
+  check_flow_depth(text, name);
+  return YAML::Load(text);
+}
+
+YAML::Node parse_map(const std::string& text, const std::string& name) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = load_bounded(text, name);
   } catch (const YAML::ParserException& e) {
     throw Error(name + ":" + std::to_string(e.mark.line + 1) + ":" +
                 std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);

@@ -35,8 +35,12 @@ Found find(const YAML::Node& root, const Parts& parts);
 std::optional<std::string> set_path(YAML::Node& root, const Parts& parts, const YAML::Node& value);
 
 // Throws nerp::Error naming `name` when the tree, its aliases expanded, has more than a million
-// values (a small file can expand without bound; nothing walks it before this check).
+// values or nests deeper than 100 levels (a small file can expand without bound, and an alias
+// can contain itself; nothing walks the tree before this check).
 void check_size(const YAML::Node& n, const std::string& name);
+// YAML::Load after refusing text over 16 MiB or with brackets nested over 100 deep (yaml-cpp's
+// parser recurses per bracket). YAML::Exception passes through.
+YAML::Node load_bounded(const std::string& text, const std::string& name);
 
 // Parses YAML text whose top level must be a map (empty text gives an empty map), of at most
 // 16 MiB and a million values with its aliases expanded (check_size).

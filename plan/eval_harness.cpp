@@ -17,6 +17,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
 #include "core/interrupt.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -42,11 +43,13 @@ std::vector<EvalProblem> load_problem_set(const ProblemSetSpec& set, std::int64_
     throw Error(msg);
   }
   sim::DatasetReader reader(set.data);
-  NERP_CHECK(reader.size() >= count, set.data + ": holds " + std::to_string(reader.size()) +
-                                         " problems, the evaluation "
-                                         "asks for " +
-                                         std::to_string(count) + " (set problems=" +
-                                         std::to_string(reader.size()) + " or make a larger set)");
+  // The advice must be a value `problems` accepts (>= 1): an empty set gets none.
+  NERP_CHECK(reader.size() >= count,
+             set.data + ": holds " + std::to_string(reader.size()) +
+                 " problems, the evaluation asks for " + std::to_string(count) + " (" +
+                 (reader.size() > 0 ? "set problems=" + std::to_string(reader.size()) + " or "
+                                    : std::string()) +
+                 "make a larger set" + (set.datagen.empty() ? "" : ": " + set.datagen) + ")");
   std::vector<EvalProblem> out;
   out.reserve(static_cast<std::size_t>(count));
   for (std::int64_t i = 0; i < count; ++i) {
@@ -548,6 +551,7 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
                   ": resuming across a version or model change (--allow-version-change)");
 
   fs::create_directories(o.out_dir);
+  const FolderLock lock(o.out_dir, "nerp eval");
   claim_folder(c, o, now, differences, recorded.size());
   EpisodeLog log(log_path);
   EvalReport rep;

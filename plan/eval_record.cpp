@@ -139,8 +139,19 @@ void EpisodeLog::append(const EpisodeRecord& r) {
   std::lock_guard<std::mutex> lock(mu_);
   // One write per line: appends from one process never interleave, and a crash tears at most
   // the line being written.
+  const off_t before = ::lseek(fd_, 0, SEEK_END);
+  errno = 0;
   const ssize_t n = ::write(fd_, line.data(), line.size());
-  if (n != static_cast<ssize_t>(line.size())) throw Error(sys_error(path_, "write"));
+  if (n != static_cast<ssize_t>(line.size())) {
+    // A short write sets no errno (the disk filled up part way): say so, and cut the partial
+    // line off so that the log holds only whole episodes.
+    const std::string why = n >= 0 ? "wrote " + std::to_string(n) + " of " +
+                                         std::to_string(line.size()) +
+                                         " bytes (no space left on device?)"
+                                   : std::string(std::strerror(errno));
+    if (before >= 0) (void)!::ftruncate(fd_, before);  // best effort: resume drops a torn line
+    throw Error(path_ + ": write failed: " + why);
+  }
   if (::fsync(fd_) != 0) throw Error(sys_error(path_, "fsync"));
   records_.push_back(r);
 }

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
 #include "core/interrupt.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -82,6 +83,7 @@ DatagenReport run_datagen(const DatagenParams& params, const DatagenRunOptions& 
   const auto t0 = std::chrono::steady_clock::now();
   const std::string& dir = opts.out_dir;
   fs::create_directories(dir);
+  const FolderLock lock(dir, "nerp datagen");
   DatagenReport report;
   DatasetManifest progress = blank_manifest(params, opts.config_dump);
   progress.shards = finished_shards(dir, progress);

@@ -44,10 +44,13 @@ DatasetReader::DatasetReader(const std::string& dir, bool verify_checksums) : di
   if (manifest_.format != kDatasetFormat)
     throw Error(mpath + ": format: expected '" + std::string(kDatasetFormat) + "', found '" +
                 manifest_.format + "'");
-  if (!manifest_.complete ||
-      static_cast<std::int64_t>(manifest_.shards.size()) != manifest_.num_shards)
+  if (!manifest_.complete)
+    throw Error(mpath +
+                ": incomplete dataset: \"complete\" is false (datagen did not finish; "
+                "rerun it to resume)");
+  if (static_cast<std::int64_t>(manifest_.shards.size()) != manifest_.num_shards)
     throw Error(mpath + ": incomplete dataset: expected " + std::to_string(manifest_.num_shards) +
-                " shards, found " + std::to_string(manifest_.shards.size()));
+                " shards, the manifest lists " + std::to_string(manifest_.shards.size()));
   for (std::size_t s = 0; s < manifest_.shards.size(); ++s) {
     const ShardEntry& e = manifest_.shards[s];
     const std::string path = (fs::path(dir) / e.file).string();

@@ -9,6 +9,7 @@
 
 #include "autograd/ops.h"
 #include "core/atomic_file.h"
+#include "core/folder_lock.h"
 #include "core/log.h"
 #include "core/runtime.h"
 #include "nn/checkpoint.h"
@@ -110,6 +111,7 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
   const std::string metrics_path = (dir / "metrics.csv").string();
   if (!resume) refuse_existing_run(run_dir);
   fs::create_directories(dir / "checkpoints");
+  const FolderLock lock(run_dir, "nerp train (collision)");
 
   Rng root(cfg.seed);
   Rng init = root.split("init");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/folder_lock.h"
 #include "core/log.h"
 #include "core/runtime.h"
 #include "nn/checkpoint.h"
@@ -76,6 +77,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   const std::string metrics_path = (dir / "metrics.csv").string();
   if (!resume) refuse_existing_run(run_dir);
   fs::create_directories(dir / "checkpoints");
+  const FolderLock lock(run_dir, "nerp train");
 
   Rng root(cfg.seed);
   Rng init = root.split("init");

@@ -68,6 +68,14 @@ bad "scene.num_objects" scene.num_objects=8 "scene.table_size_x=[0.1, 0.1]" "sce
 bad "scene.num_objects" scene.num_objects=9
 bad "scene.num_objcts" scene.num_objcts=3
 bad "problems" --problems -5
+# A file in the way of --out is the user's to fix: exit 2 naming the path, not an internal error.
+touch "$tmp/afile"
+msg=$("$nerp" datagen --config "$config" --out "$tmp/afile/x" -q --problems 1 2>&1); rc=$?
+[[ $rc -eq 2 ]] || fail "a file in the way of --out: exit $rc, expected 2: $msg"
+grep -q "afile.*Not a directory" <<<"$msg" || fail "file-in-the-way error unclear: $msg"
+# More workers than cores: allowed, with a warning.
+msg=$("$nerp" datagen "${small[@]}" --seed 3 --jobs 64 --out "$tmp/many-jobs" 2>&1) || fail "--jobs 64 failed: $msg"
+grep -q "64 threads on a machine with" <<<"$msg" || fail "no oversubscription warning: $msg"
 printf 'scene:\n  num_objects: 3\n  tabel_size_x: [0.6, 0.9]\n' >"$tmp/typo.yaml"
 msg=$("$nerp" datagen --config "$tmp/typo.yaml" --out "$tmp/never" 2>&1) && fail "unknown key in file accepted"
 grep -q "typo.yaml: unknown key 'scene.tabel_size_x'" <<<"$msg" || fail "unknown-key error unclear: $msg"

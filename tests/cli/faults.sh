@@ -61,6 +61,19 @@ for t in 0.2 0.5 0.9; do
   [[ "$(episodes "$tmp/k")" == "$(episodes "$tmp/ev")" ]] || fail "eval killed at $t s resumed to other episodes"
 done
 
+# ---- two writers into one folder: the second is refused while the first runs --------------
+busy_args=(--config "$root/configs/datagen.yaml" --problems 400 --seed 3 --jobs 1 --quiet
+           scene.num_objects=3 datagen.render_scale=0.25 datagen.points_per_object=32)
+"$nerp" datagen "${busy_args[@]}" --out "$tmp/busy" >/dev/null 2>&1 &
+busy=$!
+for _ in $(seq 100); do [[ -f "$tmp/busy/.nerp.lock" ]] && break; sleep 0.1; done
+msg=$("$nerp" datagen "${busy_args[@]}" --out "$tmp/busy" 2>&1) && fail "a second datagen into a busy folder was accepted"
+grep -q "in use by another nerp process (pid $busy: nerp datagen)" <<<"$msg" || fail "busy-folder error unclear: $msg"
+kill -9 "$busy"; wait "$busy" 2>/dev/null
+# The kill released the lock: the next run into the folder gets past it (stopped after 3 s).
+msg=$(timeout 3 "$nerp" datagen "${busy_args[@]}" --out "$tmp/busy" 2>&1)
+grep -q "in use" <<<"$msg" && fail "the lock outlived its killed holder: $msg"
+
 # ---- a full disk ----------------------------------------------------------------------------
 disk="$tmp/disk"
 mkdir -p "$disk"
@@ -79,7 +92,7 @@ expect_full() {  # expect_full WHAT command...: exit 2, the reason named, no tem
   local msg rc
   msg=$("$@" 2>&1); rc=$?
   [[ $rc -eq 2 ]] || fail "$what on a full disk: exit $rc, expected 2: $msg"
-  grep -q "No space left on device" <<<"$msg" || fail "$what on a full disk: reason not named: $msg"
+  grep -qi "no space left on device" <<<"$msg" || fail "$what on a full disk: reason not named: $msg"
   find "$disk" -name '*.tmp*' | grep -q . && fail "$what left temporary files: $(find "$disk" -name '*.tmp*')"
   return 0
 }

@@ -357,6 +357,15 @@ TEST(Config, AliasBombsAndHugeFilesAreRefused) {
   const Config ok = Config::parse("base: &b {lr: 0.1}\ntrain: *b\n", "ok.yaml");
   EXPECT_DOUBLE_EQ(ok.get_double("train.lr", 0), 0.1);
   EXPECT_ERROR_HAS(Config::parse(std::string(17 << 20, ' '), "huge.yaml"), "huge.yaml", "at most");
+  // Found by tests/fuzz/fuzz_config.cpp: an anchor redefined with an alias to itself makes a
+  // node that contains itself; and brackets nested thousands deep overflow yaml-cpp's parser.
+  EXPECT_ERROR_HAS(Config::parse("e: &e [1]\nf: &f [*e]\nf: &f [*e, *f, *f]\n", "self.yaml"),
+                   "self.yaml");
+  EXPECT_ERROR_HAS(
+      Config::parse("a: " + std::string(5000, '[') + std::string(5000, ']') + "\n", "deep.yaml"),
+      "deep.yaml", "nested deeper");
+  EXPECT_ERROR_HAS(c.apply_override("x=" + std::string(5000, '[') + std::string(5000, ']')),
+                   "nested deeper");
 }
 
 }  // namespace
