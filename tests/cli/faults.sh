@@ -3,7 +3,8 @@
 # (a small tmpfs; skipped with a message where this machine cannot mount one) gives a clean
 # error with exit 2 and nothing half-written, and the run completes with --resume (or a rerun)
 # once there is space, to the bytes of an uninterrupted run; a kill -9 at several points of
-# datagen, core training and evaluation resumes to the same bytes.
+# datagen, core training, collision training and evaluation resumes to the same bytes; a second
+# writer into a busy folder is refused.
 source "$(dirname "$0")/../support/cli.bash" "$@"
 
 data_args=(--config "$root/configs/datagen.yaml" --problems 8 --seed 3 --jobs 1 --quiet
@@ -13,6 +14,11 @@ train_args=(--config "$root/configs/train/nerp.yaml" --quiet model.hidden=16
             "model.selector_hidden=[16,8]" "model.delta_hidden=[16,16,8,8]"
             "model.goal_hidden=[16,8]" train.batch=4 train.threads=1 train.log_every=2
             train.val_every=3 train.checkpoint_every=2 data.val_fraction=0.2 train.epochs=3)
+coll_args=(--config "$root/configs/train/collision.yaml" --quiet model.num_points=32
+           model.max_neighbours=16 "model.sa1_hidden=[8,8,16]" "model.sa2_hidden=[16,16]"
+           "model.global_hidden=[32,32]" "model.head_hidden=[16,8]" pairs.pairs_per_problem=12
+           pairs.views_per_problem=2 train.batch=8 train.threads=1 train.log_every=2
+           train.val_every=3 train.checkpoint_every=2 data.val_fraction=0.25 train.epochs=3)
 eval_args=(--config "$root/configs/eval/table1.yaml" -q runs="$tmp" problems=4 seeds=[1]
            only=[expert,heuristic] methods.heuristic.collision=geometric --jobs 2)
 sums() { (cd "$1" && sha256sum shard-*.h5 manifest.json); }
@@ -22,6 +28,8 @@ episodes() { sed 's/"decision_seconds":\[[^]]*\]//; s/"seconds":[0-9.e+-]*//g' "
 "$nerp" datagen "${data_args[@]}" --out "$tmp/data" >"$tmp/log" 2>&1 || fail "datagen: $(cat "$tmp/log")"
 "$nerp" train "${train_args[@]}" --data "$tmp/data" --out "$tmp/run" >"$tmp/log" 2>&1 ||
   fail "train: $(cat "$tmp/log")"
+"$nerp" train "${coll_args[@]}" --data "$tmp/data" --out "$tmp/coll" >"$tmp/log" 2>&1 ||
+  fail "collision train: $(cat "$tmp/log")"
 "$nerp" datagen --config "$root/configs/datagen-eval.yaml" --out "$tmp/eval/objects-5" -q \
   --problems 4 scene.num_objects=2 datagen.points_per_object=64 >"$tmp/log" 2>&1 ||
   fail "datagen (eval set): $(cat "$tmp/log")"
@@ -53,6 +61,16 @@ for t in 0.2 0.5 0.9; do
     "$nerp" train "${train_args[@]}" --data "$tmp/data" --out "$tmp/k" >"$tmp/log" 2>&1 || fail "train: $(cat "$tmp/log")"
   fi
   cmp -s "$tmp/k/model.safetensors" "$tmp/run/model.safetensors" || fail "training killed at $t s resumed to other weights"
+
+  rm -rf "$tmp/k"
+  killed_at "$t" "$nerp" train "${coll_args[@]}" --data "$tmp/data" --out "$tmp/k"
+  if [[ -f "$tmp/k/config.yaml" ]]; then
+    "$nerp" train --resume "$tmp/k" --quiet >"$tmp/log" 2>&1 || fail "collision resume after kill at $t s: $(cat "$tmp/log")"
+  else
+    rm -rf "$tmp/k"
+    "$nerp" train "${coll_args[@]}" --data "$tmp/data" --out "$tmp/k" >"$tmp/log" 2>&1 || fail "collision train: $(cat "$tmp/log")"
+  fi
+  cmp -s "$tmp/k/model.safetensors" "$tmp/coll/model.safetensors" || fail "collision training killed at $t s resumed to other weights"
 
   rm -rf "$tmp/k"
   killed_at "$t" "$nerp" eval "${eval_args[@]}" --out "$tmp/k"
