@@ -98,9 +98,11 @@ void truncate_metrics(const std::string& path, std::int64_t step, const std::str
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     std::int64_t row_step = 0;
-    const char* end = line.data() + line.find(',');
+    // The comma first: a row without one has no step field (and no end pointer to parse to).
+    const std::size_t comma = line.find(',');
+    const char* end = line.data() + (comma == std::string::npos ? 0 : comma);
     const auto [ptr, ec] = std::from_chars(line.data(), end, row_step);
-    NERP_CHECK(ec == std::errc() && ptr == end && line.find(',') != std::string::npos,
+    NERP_CHECK(comma != std::string::npos && comma > 0 && ec == std::errc() && ptr == end,
                path + ": line " + std::to_string(number) +
                    ": expected a row starting with its step number, found '" + line.substr(0, 40) +
                    "'");
