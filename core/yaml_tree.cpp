@@ -114,7 +114,9 @@ namespace {
 // file whose aliases expand without bound (a "billion laughs": nine aliases of nine aliases ...),
 // which would otherwise take the memory of the machine when it is walked or unshared.
 constexpr std::size_t kMaxTextBytes = std::size_t(16) << 20;
-constexpr std::size_t kMaxExpandedNodes = 1000000;
+// 100k: the largest shipped config has ~500 values; at a million a 300-byte bomb of ~400k
+// values was accepted and took seconds to unshare (found by tests/fuzz/fuzz_config.cpp).
+constexpr std::size_t kMaxExpandedNodes = 100000;
 // Nesting depth: configs nest a handful of levels. The walks below recurse, and an anchor
 // redefined with an alias to itself ("f: &f [*f]", found by tests/fuzz/fuzz_config.cpp) makes
 // yaml-cpp build a node that contains itself, which would recurse until the stack overflows.

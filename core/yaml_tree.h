@@ -34,7 +34,7 @@ Found find(const YAML::Node& root, const Parts& parts);
 //   ensures: returns the path prefix that blocked it (exists, not a map) or nullopt on success.
 std::optional<std::string> set_path(YAML::Node& root, const Parts& parts, const YAML::Node& value);
 
-// Throws nerp::Error naming `name` when the tree, its aliases expanded, has more than a million
+// Throws nerp::Error naming `name` when the tree, its aliases expanded, has more than 100,000
 // values or nests deeper than 100 levels (a small file can expand without bound, and an alias
 // can contain itself; nothing walks the tree before this check).
 void check_size(const YAML::Node& n, const std::string& name);
@@ -43,7 +43,7 @@ void check_size(const YAML::Node& n, const std::string& name);
 YAML::Node load_bounded(const std::string& text, const std::string& name);
 
 // Parses YAML text whose top level must be a map (empty text gives an empty map), of at most
-// 16 MiB and a million values with its aliases expanded (check_size).
+// 16 MiB and 100,000 values with its aliases expanded (check_size).
 //   ensures: no node is shared (aliases are copied); keys are unique plain names without '.'.
 //   throws:  nerp::Error "<name>:<line>:<col>: invalid YAML: ...", "<name>:<line>: duplicate
 //            key 'a.b'", ...

@@ -343,6 +343,10 @@ TEST(Config, AliasBombsAndHugeFilesAreRefused) {
   }
   EXPECT_LT(bomb.size(), 1000u);
   EXPECT_ERROR_HAS(Config::parse(bomb, "bomb.yaml"), "bomb.yaml", "alias");
+  // Found by tests/fuzz/fuzz_config.cpp (tests/fuzz/corpus/config/slow-bomb.yaml): ~400k values,
+  // under a million, took seconds to unshare. Two copies of a..e (2 x 9^5) are over the bound.
+  std::string mid = bomb.substr(0, bomb.find("f:")) + "g: [*e, *e]\n";
+  EXPECT_ERROR_HAS(Config::parse(mid, "mid.yaml"), "mid.yaml", "more than 100000 values");
   // The same in one override value: [&a [x, ...], &b [*a, ...], ..., [*h, ...]].
   std::string value = "[&a [x, x, x, x, x, x, x, x, x]";
   for (char c = 'b'; c <= 'i'; ++c) {
