@@ -12,7 +12,16 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(NERP_NATIVE "Generate code for this machine's CPU (-march=native); ~3.5x GEMM speed here" ON)
+# Instruction set of nerp's own code (Eigen's kernels among it): native (this machine's CPU), or
+# a portable level for binaries that must run on other machines: x86-64-v3 (AVX2 + FMA),
+# x86-64-v2 (SSE4.2) or x86-64 (baseline). OpenBLAS picks its kernels at run time either way
+# (core/gemm.h), so a portable build loses only where Eigen's kernel or scalar code runs
+# (README "Performance": what it costs).
+set(NERP_ARCH "native" CACHE STRING "-march= for nerp's code: native, x86-64-v3, x86-64-v2, x86-64")
+set_property(CACHE NERP_ARCH PROPERTY STRINGS native x86-64-v3 x86-64-v2 x86-64)
+if(NOT NERP_ARCH MATCHES "^(native|x86-64-v3|x86-64-v2|x86-64)$")
+  message(FATAL_ERROR "NERP_ARCH=${NERP_ARCH}: expected native, x86-64-v3, x86-64-v2 or x86-64")
+endif()
 option(NERP_OPENMP "Use OpenMP so Eigen's GEMM runs on all cores" ON)
 option(NERP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NERP_BUILD_TESTS "Build the GoogleTest suites" ON)
@@ -26,9 +35,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-maybe-uninitialized -Wno-restrict -Wno-array-bounds)
 endif()
-if(NERP_NATIVE)
-  add_compile_options(-march=native)
-endif()
+add_compile_options(-march=${NERP_ARCH})
 if(NERP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   # With ASan at -O1 (tools/sanitize.sh) GCC 12 also reports -Wuninitialized inside its own

@@ -1,4 +1,4 @@
-// matmul and linear: the GEMMs, where nearly all of the time goes.
+// matmul and linear: the GEMMs, where nearly all of the time goes (core/gemm.h picks the kernel).
 #include "autograd/ops.h"
 
 #include <atomic>
@@ -24,17 +24,17 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
   NERP_CHECK_SHAPE(a.cols() == b.rows(), "matmul: cannot multiply " + shape_str(a.value()) +
                                              " by " + shape_str(b.value()));
   MatT<T> out(a.rows(), b.cols());
-  out.noalias() = a.value() * b.value();
+  gemm<T>(a.value(), Op::kNone, b.value(), Op::kNone, out);
   count_gemm_flops(a.rows(), a.cols(), b.cols());
   return make_op<T>(std::move(out), {a, b}, [](Node<T>& self) {
     Node<T>& na = *self.inputs[0];
     Node<T>& nb = *self.inputs[1];
     if (na.requires_grad) {
-      na.accumulate(self.grad * nb.value.transpose());
+      na.accumulate_product(self.grad, Op::kNone, nb.value, Op::kTranspose);
       count_gemm_flops(na.value.rows(), self.grad.cols(), na.value.cols());
     }
     if (nb.requires_grad) {
-      nb.accumulate(na.value.transpose() * self.grad);
+      nb.accumulate_product(na.value, Op::kTranspose, self.grad, Op::kNone);
       count_gemm_flops(nb.value.rows(), na.value.rows(), nb.value.cols());
     }
   });
@@ -51,7 +51,7 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
                      "linear: bias " + shape_str(b.value()) + " does not match weight " +
                          shape_str(w.value()) + " (expected (1, out))");
   MatT<T> out(x.rows(), w.rows());
-  out.noalias() = x.value() * w.value().transpose();
+  gemm<T>(x.value(), Op::kNone, w.value(), Op::kTranspose, out);
   count_gemm_flops(x.rows(), x.cols(), w.rows());
   if (has_bias) out.rowwise() += b.value().row(0);
   std::vector<Var<T>> inputs{x, w};
@@ -60,11 +60,11 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
     Node<T>& nx = *self.inputs[0];
     Node<T>& nw = *self.inputs[1];
     if (nx.requires_grad) {
-      nx.accumulate(self.grad * nw.value);
+      nx.accumulate_product(self.grad, Op::kNone, nw.value, Op::kNone);
       count_gemm_flops(nx.value.rows(), nw.value.rows(), nw.value.cols());
     }
     if (nw.requires_grad) {
-      nw.accumulate(self.grad.transpose() * nx.value);
+      nw.accumulate_product(self.grad, Op::kTranspose, nx.value, Op::kNone);
       count_gemm_flops(nw.value.rows(), nx.value.rows(), nw.value.cols());
     }
     if (has_bias && self.inputs[2]->requires_grad)

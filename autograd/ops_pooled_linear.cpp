@@ -23,7 +23,7 @@ Var<T> pooled_linear(const Var<T>& h, const Var<T>& w, const Var<T>& b, const In
   sets.check(h.rows(), "pooled_linear over " + shape_str(h.value()));
   // y (N, out) = h W[:, :H]ᵀ
   MatT<T> y(h.rows(), w.rows());
-  y.noalias() = h.value() * w.value().leftCols(in).transpose();
+  gemm<T>(h.value(), Op::kNone, w.value().leftCols(in), Op::kTranspose, y);
   count_gemm_flops(h.rows(), in, w.rows());
   RowVecT<T> constant = w.value().col(in).transpose();
   if (has_bias) constant += b.value().row(0);
@@ -38,12 +38,12 @@ Var<T> pooled_linear(const Var<T>& h, const Var<T>& w, const Var<T>& b, const In
     // dy (N, out): each set's gradient shared equally by its members.
     const MatT<T> dy = spread_mean(self.grad, sets, nh.value.rows());
     if (nh.requires_grad) {
-      nh.accumulate(dy * nw.value.leftCols(in));
+      nh.accumulate_product(dy, Op::kNone, nw.value.leftCols(in), Op::kNone);
       count_gemm_flops(dy.rows(), dy.cols(), in);
     }
     if (nw.requires_grad) {
       MatT<T> dw(nw.value.rows(), in + 1);
-      dw.leftCols(in).noalias() = dy.transpose() * nh.value;
+      gemm<T>(dy, Op::kTranspose, nh.value, Op::kNone, dw.leftCols(in));
       count_gemm_flops(dy.cols(), dy.rows(), in);
       dw.col(in) = self.grad.colwise().sum().transpose();
       nw.accumulate(dw);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/gemm.h"
 #include "core/tensor.h"
 
 namespace nerp::ag {
@@ -40,6 +41,14 @@ struct Node {
       grad.noalias() = e;
     else
       grad.noalias() += e;
+  }
+  // grad += op(a) op(b), written in place by core/gemm.h (no temporary; beta = 0 on the first
+  // contribution, so a fresh grad is never read).
+  void accumulate_product(const ConstMatRef<T>& a, Op op_a, const ConstMatRef<T>& b, Op op_b) {
+    const bool first = grad.size() == 0;
+    if (first)
+      grad.resize(op_a == Op::kNone ? a.rows() : a.cols(), op_b == Op::kNone ? b.cols() : b.rows());
+    gemm<T>(a, op_a, b, op_b, grad, T(1), first ? T(0) : T(1));
   }
 };
 

@@ -8,6 +8,22 @@ target_link_libraries(nerp_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlo
 if(NERP_OPENMP)
   target_link_libraries(nerp_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# core/gemm.cpp: OpenBLAS, PRIVATE (only gemm.cpp includes cblas.h). Debian ships it in three
+# variants behind the alternatives system; nerp names the one it means by path (OpenMP's when
+# nerp uses OpenMP, so one thread setting governs Eigen and OpenBLAS alike; the serial one
+# otherwise) so that a machine's alternatives choice cannot change its threads or its bytes.
+if(NERP_OPENMP)
+  set(NERP_OPENBLAS_VARIANT openblas-openmp)
+else()
+  set(NERP_OPENBLAS_VARIANT openblas-serial)
+endif()
+set(NERP_OPENBLAS_HINT ${CMAKE_LIBRARY_ARCHITECTURE}/${NERP_OPENBLAS_VARIANT})
+find_path(NERP_CBLAS_INCLUDE_DIR cblas.h PATHS /usr/include/${NERP_OPENBLAS_HINT}
+          NO_DEFAULT_PATH REQUIRED)
+find_library(NERP_OPENBLAS_LIBRARY openblas PATHS /usr/lib/${NERP_OPENBLAS_HINT}
+             NO_DEFAULT_PATH REQUIRED)
+target_include_directories(nerp_core SYSTEM PRIVATE ${NERP_CBLAS_INCLUDE_DIR})
+target_link_libraries(nerp_core PRIVATE ${NERP_OPENBLAS_LIBRARY})
 # core/png.cpp: the one PNG writer (encode in memory, then atomic_write).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 target_link_libraries(nerp_core PRIVATE ${OpenCV_LIBS})

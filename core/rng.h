@@ -21,13 +21,24 @@ class Rng {
   Rng split(std::uint64_t key) const;
   Rng split(std::string_view name) const;
 
-  std::uint64_t next_u64();
+  // Inline: dropout draws one number per activation (millions per planning decision).
+  std::uint64_t next_u64() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
   std::uint64_t operator()() { return next_u64(); }
   static constexpr std::uint64_t min() { return 0; }
   static constexpr std::uint64_t max() { return ~std::uint64_t{0}; }
 
-  double uniform();                      // [0, 1), 53 random bits
-  double uniform(double lo, double hi);  // [lo, hi)
+  double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double uniform(double lo, double hi);                                           // [lo, hi)
   float uniformf() { return static_cast<float>(uniform()); }
   double normal();                       // standard normal (Box-Muller, no cached pair)
   std::uint64_t below(std::uint64_t n);  // uniform integer in [0, n), unbiased; n > 0
@@ -47,6 +58,7 @@ class Rng {
   bool operator==(const Rng& o) const { return key_ == o.key_ && s_ == o.s_; }
 
  private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t key_;  // identifies the seed path; children are derived from it
   std::array<std::uint64_t, 4> s_;
 };

@@ -19,7 +19,7 @@ target_include_directories(nerp_graph SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenC
 # or PCL objects with it: a PointCloud allocated on one side and freed on the other corrupts the
 # heap. So the one file that touches PCL is compiled for baseline x86-64 like libpcl, and its
 # interface (graph/pcl_clustering.h) passes only std::vector and raw floats.
-if(NERP_NATIVE)
+if(NOT NERP_ARCH STREQUAL "x86-64")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/pcl_clustering.cpp PROPERTIES
                               COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
 endif()

@@ -37,6 +37,7 @@ PlanBenchRow bench_count(const PlanSettings& st, NerpPlanner& planner, Executor&
   if (quiet) ProgressBar::set_quiet(true);
   const std::int64_t pairs0 = planner.collision_stats().net_pairs;
   int timed = 0;
+  std::int64_t pairs_timed = -1;  // net pairs when the last timed decision was made
   for (std::int64_t i = 0; timed < decisions && i < 10 * decisions; ++i) {
     Rng rng = root.split(static_cast<std::uint64_t>(i));
     sim::SceneSpec scene;
@@ -54,9 +55,13 @@ PlanBenchRow bench_count(const PlanSettings& st, NerpPlanner& planner, Executor&
     const EpisodeResult r =
         run_episode(scene, pose, planner, executor, st.episode, rng,
                     [&](const EpisodeStep& s, const Perceived*, const sim::World&) {
+                      // The last episode runs to its end (its success counts), but only the
+                      // first `decisions` decisions are timed: the bar stops at its total.
+                      if (timed >= decisions) return;
                       add_timing(row, s.decision.timing);
                       ++timed;
                       bar.tick();
+                      if (timed == decisions) pairs_timed = planner.collision_stats().net_pairs;
                     });
     row.episodes += 1;
     row.successes.resize(r.success.size());
@@ -64,7 +69,8 @@ PlanBenchRow bench_count(const PlanSettings& st, NerpPlanner& planner, Executor&
     row.actions += r.actions;
   }
   bar.finish();
-  row.net_pairs = static_cast<double>(planner.collision_stats().net_pairs - pairs0) /
+  if (pairs_timed < 0) pairs_timed = planner.collision_stats().net_pairs;
+  row.net_pairs = static_cast<double>(pairs_timed - pairs0) /
                   static_cast<double>(std::max<std::size_t>(1, row.total.size()));
   return row;
 }

@@ -13,6 +13,7 @@ BUILD_PKGS=(
   libpcl-dev libopencv-dev
   libhdf5-dev
   libsuitesparse-dev
+  libopenblas-openmp-dev libopenblas-serial-dev   # core/gemm.cpp (OpenMP build; -DNERP_OPENMP=OFF)
   python3                     # the CLI tests read JSON outputs with it
 )
 FIXTURE_PKGS=(python3 python3-numpy python3-torch libopenblas0-pthread)

@@ -8,6 +8,7 @@
 
 #include "autograd/ops.h"
 #include "core/error.h"
+#include "core/gemm_bench.h"
 #include "core/progress.h"
 #include "core/rng.h"
 #include "core/runtime.h"
@@ -163,7 +164,9 @@ TrainBenchResult bench_train(const TrainBenchOptions& o) {
                              static_cast<double>(r.dataset_problems) /
                              static_cast<double>(std::max<std::int64_t>(1, r.problems));
   r.epoch_s = std::ceil(all_samples / o.batch) * r.median_ms / 1000.0;
-  r.gemm_peak_gflops = measure_gemm_gflops(1600, 512, 512, 15);
+  const GemmPeak peak = measure_gemm_peak();
+  r.gemm_peak_gflops = peak.gflops;
+  r.gemm_peak = peak.describe();
   r.peak_rss = peak_rss_bytes();
   return r;
 }
@@ -182,8 +185,7 @@ std::string format_report(const TrainBenchOptions& o, const TrainBenchResult& r)
       "threads, interleaved)\n"
       "  dataset/synth.   %.2f median per pair (target <= 1.20: the data path is %s)\n"
       "  one epoch        %s (every sample of the %lld problems once, at the median step)\n"
-      "  GEMM peak        %.1f GFLOP/s (Eigen float 1600x512x512, same threads, median); the "
-      "synthetic step achieves %.1f GFLOP/s\n"
+      "  GEMM peak        %s; the synthetic step achieves %.1f GFLOP/s\n"
       "  peak memory      %.0f MiB (VmHWM; target < 4096)\n",
       o.data.c_str(), static_cast<long long>(r.problems),
       static_cast<long long>(r.dataset_problems), to_string(o.samples.alignment).c_str(),
@@ -195,7 +197,7 @@ std::string format_report(const TrainBenchOptions& o, const TrainBenchResult& r)
       r.collate_ms, r.graphs_per_s, r.synthetic_ms, r.synthetic_objects, r.pair_ratio,
       r.pair_ratio <= 1.2 ? "not the bottleneck" : "SLOWER than the model step",
       format_duration(r.epoch_s).c_str(), static_cast<long long>(r.dataset_problems),
-      r.gemm_peak_gflops, r.synthetic_gflops, r.peak_rss / 1048576.0);
+      r.gemm_peak.c_str(), r.synthetic_gflops, r.peak_rss / 1048576.0);
   return buf;
 }
 

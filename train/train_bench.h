@@ -44,7 +44,8 @@ struct TrainBenchResult {
   int synthetic_objects = 0;    // its graph size: the dataset's objects per scene
   double pair_ratio = 0;        // median over pairs of dataset step / synthetic step
   double synthetic_gflops = 0;  // GEMM work of the synthetic step at its median time
-  double gemm_peak_gflops = 0;  // Eigen float GEMM 1600x512x512, same threads, median
+  double gemm_peak_gflops = 0;  // core/gemm_bench.h measure_gemm_peak, same threads
+  std::string gemm_peak;        // its description (kernel, shape)
   std::int64_t peak_rss = 0;    // bytes, the whole run (samples, model, both benches)
   int threads = 0;
 };

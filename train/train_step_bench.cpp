@@ -7,6 +7,7 @@
 
 #include "autograd/ops.h"
 #include "core/error.h"
+#include "core/gemm_bench.h"
 #include "core/runtime.h"
 #include "core/stats.h"
 #include "nn/adagrad.h"
@@ -23,22 +24,6 @@ double ms_since(Clock::time_point t0) {
 
 }  // namespace
 
-double measure_gemm_gflops(int m, int k, int n, int reps) {
-  Rng rng(7);
-  Mat a(m, k), b(k, n), c(m, n);
-  for (Index i = 0; i < a.size(); ++i) a.data()[i] = rng.uniformf() - 0.5f;
-  for (Index i = 0; i < b.size(); ++i) b.data()[i] = rng.uniformf() - 0.5f;
-  c.noalias() = a * b;  // warm-up
-  std::vector<double> rates;
-  for (int r = 0; r < reps; ++r) {
-    const auto t0 = Clock::now();
-    c.noalias() = a * b;
-    const double s = ms_since(t0) / 1000.0;
-    rates.push_back(2.0 * m * k * n / s / 1e9);
-  }
-  return median(rates);
-}
-
 TrainStepBenchResult bench_train_step(const TrainStepBenchOptions& o) {
   NERP_CHECK(o.batch >= 1 && o.batch <= 4096,
              "--batch must be in [1, 4096], got " + std::to_string(o.batch));
@@ -51,7 +36,9 @@ TrainStepBenchResult bench_train_step(const TrainStepBenchOptions& o) {
 
   TrainStepBenchResult r;
   r.threads = runtime_threads();
-  r.gemm_peak_gflops = measure_gemm_gflops(1600, 512, 512, 15);
+  const GemmPeak peak = measure_gemm_peak();
+  r.gemm_peak_gflops = peak.gflops;
+  r.gemm_peak = peak.describe();
 
   Rng rng(o.seed);
   Rng init = rng.split("init"), data = rng.split("data"), drop = rng.split("dropout");
@@ -107,12 +94,12 @@ std::string format_report(const TrainStepBenchOptions& o, const TrainStepBenchRe
                 "  step time      median %.1f ms (min %.1f, max %.1f)\n"
                 "  throughput     %.0f graphs/s\n"
                 "  GEMM work      %.2f GFLOP/step -> %.1f GFLOP/s achieved\n"
-                "  GEMM peak      %.1f GFLOP/s (Eigen float 1600x512x512, same threads, median)\n"
+                "  GEMM peak      %s\n"
                 "  ratio          %.2f of peak\n"
                 "  peak memory    %.0f MiB (VmHWM)\n",
                 o.batch, o.objects, static_cast<long long>(r.parameters), r.threads, o.steps,
                 o.warmup, r.median_ms, r.min_ms, r.max_ms, r.graphs_per_s, r.gflop_per_step,
-                r.achieved_gflops, r.gemm_peak_gflops, r.achieved_gflops / r.gemm_peak_gflops,
+                r.achieved_gflops, r.gemm_peak.c_str(), r.achieved_gflops / r.gemm_peak_gflops,
                 r.peak_rss / 1048576.0);
   return buf;
 }

@@ -20,7 +20,8 @@ struct TrainStepBenchResult {
   double graphs_per_s = 0;
   double gflop_per_step = 0;
   double achieved_gflops = 0;   // at the median step time
-  double gemm_peak_gflops = 0;  // Eigen float GEMM 1600x512x512, same thread count, median
+  double gemm_peak_gflops = 0;  // core/gemm_bench.h measure_gemm_peak, same thread count
+  std::string gemm_peak;        // its description (kernel, shape)
   std::int64_t peak_rss = 0;
   std::int64_t parameters = 0;
   int threads = 0;
@@ -29,8 +30,5 @@ struct TrainStepBenchResult {
 TrainStepBenchResult bench_train_step(const TrainStepBenchOptions& opts);
 // The human-readable report printed by the command.
 std::string format_report(const TrainStepBenchOptions& opts, const TrainStepBenchResult& r);
-
-// Median GFLOP/s of a (m, k) x (k, n) float GEMM over `reps` runs.
-double measure_gemm_gflops(int m, int k, int n, int reps);
 
 }  // namespace nerp::train

@@ -1,10 +1,41 @@
 // nerp bench <what>: benchmarks that print what they measured next to the machine's GEMM peak.
 #include <cstdio>
+#include <string>
+#include <vector>
 
+#include "core/error.h"
+#include "core/gemm_bench.h"
+#include "core/runtime.h"
 #include "subcommands.h"
 #include "train/train_step_bench.h"
 
 namespace nerp::cli {
+
+namespace {
+
+// Runs the PyTorch reference script and returns its step_ms (it prints "... step_ms=228.44 ...").
+double run_torch_reference(const std::string& script, const train::TrainStepBenchOptions& o,
+                           int threads) {
+  NERP_CHECK(script.find('\'') == std::string::npos, "--torch: a path without quotes, please");
+  const std::string t = std::to_string(threads);
+  const std::string cmd = "OPENBLAS_NUM_THREADS=" + t + " OMP_NUM_THREADS=" + t + " python3 '" +
+                          script + "' --threads " + t + " --batch " + std::to_string(o.batch) +
+                          " --objects " + std::to_string(o.objects) + " 2>&1";
+  std::FILE* pipe = popen(cmd.c_str(), "r");
+  NERP_CHECK(pipe, "--torch: could not start python3 for " + script);
+  std::string output;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) output += buf;
+  const int status = pclose(pipe);
+  const auto at = output.rfind("step_ms=");
+  NERP_CHECK(status == 0 && at != std::string::npos,
+             "--torch: " + script + " did not report step_ms= (exit status " +
+                 std::to_string(status) + "); its output ends with:\n" +
+                 output.substr(output.size() > 2000 ? output.size() - 2000 : 0));
+  return std::stod(output.substr(at + 8));
+}
+
+}  // namespace
 
 void register_bench(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks (speed and memory targets)");
@@ -23,9 +54,48 @@ void register_bench(CLI::App& app) {
   ts->add_option("--warmup", opts->warmup, "Untimed warm-up steps")->capture_default_str();
   ts->add_option("--seed", opts->seed, "Seed of the synthetic data and init")
       ->capture_default_str();
-  ts->callback([opts] {
+  auto torch_script = std::make_shared<std::string>();
+  ts->add_option("--torch", *torch_script,
+                 "Also run this PyTorch reference of the same step (e.g. "
+                 "../shared/bench/torch_nerp_step.py, needs python3-torch) after nerp's, with the "
+                 "same batch, objects and threads, and print how many times faster nerp is")
+      ->check(CLI::ExistingFile);
+  ts->callback([opts, torch_script] {
     const auto r = train::bench_train_step(*opts);
     std::fputs(train::format_report(*opts, r).c_str(), stdout);
+    if (torch_script->empty()) return;
+    const double torch_ms = run_torch_reference(*torch_script, *opts, r.threads);
+    std::printf("  PyTorch        median %.1f ms (%s, same run) -> nerp is %.2fx faster\n",
+                torch_ms, torch_script->c_str(), torch_ms / r.median_ms);
+  });
+
+  struct GemmArgs {
+    std::vector<std::string> sizes;
+    int threads = 1;
+    int reps = 20;
+  };
+  auto gargs = std::make_shared<GemmArgs>();
+  CLI::App* gm = bench->add_subcommand(
+      "gemm",
+      "Float GEMM C = A op(B) through Eigen's kernel, OpenBLAS and nerp's path (core/gemm.h: "
+      "the size rule that picks one of them), same operands, same run; prints GFLOP/s medians "
+      "and nerp's rate as a fraction of the faster kernel");
+  gm->add_option("--sizes", gargs->sizes,
+                 "Shapes MxKxN, a trailing t transposes B (default: the training step's, the "
+                 "planner's and the collision net's products)");
+  gm->add_option("--threads", gargs->threads, "Threads (0 = all cores)")->capture_default_str();
+  gm->add_option("--reps", gargs->reps, "Work per kernel, in units of 0.1 GFLOP (>= 5 runs)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  gm->callback([gargs] {
+    NERP_CHECK(gargs->threads >= 0,
+               "--threads must be >= 0, got " + std::to_string(gargs->threads));
+    configure_runtime(gargs->threads);
+    std::vector<GemmShape> shapes;
+    for (const std::string& s : gargs->sizes) shapes.push_back(parse_gemm_shape(s));
+    if (shapes.empty()) shapes = default_gemm_shapes();
+    const auto rows = bench_gemm(shapes, gargs->reps);
+    std::fputs(format_gemm_report(rows, runtime_threads()).c_str(), stdout);
   });
 }
 

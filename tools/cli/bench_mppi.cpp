@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 
+#include "core/gemm_bench.h"
 #include "core/log.h"
 #include "core/runtime.h"
 #include "core/stats.h"
@@ -15,7 +16,6 @@
 #include "plan/panda_executor.h"
 #include "plan/plan_settings.h"
 #include "subcommands.h"
-#include "train/train_step_bench.h"
 
 namespace nerp::cli {
 namespace {
@@ -37,7 +37,7 @@ void run_bench(const Args& a) {
   if (a.seed >= 0) ov.push_back("seed=" + std::to_string(a.seed));
   plan::PlanSettings st = plan::PlanSettings::load(a.config, ov);
   configure_runtime(st.planner.threads);
-  const double peak = train::measure_gemm_gflops(1600, 512, 512, 15);
+  const GemmPeak peak = measure_gemm_peak();
 
   std::optional<plan::LoadedCollisionNet> net;
   std::unique_ptr<plan::CollisionNetPairModel> pairs;
@@ -56,8 +56,7 @@ void run_bench(const Args& a) {
       "scenes (object scale %.2f), u_xi %s\n",
       version_string().c_str(), runtime_threads(), a.moves, a.objects, a.object_scale,
       a.collision == "none" ? "off" : a.collision.c_str());
-  std::printf("  %s\n  GEMM peak %.1f GFLOP/s (Eigen float 1600x512x512, same threads, median)\n",
-              st.panda.mppi.summary().c_str(), peak);
+  std::printf("  %s\n  GEMM peak %s\n", st.panda.mppi.summary().c_str(), peak.describe().c_str());
 
   plan::PandaBenchOptions o;
   o.objects = a.objects;

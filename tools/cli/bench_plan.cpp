@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/gemm_bench.h"
 #include "core/log.h"
 #include "core/runtime.h"
 #include "core/stats.h"
@@ -13,7 +14,6 @@
 #include "plan/plan_settings.h"
 #include "sim/dataset_reader.h"
 #include "subcommands.h"
-#include "train/train_step_bench.h"
 
 namespace nerp::cli {
 namespace {
@@ -38,7 +38,7 @@ void run_bench(const Args& a) {
         !a.collision.empty(),
         "--collision RUN is required (a collision-net run folder), or planner.collision=none");
   configure_runtime(st.planner.threads);
-  const double peak = train::measure_gemm_gflops(1600, 512, 512, 15);
+  const GemmPeak peak = measure_gemm_peak();
   const auto models = plan::ModelBundle::load(
       a.model, st.planner.collision == plan::CollisionMode::kNet ? a.collision : "",
       st.planner.collision_points);
@@ -52,8 +52,7 @@ void run_bench(const Args& a) {
   std::printf("%s: bench plan, %s, %d thread(s), %d decisions per size, %s\n",
               version_string().c_str(), planner.name().c_str(), runtime_threads(), a.decisions,
               data ? ("problems of " + a.data).c_str() : "generated scenes");
-  std::printf("  %s\n  GEMM peak %.1f GFLOP/s (Eigen float 1600x512x512, same threads, median)\n",
-              st.planner.summary().c_str(), peak);
+  std::printf("  %s\n  GEMM peak %s\n", st.planner.summary().c_str(), peak.describe().c_str());
   const std::vector<plan::PlanBenchRow> rows =
       plan::bench_plan(st, planner, teleport, a.objects, a.decisions, data.get(), a.quiet);
   std::string radii;
