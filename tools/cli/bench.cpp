@@ -1,4 +1,6 @@
 // nerp bench <what>: benchmarks that print what they measured next to the machine's GEMM peak.
+#include <sys/wait.h>
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -18,11 +20,12 @@ double run_torch_reference(const std::string& script, const train::TrainStepBenc
                            int threads) {
   NERP_CHECK(script.find('\'') == std::string::npos, "--torch: a path without quotes, please");
   const std::string t = std::to_string(threads);
-  const std::string cmd = "OPENBLAS_NUM_THREADS=" + t + " OMP_NUM_THREADS=" + t + " python3 '" +
-                          script + "' --threads " + t + " --batch " + std::to_string(o.batch) +
-                          " --objects " + std::to_string(o.objects) + " 2>&1";
+  const std::string cmd = "OPENBLAS_NUM_THREADS=" + t + " OMP_NUM_THREADS=" + t +
+                          " /usr/bin/python3 '" + script + "' --threads " + t + " --batch " +
+                          std::to_string(o.batch) + " --objects " + std::to_string(o.objects) +
+                          " 2>&1";
   std::FILE* pipe = popen(cmd.c_str(), "r");
-  NERP_CHECK(pipe, "--torch: could not start python3 for " + script);
+  NERP_CHECK(pipe, "--torch: could not start /usr/bin/python3 for " + script);
   std::string output;
   char buf[4096];
   while (std::fgets(buf, sizeof buf, pipe)) output += buf;
@@ -30,7 +33,8 @@ double run_torch_reference(const std::string& script, const train::TrainStepBenc
   const auto at = output.rfind("step_ms=");
   NERP_CHECK(status == 0 && at != std::string::npos,
              "--torch: " + script + " did not report step_ms= (exit status " +
-                 std::to_string(status) + "); its output ends with:\n" +
+                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                 "); its output ends with:\n" +
                  output.substr(output.size() > 2000 ? output.size() - 2000 : 0));
   return std::stod(output.substr(at + 8));
 }
@@ -55,17 +59,18 @@ void register_bench(CLI::App& app) {
   ts->add_option("--seed", opts->seed, "Seed of the synthetic data and init")
       ->capture_default_str();
   auto torch_script = std::make_shared<std::string>();
-  ts->add_option("--torch", *torch_script,
-                 "Also run this PyTorch reference of the same step (e.g. "
-                 "../shared/bench/torch_nerp_step.py, needs python3-torch) after nerp's, with the "
-                 "same batch, objects and threads, and print how many times faster nerp is")
+  ts->add_option(
+        "--torch", *torch_script,
+        "Also run this PyTorch reference of the same step with Debian's /usr/bin/python3 (e.g. "
+        "../shared/bench/torch_nerp_step.py; python3-torch) after nerp's, with the "
+        "same batch, objects and threads, and print how many times faster nerp is")
       ->check(CLI::ExistingFile);
   ts->callback([opts, torch_script] {
     const auto r = train::bench_train_step(*opts);
     std::fputs(train::format_report(*opts, r).c_str(), stdout);
     if (torch_script->empty()) return;
     const double torch_ms = run_torch_reference(*torch_script, *opts, r.threads);
-    std::printf("  PyTorch        median %.1f ms (%s, same run) -> nerp is %.2fx faster\n",
+    std::printf("  PyTorch        %.1f ms per step (mean; %s, same run) -> nerp is %.2fx faster\n",
                 torch_ms, torch_script->c_str(), torch_ms / r.median_ms);
   });
 
