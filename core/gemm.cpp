@@ -7,6 +7,9 @@
 #include <atomic>
 #include <cctype>
 #include <cstdlib>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "core/error.h"
 
@@ -52,6 +55,18 @@ void eigen_gemm(const ConstMatRef<T>& a, Op op_a, const ConstMatRef<T>& b, Op op
 template <typename T, typename Ref>
 int leading(const Ref& m) {
   return static_cast<int>(std::max<Index>({1, m.outerStride(), m.cols()}));
+}
+
+// OpenBLAS's OpenMP build sizes its team by the calling thread's omp_get_max_threads(), a
+// per-thread setting that a new std::thread (an evaluation worker, a datagen job) starts at the
+// number of cores; Eigen's thread count is process-wide. nerp's one thread setting is Eigen's
+// (configure_runtime), so the calling thread is brought to it first: without this, workers ran
+// two-thread OpenBLAS GEMMs beside each other on two cores (5x slower episodes).
+void match_blas_threads() {
+#ifdef _OPENMP
+  const int want = Eigen::nbThreads();
+  if (omp_get_max_threads() != want) omp_set_num_threads(want);
+#endif
 }
 
 void blas_gemm(Op op_a, Op op_b, int m, int n, int k, float alpha, const ConstMatRef<float>& a,
@@ -116,6 +131,7 @@ void gemm(const ConstMatRef<T>& a, Op op_a, const ConstMatRef<T>& b, Op op_b, Ma
     eigen_gemm<T>(a, op_a, b, op_b, c, alpha, beta);
     return;
   }
+  match_blas_threads();
   blas_gemm(op_a, op_b, static_cast<int>(m), static_cast<int>(n), static_cast<int>(k), alpha, a, b,
             beta, c);
 }

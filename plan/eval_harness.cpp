@@ -534,7 +534,13 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   check_splits(c, manifests);
   check_model_folders(c);
   const int jobs = o.jobs;
-  configure_runtime(jobs > 1 ? 1 : 0);
+  // One worker: the planner's own GEMM threads (planner.threads, 1 by default: its GEMMs have
+  // tens of rows, and a two-thread GEMM beside a busy core waits in OpenMP barriers; it was 0 =
+  // all cores here, 5x slower episodes with OpenBLAS). Several workers: one thread each.
+  int threads = 1;
+  for (const MethodSpec& m : c.methods)
+    if (m.kind == PolicyKind::kNerp) threads = std::max(threads, m.planner.threads);
+  configure_runtime(jobs > 1 ? 1 : threads);
   std::vector<std::vector<std::unique_ptr<MethodInstance>>> workers(static_cast<std::size_t>(jobs));
   for (auto& w : workers)
     for (const MethodSpec& m : c.methods) w.push_back(instantiate(m));
