@@ -4,6 +4,10 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "core/error.h"
 #include "core/gemm_bench.h"
@@ -119,6 +123,28 @@ TEST(Gemm, AutoSendsSmallProductsToEigen) {
   set_gemm_backend(GemmBackend::kOpenBlas);
   EXPECT_EQ(gemm_backend_for(5, 512, 512), GemmBackend::kOpenBlas);
 }
+
+#ifdef _OPENMP
+TEST(Gemm, OpenBlasInANewThreadUsesNerpsThreadCount) {
+  // A new thread's OpenMP count starts at the core count; nerp's setting is Eigen's.
+  const int saved = Eigen::nbThreads();
+  Eigen::setNbThreads(1);
+  int seen = -1;
+  std::thread worker([&] {
+    omp_set_num_threads(4);  // what a fresh thread may start with on a 4-core machine
+    BackendGuard guard;
+    set_gemm_backend(GemmBackend::kOpenBlas);
+    Rng rng(2);
+    const Mat a = random_mat<float>(64, 64, rng), b = random_mat<float>(64, 64, rng);
+    Mat c(64, 64);
+    gemm<float>(a, Op::kNone, b, Op::kNone, c);
+    seen = omp_get_max_threads();
+  });
+  worker.join();
+  Eigen::setNbThreads(saved);
+  EXPECT_EQ(seen, 1);
+}
+#endif
 
 TEST(GemmBench, ShapesAreParsedOrRefusedByName) {
   const GemmShape s = parse_gemm_shape("320x512x64t");
