@@ -49,6 +49,96 @@ struct ColourJoin {
   }
 };
 
+// Points closer than `tolerance` to each other, found on a grid of cells a little wider than
+// it (a point's neighbours lie in its own cell and the 26 around it). The distance test is the
+// kd-tree's (FLANN's L2_Simple: d² accumulated over x, y, z in float, strictly below the float
+// tolerance², as pcl::KdTreeFLANN::radiusSearch passes it), so the grid links exactly the pairs
+// the tree would, without building and walking a tree per cluster (the radius searches were a
+// quarter of a planning decision).
+class RadiusGrid {
+ public:
+  RadiusGrid(const Cloud& cloud, double tolerance)
+      : cloud_(cloud),
+        // A float distance just under the tolerance can be a hair over it exactly: cells
+        // 0.1% wider keep every such pair within one cell of each other.
+        inv_cell_(1.0 / (tolerance * 1.001)),
+        tol2_(static_cast<float>(tolerance * tolerance)) {
+    cell_of_.resize(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const Point& q = cloud[i];
+      cell_of_[i] = {cell(q.x), cell(q.y), cell(q.z)};
+      cells_[key(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2])].push_back(static_cast<int>(i));
+    }
+  }
+
+  // visit(j, d²) for every j != i with d²(i, j) < tolerance², cell by cell.
+  template <typename F>
+  void neighbours(int i, F&& visit) const {
+    const Point& a = cloud_[static_cast<std::size_t>(i)];
+    const auto& c = cell_of_[static_cast<std::size_t>(i)];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == cells_.end()) continue;
+          for (const int j : it->second) {
+            if (j == i) continue;
+            const Point& b = cloud_[static_cast<std::size_t>(j)];
+            float d = 0.0f, diff = a.x - b.x;
+            d += diff * diff;
+            diff = a.y - b.y;
+            d += diff * diff;
+            diff = a.z - b.z;
+            d += diff * diff;
+            if (d < tol2_) visit(j, d);
+          }
+        }
+  }
+
+ private:
+  int cell(float x) const { return static_cast<int>(std::floor(double(x) * inv_cell_)); }
+  static std::uint64_t key(int x, int y, int z) {
+    auto u = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
+    return u(x) | u(y) << 21 | u(z) << 42;
+  }
+
+  const Cloud& cloud_;
+  double inv_cell_;
+  float tol2_;
+  std::vector<std::array<int, 3>> cell_of_;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+// Connected components of "closer than tolerance and join(a, b)" (join: null = always), as
+// PCL's Euclidean and conditional Euclidean clustering grow them (a seed, then everything
+// reachable); each component sorted ascending, in the order of their smallest index.
+//   requires: join symmetric (ColourJoin is), so the components do not depend on the order.
+template <typename Join>
+std::vector<pcl::Indices> grid_components(const Cloud& cloud, double tolerance, const Join* join) {
+  const RadiusGrid grid(cloud, tolerance);
+  std::vector<bool> processed(cloud.size(), false);
+  std::vector<pcl::Indices> out;
+  for (std::size_t seed = 0; seed < cloud.size(); ++seed) {
+    if (processed[seed]) continue;
+    pcl::Indices comp{static_cast<int>(seed)};
+    processed[seed] = true;
+    for (std::size_t k = 0; k < comp.size(); ++k) {
+      const int i = comp[k];
+      grid.neighbours(i, [&](int j, float d) {
+        if (processed[static_cast<std::size_t>(j)]) return;
+        if (join &&
+            !(*join)(cloud[static_cast<std::size_t>(i)], cloud[static_cast<std::size_t>(j)], d))
+          return;
+        processed[static_cast<std::size_t>(j)] = true;
+        comp.push_back(j);
+      });
+    }
+    std::sort(comp.begin(), comp.end());
+    out.push_back(std::move(comp));
+  }
+  return out;
+}
+
 // Fits the table plane: RANSAC restricted to planes whose normal is within eps of +z.
 void fit_plane(const Cloud::Ptr& cloud, const PclClusteringParams& p, PclClusteringResult& out) {
   pcl::IndicesPtr sample(new pcl::Indices);
@@ -142,15 +232,24 @@ std::vector<pcl::Indices> colour_split(const Cloud::Ptr& reps, const std::vector
                                        const pcl::Indices& cluster, const PclClusteringParams& p) {
   Cloud::Ptr sub(new Cloud);
   pcl::copyPointCloud(*reps, cluster, *sub);
-  pcl::ConditionalEuclideanClustering<Point> cec;
-  cec.setInputCloud(sub);
   const ColourJoin join{p.chroma_tolerance * p.chroma_tolerance, p.dark_value};
-  cec.setConditionFunction(std::function<bool(const Point&, const Point&, float)>(join));
-  cec.setClusterTolerance(p.cluster_tolerance);
-  cec.setMinClusterSize(1);
-  cec.setMaxClusterSize(static_cast<int>(sub->size()));
   pcl::IndicesClusters parts;
-  cec.segment(parts);
+  if (p.kdtree_reference) {
+    pcl::ConditionalEuclideanClustering<Point> cec;
+    cec.setInputCloud(sub);
+    cec.setConditionFunction(std::function<bool(const Point&, const Point&, float)>(join));
+    cec.setClusterTolerance(p.cluster_tolerance);
+    cec.setMinClusterSize(1);
+    cec.setMaxClusterSize(static_cast<int>(sub->size()));
+    cec.segment(parts);
+    // PCL grows each part in search order; the grid's are sorted: compare like with like.
+    for (auto& part : parts) std::sort(part.indices.begin(), part.indices.end());
+  } else {
+    for (auto& comp : grid_components(*sub, p.cluster_tolerance, &join)) {
+      parts.emplace_back();
+      parts.back().indices = std::move(comp);
+    }
+  }
 
   std::vector<int> part_of(sub->size(), -1);
   pcl::IndicesPtr big_points(new pcl::Indices);
@@ -213,16 +312,23 @@ PclClusteringResult pcl_cluster(const float* xyz, const float* rgb, std::size_t 
   out.num_voxels = static_cast<int>(vox.rep.size());
   Cloud::Ptr reps(new Cloud);
   pcl::copyPointCloud(*cloud, vox.rep, *reps);
-  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
-  tree->setInputCloud(reps);
-  pcl::EuclideanClusterExtraction<Point> ec;
-  ec.setClusterTolerance(p.cluster_tolerance);
-  ec.setMinClusterSize(1);  // sizes count points, not representatives: filtered below
-  ec.setMaxClusterSize(INT_MAX);
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(reps);
   std::vector<pcl::PointIndices> clusters;
-  ec.extract(clusters);
+  if (p.kdtree_reference) {
+    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+    tree->setInputCloud(reps);
+    pcl::EuclideanClusterExtraction<Point> ec;
+    ec.setClusterTolerance(p.cluster_tolerance);
+    ec.setMinClusterSize(1);  // sizes count points, not representatives: filtered below
+    ec.setMaxClusterSize(INT_MAX);
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(reps);
+    ec.extract(clusters);
+  } else {
+    for (auto& comp : grid_components<ColourJoin>(*reps, p.cluster_tolerance, nullptr)) {
+      clusters.emplace_back();
+      clusters.back().indices = std::move(comp);
+    }
+  }
 
   std::vector<pcl::Indices> rep_clusters;  // indices into reps
   auto points_in = [&](const pcl::Indices& rc) {

@@ -24,6 +24,10 @@ struct PclClusteringParams {
   bool colour_split;       // split clusters whose parts differ in chromaticity
   float chroma_tolerance;  // max chromaticity distance between joined neighbours
   float dark_value;        // max(r, g, b) below this: chromaticity unreliable, "dark" point
+  // Neighbours for the clustering: false (default) a grid of cells cluster_tolerance wide;
+  // true PCL's kd-tree (FLANN), the reference the grid is tested against
+  // (tests/graph/segment_test.cpp). Both link the same pairs by the same float test.
+  bool kdtree_reference = false;
 };
 
 struct PclClusteringResult {

@@ -7,6 +7,7 @@
 
 #include "core/config.h"
 #include "core/error.h"
+#include "graph/pcl_clustering.h"
 #include "graph/segmentation.h"
 #include "graph/segmentation_iou.h"
 #include "graph_test_util.h"
@@ -90,6 +91,63 @@ TEST(PclSegmentation, ColourSplitSeparatesTouchingObjects) {
   const auto ious = segmentation_iou(cloud.ids, segments);
   print_ious("touching, colour split", ious);
   for (const auto& o : ious) EXPECT_GT(o.iou, 0.9) << "object " << o.instance_id;
+}
+
+// The grid neighbour search (graph/pcl_clustering.cpp) against PCL's kd-tree, which it
+// replaces: the same clusters, point for point, on scenes with touching objects, depth noise,
+// with and without voxels, and on a cloud of random points where many pairs lie within float
+// rounding of the tolerance.
+TEST(PclSegmentation, GridClustersEqualTheKdTreeClusters) {
+  const PclSegmentationParams defaults;
+  auto compare = [&](const ObservedCloud& cloud, float voxel, const std::string& what) {
+    detail::PclClusteringParams p{static_cast<float>(defaults.plane_distance),
+                                  static_cast<float>(defaults.plane_eps_angle_deg),
+                                  defaults.plane_iterations,
+                                  static_cast<float>(defaults.min_height),
+                                  static_cast<float>(defaults.crop_sigmas),
+                                  static_cast<float>(defaults.cluster_tolerance),
+                                  voxel,
+                                  1,
+                                  1 << 30,
+                                  true,
+                                  static_cast<float>(defaults.chroma_tolerance),
+                                  static_cast<float>(defaults.dark_value)};
+    const auto n = static_cast<std::size_t>(cloud.size());
+    const auto grid = detail::pcl_cluster(cloud.points.data(), cloud.rgb.data(), n, p);
+    p.kdtree_reference = true;
+    const auto tree = detail::pcl_cluster(cloud.points.data(), cloud.rgb.data(), n, p);
+    EXPECT_GT(grid.clusters.size(), 0u) << what;
+    EXPECT_EQ(grid.num_euclidean_clusters, tree.num_euclidean_clusters) << what;
+    EXPECT_EQ(grid.clusters, tree.clusters) << what;
+  };
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    Rng rng = Rng(40 + seed).split("grid-vs-tree");
+    SceneOptions options;
+    options.noise = 0.0005 * static_cast<double>(seed);
+    const ObservedCloud five = test::make_scene(test::five_objects(), rng, options);
+    const ObservedCloud pair = test::make_scene(touching_pair(), rng, options);
+    for (const float voxel : {0.0f, static_cast<float>(defaults.voxel_size)}) {
+      compare(five, voxel, "five objects, seed " + std::to_string(seed));
+      compare(pair, voxel, "touching pair, seed " + std::to_string(seed));
+    }
+  }
+  // Random points above a flat table: a dense tangle of borderline pairs.
+  Rng rng(99);
+  ObservedCloud cloud = test::make_scene({}, rng);
+  const Index table = cloud.size();
+  const Index extra = 3000;
+  ObservedCloud both;
+  both.points.resize(table + extra, 3);
+  both.rgb.resize(table + extra, 3);
+  both.points.topRows(table) = cloud.points;
+  both.rgb.topRows(table) = cloud.rgb;
+  for (Index i = table; i < table + extra; ++i) {
+    both.points.row(i) << static_cast<float>(rng.uniform(-0.1, 0.1)),
+        static_cast<float>(rng.uniform(-0.1, 0.1)), static_cast<float>(rng.uniform(0.02, 0.12));
+    both.rgb.row(i) << static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()),
+        static_cast<float>(rng.uniform());
+  }
+  compare(both, 0.0f, "random points");
 }
 
 TEST(PclSegmentation, DepthNoise) {
