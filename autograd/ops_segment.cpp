@@ -1,5 +1,6 @@
 // Max and mean over index lists: the k-GNN's aggregation. A forward is a gather plus a row max;
 // the argmax of every output element is kept so the backward is a scatter, not a search.
+#include <algorithm>
 #include <limits>
 
 #include "autograd/ops.h"
@@ -13,6 +14,26 @@ Var<T> max_over_lists(const char* name, const Var<T>& x, std::int32_t num_lists,
   const Index m = x.cols();
   const MatT<T>& xv = x.value();
   MatT<T> out(num_lists, m);
+  // Inference (nothing recorded: the planner's and the collision net's forward passes) needs no
+  // argmax, and without it the row max is a branch-free select the compiler vectorises; the
+  // values are the same ('>' picks the same element).
+  if (!(grad_enabled() && x.requires_grad())) {
+#pragma omp parallel for schedule(static) if (static_cast <Index>(num_lists) * m > (1 << 15))
+    for (std::int32_t s = 0; s < num_lists; ++s) {
+      const auto [begin, end] = list(s);
+      T* o = out.row(s).data();
+      if (begin == end) {
+        std::fill(o, o + m, T(0));
+        continue;
+      }
+      std::copy_n(xv.row(*begin).data(), m, o);
+      for (auto it = begin + 1; it != end; ++it) {
+        const T* xr = xv.row(*it).data();
+        for (Index c = 0; c < m; ++c) o[c] = xr[c] > o[c] ? xr[c] : o[c];
+      }
+    }
+    return Var<T>(std::move(out));
+  }
   auto argmax = std::make_shared<MatT<std::int32_t>>(num_lists, m);
   // Lists are independent: split them over the cores when there is enough work.
 #pragma omp parallel for schedule(static) if (static_cast <Index>(num_lists) * m > (1 << 15))

@@ -84,6 +84,26 @@ TEST(Engine, SegmentMaxTiesGoToFirstListItem) {
   EXPECT_EQ(v.grad()(0, 0), 0);
 }
 
+TEST(Engine, SegmentAndNeighbourMaxGiveTheSameValuesWithoutRecording) {
+  // Inference takes an argmax-free path (autograd/ops_segment.cpp): the same numbers.
+  Rng rng(8);
+  Mat x(40, 37);
+  for (Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.uniform() - 0.5);
+  x(3, 4) = x(5, 4);  // a tie
+  ag::IndexLists lists;
+  lists.add_list({3, 5, 7});
+  lists.add_list({});
+  lists.add_list({39, 0, 1, 2, 20});
+  const std::vector<std::int32_t> table = {1, 2, 3, 4, 5, 6, 38, 39};
+  Var<float> v(x, true);
+  const Mat recorded = ag::segment_max(v, lists).value();
+  const Mat recorded_nb = ag::neighbour_max(v, table, 2).value();
+  ag::NoGradGuard no_grad;
+  EXPECT_EQ(ag::segment_max(v, lists).value(), recorded);
+  EXPECT_EQ(ag::neighbour_max(v, table, 2).value(), recorded_nb);
+  EXPECT_TRUE((recorded.row(1).array() == 0).all());  // an empty list aggregates to 0
+}
+
 TEST(Engine, OutOfRangeIndexListThrows) {
   Var<double> v(MatD::Zero(2, 2));
   ag::IndexLists lists;
