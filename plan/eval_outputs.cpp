@@ -31,9 +31,40 @@ std::string executors_used(const EvalConfig& c) {
   return panda.empty() ? "teleport" : "teleport; panda for " + panda;
 }
 
+// "Throughput: this call ran 80 episodes in 72.8 s on 2 workers (1.10 episodes/s); mean
+// episode wall time (one worker): objects-5 1.81 s." (issue 17: evaluation throughput).
+std::string throughput(const EvalConfig& c, const EvalReport& rep,
+                       const std::vector<EpisodeRecord>& records, int jobs) {
+  char buf[256];
+  std::string out;
+  if (rep.episodes_run > 0 && rep.seconds > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "Throughput: this call ran %lld episodes in %.1f s on %d worker%s (%.2f "
+                  "episodes/s)",
+                  static_cast<long long>(rep.episodes_run), rep.seconds, jobs, jobs == 1 ? "" : "s",
+                  static_cast<double>(rep.episodes_run) / rep.seconds);
+    out = buf;
+  }
+  std::string per_set;
+  for (const ProblemSetSpec& set : c.problem_sets) {
+    double total = 0;
+    int n = 0;
+    for (const EpisodeRecord& r : records)
+      if (r.problem_set == set.name) total += r.seconds, ++n;
+    if (n == 0) continue;
+    std::snprintf(buf, sizeof buf, "%s%s %.2f s", per_set.empty() ? "" : ", ", set.name.c_str(),
+                  total / n);
+    per_set += buf;
+  }
+  if (!per_set.empty())
+    out += (out.empty() ? "Mean" : "; mean") +
+           std::string(" episode wall time (one worker, all recorded episodes): ") + per_set;
+  return out.empty() ? out : out + ".\n";
+}
+
 std::string preamble(const EvalConfig& c, const EvalReport& rep,
                      const std::vector<sim::DatasetManifest>& manifests,
-                     const std::vector<EpisodeRecord>& records) {
+                     const std::vector<EpisodeRecord>& records, int jobs) {
   std::string seeds;
   for (const std::uint64_t s : c.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
   std::string sets;
@@ -56,6 +87,7 @@ std::string preamble(const EvalConfig& c, const EvalReport& rep,
       "successful episodes, as the paper's ± on steps appears to be); the 95% interval is "
       "Wilson's, from the successful episodes of all seeds pooled, and is the one to judge a "
       "difference between rows by. Time per decision includes perception.\n";
+  if (const std::string t = throughput(c, rep, records, jobs); !t.empty()) out += "\n" + t;
   if (rep.episodes_reused + rep.episodes_run < rep.episodes_total)
     out += "\n**Incomplete:** " + std::to_string(rep.episodes_reused + rep.episodes_run) + " of " +
            std::to_string(rep.episodes_total) +
@@ -113,7 +145,7 @@ void write_eval_outputs(const EvalConfig& c, const EvalReport& rep,
   atomic_write((dir / "results.json").string(), results_json(rep.summary, meta.dump()));
   atomic_write((dir / "results.csv").string(), results_csv(rep.summary));
   atomic_write((dir / "results.md").string(),
-               results_markdown(rep.summary, preamble(c, rep, manifests, records)));
+               results_markdown(rep.summary, preamble(c, rep, manifests, records, jobs)));
   write_results_chart(rep.summary, (dir / "results.png").string());
 }
 

@@ -24,6 +24,8 @@ done
 grep -q "| Model-based expert | 2 |" "$tmp/run/results.md" || fail "no expert row: $(cat "$tmp/run/results.md")"
 grep -q "| Classical (heuristic, parallelized) | 2 |" "$tmp/run/results.md" || fail "no heuristic row"
 grep -q "90.67 ± 0.60" "$tmp/run/results.md" || fail "paper numbers missing"
+grep -Eq "Throughput: this call ran 4 episodes in [0-9.]+ s on 2 workers \([0-9.]+ episodes/s\); mean episode wall time \(one worker, all recorded episodes\): objects-5 [0-9.]+ s" \
+  "$tmp/run/results.md" || fail "no throughput line: $(cat "$tmp/run/results.md")"
 grep -q '"datagen_seed": 1000' "$tmp/run/results.json" || fail "results.json lacks the datagen seed"
 grep -q '"nerp_version": "nerp ' "$tmp/run/results.json" || fail "results.json lacks the version"
 [[ $(wc -l <"$tmp/run/results.csv") -eq 3 ]] || fail "results.csv: expected a header and 2 rows"
