@@ -52,7 +52,7 @@ void eigen_gemm(const ConstMatRef<T>& a, Op op_a, const ConstMatRef<T>& b, Op op
 }
 
 // Row-major leading dimension: BLAS wants >= max(1, stored cols) even for empty matrices.
-template <typename T, typename Ref>
+template <typename Ref>
 int leading(const Ref& m) {
   return static_cast<int>(std::max<Index>({1, m.outerStride(), m.cols()}));
 }
@@ -61,7 +61,7 @@ int leading(const Ref& m) {
 // per-thread setting that a new std::thread (an evaluation worker, a datagen job) starts at the
 // number of cores; Eigen's thread count is process-wide. nerp's one thread setting is Eigen's
 // (configure_runtime), so the calling thread is brought to it first: without this, workers ran
-// two-thread OpenBLAS GEMMs beside each other on two cores (5x slower episodes).
+// two-thread OpenBLAS GEMMs beside each other on two cores (README "Performance").
 void match_blas_threads() {
 #ifdef _OPENMP
   const int want = Eigen::nbThreads();
@@ -71,13 +71,13 @@ void match_blas_threads() {
 
 void blas_gemm(Op op_a, Op op_b, int m, int n, int k, float alpha, const ConstMatRef<float>& a,
                const ConstMatRef<float>& b, float beta, MatRef<float>& c) {
-  cblas_sgemm(CblasRowMajor, cblas_op(op_a), cblas_op(op_b), m, n, k, alpha, a.data(),
-              leading<float>(a), b.data(), leading<float>(b), beta, c.data(), leading<float>(c));
+  cblas_sgemm(CblasRowMajor, cblas_op(op_a), cblas_op(op_b), m, n, k, alpha, a.data(), leading(a),
+              b.data(), leading(b), beta, c.data(), leading(c));
 }
 void blas_gemm(Op op_a, Op op_b, int m, int n, int k, double alpha, const ConstMatRef<double>& a,
                const ConstMatRef<double>& b, double beta, MatRef<double>& c) {
-  cblas_dgemm(CblasRowMajor, cblas_op(op_a), cblas_op(op_b), m, n, k, alpha, a.data(),
-              leading<double>(a), b.data(), leading<double>(b), beta, c.data(), leading<double>(c));
+  cblas_dgemm(CblasRowMajor, cblas_op(op_a), cblas_op(op_b), m, n, k, alpha, a.data(), leading(a),
+              b.data(), leading(b), beta, c.data(), leading(c));
 }
 
 // OpenBLAS's own queries, looked up so that another CBLAS (no such functions) still links.

@@ -536,7 +536,7 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   const int jobs = o.jobs;
   // One worker: the planner's own GEMM threads (planner.threads, 1 by default: its GEMMs have
   // tens of rows, and a two-thread GEMM beside a busy core waits in OpenMP barriers; it was 0 =
-  // all cores here, 5x slower episodes with OpenBLAS). Several workers: one thread each.
+  // all cores here, README "Performance"). Several workers: one thread each.
   int threads = 1;
   for (const MethodSpec& m : c.methods)
     if (m.kind == PolicyKind::kNerp) threads = std::max(threads, m.planner.threads);
