@@ -11,11 +11,14 @@
 namespace nerp::plan {
 namespace {
 
+using detail::add_since;
 using detail::Attempt;
 using detail::Clock;
 using detail::FailedMoves;
 using detail::Rollout;
 using detail::since;
+using detail::Stamp;
+using detail::stamp;
 
 // Segments without a node (seen now, unmatched in the target view: e.g. hidden there) are
 // obstacles: the planner cannot move them, but they still block placements.
@@ -184,7 +187,7 @@ std::optional<NerpPlanner::Outcome> NerpPlanner::stop_check(const Perceived& per
 }
 
 void NerpPlanner::check_in_full(Attempt& first, Rng& coll, DecisionTiming& tm) {
-  const auto t0 = Clock::now();
+  const Stamp t0 = stamp();
   std::vector<CollisionChecker::Query> queries;
   std::vector<int> which;
   const Mat no_offsets = Mat::Zero(checker_.num_nodes(), 3);
@@ -197,16 +200,16 @@ void NerpPlanner::check_in_full(Attempt& first, Rng& coll, DecisionTiming& tm) {
   const std::vector<std::uint8_t> hit = checker_.collides(queries, coll, &stats_);
   for (std::size_t q = 0; q < queries.size(); ++q)
     first.collides[static_cast<std::size_t>(which[q])] = static_cast<std::int8_t>(hit[q]);
-  tm.collision += since(t0);
+  add_since(t0, tm.collision, tm.collision_gflop);
 }
 
 NerpPlanner::Outcome NerpPlanner::no_rollout_move(const Perceived& per, const sim::TableSpec& table,
                                                   Rng& r, const FailedMoves& failed, Decision& d) {
   d.node = -1;
   if (!config_.storage_fallback) return Outcome::kNoMove;
-  const auto t0 = Clock::now();
+  const Stamp t0 = stamp();
   const std::optional<std::pair<int, Vec3>> f = storage_fallback(per, table, r, failed);
-  d.timing.collision += since(t0);
+  add_since(t0, d.timing.collision, d.timing.collision_gflop);
   if (!f) return Outcome::kNoMove;
   d.node = f->first;
   d.delta = f->second;

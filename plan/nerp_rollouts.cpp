@@ -129,7 +129,7 @@ std::vector<int> RolloutSearch::active_rollouts() const {
 }
 
 RolloutSearch::Encoded RolloutSearch::encode(const std::vector<int>& active, int s) {
-  const auto t0 = Clock::now();
+  const Stamp t0 = stamp();
   const auto A = static_cast<Index>(active.size());
   const bool selector = config_.selector == SelectorMode::kModel;
   Encoded enc;
@@ -144,7 +144,7 @@ RolloutSearch::Encoded RolloutSearch::encode(const std::vector<int>& active, int
     enc.z = model_.encode(stacked, static_cast<int>(A));
     if (selector) enc.logits = model_.selector_logits(enc.z);
   }
-  tm_.encoder += since(t0);
+  add_since(t0, tm_.encoder, tm_.encoder_gflop);
   return enc;
 }
 
@@ -152,19 +152,19 @@ std::vector<Index> RolloutSearch::try_moves(const Encoded& enc, const std::vecto
                                             const std::vector<Index>& pending, int s) {
   std::vector<Attempt> at = draw_nodes(enc, active, pending);
   const Rows rows = proposal_rows(enc, at, pending);
-  auto t0 = Clock::now();
+  Stamp t0 = stamp();
   Mat deltas = draw_proposals(rows);
   if (config_.goal_snap_radius > 0) snap_to_goal(at, deltas);
-  tm_.proposals += since(t0);
+  add_since(t0, tm_.proposals, tm_.proposals_gflop);
   const Mat logits = goal_logits(rows, deltas);
   for (std::size_t k = 0; k < at.size(); ++k) {
     score(at[k], static_cast<Index>(k), deltas, logits);
     screen_table(at[k], s);
     rank(at[k]);
   }
-  t0 = Clock::now();
+  t0 = stamp();
   collision_rounds(at);
-  tm_.collision += since(t0);
+  add_since(t0, tm_.collision, tm_.collision_gflop);
   return apply_picks(at, pending, s);
 }
 
@@ -218,9 +218,9 @@ void RolloutSearch::snap_to_goal(const std::vector<Attempt>& at, Mat& deltas) co
 
 Mat RolloutSearch::goal_logits(const Rows& rows, const Mat& deltas) {
   if (config_.goal != GoalMode::kModel) return Mat();
-  const auto t0 = Clock::now();
+  const Stamp t0 = stamp();
   Mat logits = model_.goal_logits(rows.z, rows.v, deltas);
-  tm_.goal += since(t0);
+  add_since(t0, tm_.goal, tm_.goal_gflop);
   return logits;
 }
 
@@ -336,7 +336,7 @@ void RolloutSearch::end_stuck(const Encoded& enc, const std::vector<int>& active
 }
 
 void RolloutSearch::store_node(const Encoded& enc, Index a, Rollout& rr, int s) {
-  const auto t0 = Clock::now();
+  const Stamp t0 = stamp();
   const double tol = config_.stop_tolerance;
   const std::vector<double> e0 = node_errors(rr.nodes);
   const int node = sample_node(enc.selector(), a * n_, e0, tol, true, r_);
@@ -344,7 +344,7 @@ void RolloutSearch::store_node(const Encoded& enc, Index a, Rollout& rr, int s) 
       storage_move(checker_, stats_, per_.graph.nodes, rr.nodes, rr.offsets, node,
                    nodes_not_at_goal(e0, tol), table_, StorageSearch{config_.storage_candidates, 1},
                    r_, [&](const Vec3& delta) { return s == 0 && failed_.refuses(node, delta); });
-  tm_.collision += since(t0);
+  add_since(t0, tm_.collision, tm_.collision_gflop);
   if (!found) return;
   if (s == 0) {  // the executed step, if this rollout wins: one checked, free proposal
     Attempt& x = rr.first;

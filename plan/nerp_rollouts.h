@@ -34,6 +34,7 @@
 #include <optional>
 #include <vector>
 
+#include "autograd/ops.h"
 #include "core/rng.h"
 #include "core/tensor.h"
 #include "plan/collision_checker.h"
@@ -49,6 +50,19 @@ namespace nerp::plan::detail {
 using Clock = std::chrono::steady_clock;
 inline double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+// A stage's start: the clock and autograd's GEMM FLOP counter.
+struct Stamp {
+  Clock::time_point time;
+  std::int64_t flops;
+};
+inline Stamp stamp() {
+  return {Clock::now(), ag::gemm_flops()};
+}
+// seconds += the time since s; gflop += the GEMM work since s.
+inline void add_since(const Stamp& s, double& seconds, double& gflop) {
+  seconds += since(s.time);
+  gflop += static_cast<double>(ag::gemm_flops() - s.flops) * 1e-9;
 }
 
 // nodes (n, 6) -> (n) ‖p_t,i − p_T,i‖

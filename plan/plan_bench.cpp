@@ -21,6 +21,10 @@ void add_timing(PlanBenchRow& row, const DecisionTiming& t) {
   row.proposals.push_back(t.proposals);
   row.collision.push_back(t.collision);
   row.goal.push_back(t.goal);
+  row.encoder_gflop.push_back(t.encoder_gflop);
+  row.proposals_gflop.push_back(t.proposals_gflop);
+  row.collision_gflop.push_back(t.collision_gflop);
+  row.goal_gflop.push_back(t.goal_gflop);
 }
 
 // One row: episodes on scenes of k objects until `decisions` decisions were timed.

@@ -19,6 +19,8 @@ struct PlanBenchRow {
   double actions = 0;          // summed over episodes
   // (decisions) seconds per decision: the whole decision and its parts (DecisionTiming).
   std::vector<double> total, perception, encoder, proposals, collision, goal;
+  // (decisions) GEMM GFLOP per decision of the network stages (DecisionTiming's *_gflop).
+  std::vector<double> encoder_gflop, proposals_gflop, collision_gflop, goal_gflop;
   double net_pairs = 0;  // u_ξ pairs per decision
 };
 

@@ -57,6 +57,9 @@ struct DecisionContext {
 // the whole decision; the episode runner adds the perception time to it.
 struct DecisionTiming {
   double perception = 0, encoder = 0, proposals = 0, collision = 0, goal = 0, total = 0;
+  // GEMM work of the network stages (autograd's process-wide FLOP counter, so only meaningful
+  // with one planner running: `nerp bench plan`'s arithmetic limit), GFLOP.
+  double encoder_gflop = 0, proposals_gflop = 0, collision_gflop = 0, goal_gflop = 0;
 };
 
 struct Decision {

@@ -390,6 +390,11 @@ TEST(NerpPlanner, RealNetworksRunEndToEnd) {
   EXPECT_EQ(d.proposal_scores.size(), 5);
   EXPECT_GT(d.timing.total, 0);
   EXPECT_GT(d.timing.encoder, 0);
+  // GEMM work per stage (bench plan's arithmetic limit): every network stage did some.
+  EXPECT_GT(d.timing.encoder_gflop, 0);
+  EXPECT_GT(d.timing.proposals_gflop, 0);
+  EXPECT_GT(d.timing.collision_gflop, 0);
+  EXPECT_GT(d.timing.goal_gflop, 0);
   EXPECT_GT(planner.collision_stats().net_pairs, 0);
   // Dropout on: the B replicas of z_i give different proposals.
   EXPECT_FALSE(d.proposals.row(0).isApprox(d.proposals.row(1)));

@@ -76,6 +76,25 @@ void run_bench(const Args& a) {
         median(r.encoder), median(r.proposals), median(r.collision), median(r.goal), r.net_pairs,
         r.episodes, r.actions / std::max(1, r.episodes), succ.c_str(), r.episodes);
   }
+  // The arithmetic limit: a stage's GEMM work at the machine's peak, beside its time.
+  std::printf("  arithmetic limit (median GEMM GFLOP per decision / GEMM peak %.1f GFLOP/s):\n",
+              peak.gflops);
+  for (const plan::PlanBenchRow& r : rows) {
+    if (r.total.empty()) continue;
+    std::printf("  %7d objects", r.objects);
+    const std::vector<
+        std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>>>
+        stages = {{"encoder", {&r.encoder_gflop, &r.encoder}},
+                  {"proposals", {&r.proposals_gflop, &r.proposals}},
+                  {"collision", {&r.collision_gflop, &r.collision}},
+                  {"goal", {&r.goal_gflop, &r.goal}}};
+    for (const auto& [name, v] : stages) {
+      const double gflop = median(*v.first), limit = gflop / peak.gflops, took = median(*v.second);
+      std::printf("  %s %.3f GFLOP = %.4f s (%.0f%% of its %.3f s)", name, gflop, limit,
+                  took > 0 ? 100.0 * limit / took : 0.0, took);
+    }
+    std::printf("\n");
+  }
 }
 
 }  // namespace
