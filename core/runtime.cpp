@@ -29,7 +29,7 @@ void configure_runtime(int threads) {
 #ifdef _OPENMP
   omp_set_num_threads(threads);
 #endif
-  Eigen::setNbThreads(threads);  // OpenBLAS's OpenMP build follows omp_set_num_threads
+  Eigen::setNbThreads(threads);  // OpenBLAS follows it (core/gemm.cpp match_blas_threads)
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }

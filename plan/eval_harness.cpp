@@ -537,9 +537,11 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   // One worker: the planner's own GEMM threads (planner.threads, 1 by default: its GEMMs have
   // tens of rows, and a two-thread GEMM beside a busy core waits in OpenMP barriers; it was 0 =
   // all cores here, README "Performance"). Several workers: one thread each.
+  // The most any NeRP method asks for; planner.threads = 0 (all cores) stays 0.
   int threads = 1;
   for (const MethodSpec& m : c.methods)
-    if (m.kind == PolicyKind::kNerp) threads = std::max(threads, m.planner.threads);
+    if (m.kind == PolicyKind::kNerp && threads != 0)
+      threads = m.planner.threads == 0 ? 0 : std::max(threads, m.planner.threads);
   configure_runtime(jobs > 1 ? 1 : threads);
   std::vector<std::vector<std::unique_ptr<MethodInstance>>> workers(static_cast<std::size_t>(jobs));
   for (auto& w : workers)

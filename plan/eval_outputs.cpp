@@ -32,7 +32,7 @@ std::string executors_used(const EvalConfig& c) {
 }
 
 // "Throughput: this call ran 80 episodes in 72.8 s on 2 workers (1.10 episodes/s); mean
-// episode wall time (one worker): objects-5 1.81 s." (issue 17: evaluation throughput).
+// episode wall time (one worker, all recorded episodes): objects-5 1.81 s."
 std::string throughput(const EvalConfig& c, const EvalReport& rep,
                        const std::vector<EpisodeRecord>& records, int jobs) {
   char buf[256];
