@@ -1,6 +1,7 @@
 #include "nn/collision_net.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <string>
 
@@ -54,9 +55,25 @@ ag::Var<T> CollisionNet<T>::forward(const PointCloudBatch<T>& batch) const {
   return head_.forward(global_sa_.forward(level));  // (B, 1)
 }
 
+namespace {
+
+// min(distance from (x, y, z) to the nearest row of cloud (P, 3), kGapRange) / kGapRange.
 template <typename T>
-PointCloud<T> collision_input(const MatT<T>& moved, const MatT<T>& other, int num_points,
-                              Rng& rng) {
+T scaled_gap(T x, T y, T z, const MatT<T>& cloud) {
+  const T far = static_cast<T>(kGapRange);
+  T best = far * far;
+  for (Index j = 0; j < cloud.rows(); ++j) {
+    const T dx = cloud(j, 0) - x, dy = cloud(j, 1) - y, dz = cloud(j, 2) - z;
+    best = std::min(best, dx * dx + dy * dy + dz * dz);
+  }
+  return std::sqrt(best) / far;
+}
+
+}  // namespace
+
+template <typename T>
+PointCloud<T> collision_input(const MatT<T>& moved, const MatT<T>& other, int num_points, Rng& rng,
+                              bool gap_feature) {
   NERP_CHECK_SHAPE(
       moved.cols() == 3 && moved.rows() >= 1,
       "collision_input: the moved cloud must be (P0 >= 1, 3), got " + shape_str(moved));
@@ -77,12 +94,14 @@ PointCloud<T> collision_input(const MatT<T>& moved, const MatT<T>& other, int nu
   }
   PointCloud<T> out;
   MatT<T> pos(keep, 3);  // (keep, 3) before normalisation
-  out.features.resize(keep, 1);
+  out.features.resize(keep, gap_feature ? 2 : 1);
   for (Index k = 0; k < keep; ++k) {
     const Index i = order[k];
     const bool is_moved = i < moved.rows();
     pos.row(k) = is_moved ? moved.row(i) : other.row(i - moved.rows());
     out.features(k, 0) = is_moved ? T(0) : T(1);
+    if (gap_feature)
+      out.features(k, 1) = scaled_gap<T>(pos(k, 0), pos(k, 1), pos(k, 2), is_moved ? other : moved);
   }
   out.pos = normalize_scale<T>(pos);
   return out;
@@ -90,9 +109,9 @@ PointCloud<T> collision_input(const MatT<T>& moved, const MatT<T>& other, int nu
 
 template class CollisionNet<float>;
 template class CollisionNet<double>;
-template PointCloud<float> collision_input<float>(const MatT<float>&, const MatT<float>&, int,
-                                                  Rng&);
+template PointCloud<float> collision_input<float>(const MatT<float>&, const MatT<float>&, int, Rng&,
+                                                  bool);
 template PointCloud<double> collision_input<double>(const MatT<double>&, const MatT<double>&, int,
-                                                    Rng&);
+                                                    Rng&, bool);
 
 }  // namespace nerp::nn

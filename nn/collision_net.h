@@ -17,7 +17,10 @@
 namespace nerp::nn {
 
 struct CollisionNetConfig {
-  int in_features = 1;  // the mask column
+  int in_features = 1;  // the mask column, + 1 with gap_feature
+  // A second feature column per point: its distance to the nearest point of the other object's
+  // whole observed cloud (docs/design.md §6.6). Off in the paper's net (models/default/collision).
+  bool gap_feature = false;
   int max_neighbours = 64;
   double sa1_ratio = 0.5, sa1_radius = 0.4;
   std::vector<int> sa1_hidden = {32, 32, 64};
@@ -44,15 +47,25 @@ class CollisionNet : public Module<T> {
   Mlp<T> head_;
 };
 
+// The gap feature's scale (metres): a point's distance to the other cloud enters as
+// min(d, kGapRange) / kGapRange, so contact-scale gaps (0-1 cm) span a fifth of [0, 1] and
+// everything from 5 cm on reads as "far" — after NormalizeScale the positions lose the metric
+// scale that decides contact, and this column keeps it.
+inline constexpr double kGapRange = 0.05;
+
 // The network input for "does `moved` collide with `other`": the union of both clouds with the
 // mask column (0 for moved, 1 for other), a random subsample of `num_points` of its points
 // without replacement (all points, shuffled, if there are fewer), then PyG's NormalizeScale.
 // The shuffle matters: farthest point sampling starts at the first point, and ball query keeps
 // the first neighbours in row order, so a fixed order would bias both towards one object.
+// With gap_feature each kept point also carries min(d, kGapRange) / kGapRange, d its distance
+// (metres, before normalisation) to the nearest point of the other object's whole cloud; the
+// random draws are the same with and without it.
 //   requires: moved (P0, 3), other (P1, 3), P0, P1 >= 1, finite; num_points >= 1.
 //             Throws nerp::ShapeError / nerp::Error.
-//   ensures:  pos (min(P0 + P1, num_points), 3) normalised, features (same rows, 1).
+//   ensures:  pos (min(P0 + P1, num_points), 3) normalised, features (same rows, 1 + gap_feature).
 template <typename T>
-PointCloud<T> collision_input(const MatT<T>& moved, const MatT<T>& other, int num_points, Rng& rng);
+PointCloud<T> collision_input(const MatT<T>& moved, const MatT<T>& other, int num_points, Rng& rng,
+                              bool gap_feature = false);
 
 }  // namespace nerp::nn

@@ -40,6 +40,8 @@ CollisionNetConfig read_collision_net_config(const Config& m, int* num_points) {
                                   {"head_hidden", &c.head_hidden}})
     NERP_CHECK(!list->empty(),
                where(m.file(), "model." + std::string(key)) + ": expected at least one layer");
+  c.gap_feature = m.get_bool("gap_feature", c.gap_feature);
+  c.in_features = c.gap_feature ? 2 : 1;
   const int points = m.get_int("num_points", 128, 8, 65536);
   if (num_points) *num_points = points;
   return c;

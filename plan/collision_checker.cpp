@@ -20,7 +20,8 @@ std::vector<float> CollisionNetPairModel::probabilities(const std::vector<CloudP
   std::vector<nn::PointCloud<float>> inputs;
   inputs.reserve(pairs.size());
   for (const CloudPair& p : pairs)
-    inputs.push_back(nn::collision_input<float>(p.moved, p.other, num_points_, rng));
+    inputs.push_back(
+        nn::collision_input<float>(p.moved, p.other, num_points_, rng, net_.config().gap_feature));
   const ag::NoGradGuard no_grad;
   const auto batch = nn::PointCloudBatch<float>::build(inputs);
   const Mat logits = net_.forward(batch).value();  // (M, 1)

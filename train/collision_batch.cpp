@@ -10,7 +10,7 @@ namespace nerp::train {
 nn::PointCloudBatch<float> collision_batch(const PairSet& set,
                                            const std::vector<std::size_t>& pairs,
                                            const std::vector<std::uint64_t>& keys, int num_points,
-                                           const Rng& base, bool augment_yaw) {
+                                           const Rng& base, bool augment_yaw, bool gap_feature) {
   NERP_CHECK(!pairs.empty() && pairs.size() == keys.size(),
              "collision_batch: " + std::to_string(pairs.size()) + " pairs and " +
                  std::to_string(keys.size()) + " keys");
@@ -31,7 +31,7 @@ nn::PointCloudBatch<float> collision_batch(const PairSet& set,
       moved = moved * r.transpose();  // rows are points: p' = R p
       other = other * r.transpose();
     }
-    clouds.push_back(nn::collision_input<float>(moved, other, num_points, rng));
+    clouds.push_back(nn::collision_input<float>(moved, other, num_points, rng, gap_feature));
   }
   return nn::PointCloudBatch<float>::build(clouds);
 }

@@ -63,7 +63,8 @@ std::vector<CollisionBenchRow> bench_collision_forward(const CollisionBenchOptio
       const auto t0 = Clock::now();
       std::vector<nn::PointCloud<float>> inputs;
       for (int b = 0; b < o.batch; ++b)
-        inputs.push_back(nn::collision_input<float>(moved[b], other[b], points, sub));
+        inputs.push_back(
+            nn::collision_input<float>(moved[b], other[b], points, sub, net_config.gap_feature));
       const auto batch = nn::PointCloudBatch<float>::build(inputs);
       const auto t1 = Clock::now();
       ag::NoGradGuard no_grad;

@@ -76,8 +76,9 @@ std::vector<double> collision_logits(const nn::CollisionNet<float>& net, const P
     }
     // A copy: value() refers into the forward's node, which the temporary Var alone owns
     // (no graph under NoGradGuard), so a reference would dangle past this statement.
-    const MatT<float> logits =
-        net.forward(collision_batch(set, idx, keys, num_points, base, false)).value();  // (B, 1)
+    const MatT<float> logits = net.forward(collision_batch(set, idx, keys, num_points, base, false,
+                                                           net.config().gap_feature))
+                                   .value();  // (B, 1)
     for (Index k = 0; k < logits.rows(); ++k) out.push_back(logits(k, 0));
   }
   return out;

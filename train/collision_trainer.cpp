@@ -190,8 +190,8 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
       idx.push_back(order[i]);
       keys.push_back(i);
     }
-    const auto x =
-        collision_batch(data.train, idx, keys, cfg.num_points, epoch_input, cfg.augment_yaw);
+    const auto x = collision_batch(data.train, idx, keys, cfg.num_points, epoch_input,
+                                   cfg.augment_yaw, cfg.model.gap_feature);
     const MatT<float> y = collision_labels(data.train, idx);  // (B, 1)
     optim.zero_grad();
     const ag::Var<float> logits = net.forward(x);  // (B, 1)

@@ -15,6 +15,8 @@ model:
   sa2_hidden: [128, 128]
   global_hidden: [256, 512]   # GlobalSA(MLP[128+3, 256, 512])
   head_hidden: [256, 128]     # FC(512,256)-ReLU-FC(256,128)-ReLU-FC(128,1)
+  gap_feature: false          # true: each point also carries its distance to the other cloud
+                              # (not in the paper; configs/train/collision-gap.yaml)
 optim:                        # torch.optim.Adagrad, the paper's IV-F values
   lr: 0.01
   lr_decay: 0.0

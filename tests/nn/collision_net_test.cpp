@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <set>
@@ -165,6 +166,40 @@ TEST(CollisionInput, UnionWithMaskSubsampledAndNormalised) {
   const auto sub = nn::collision_input<double>(moved, other, 64, a);
   EXPECT_EQ(sub.pos.rows(), 64);
   EXPECT_EQ(sub.features.rows(), 64);
+}
+
+TEST(CollisionInput, GapColumnIsTheScaledDistanceToTheOtherCloud) {
+  // Two clouds 3 cm apart along x (moved at x <= 0, other at x >= 0.03) plus one far point.
+  MatD moved(3, 3), other(3, 3);
+  moved << 0, 0, 0, -0.01, 0, 0, -0.2, 0, 0;
+  other << 0.03, 0, 0, 0.04, 0, 0, 0.03, 0.004, 0;
+  Rng a(3), b(3);
+  const auto plain = nn::collision_input<double>(moved, other, 512, a);
+  const auto gap = nn::collision_input<double>(moved, other, 512, b, /*gap_feature=*/true);
+  ASSERT_EQ(gap.features.cols(), 2);
+  EXPECT_EQ(gap.pos, plain.pos);  // the same draws, the same points
+  EXPECT_EQ(gap.features.col(0), plain.features.col(0));
+  // Expected column per source point, found through the mask and the x order of the points.
+  std::multiset<double> want = {0.03 / nn::kGapRange,
+                                0.04 / nn::kGapRange,
+                                1.0,  // moved
+                                0.03 / nn::kGapRange,
+                                0.04 / nn::kGapRange,  // other
+                                std::hypot(0.03, 0.004) / nn::kGapRange};
+  std::multiset<double> got;
+  for (Index k = 0; k < 6; ++k) got.insert(gap.features(k, 1));
+  ASSERT_EQ(got.size(), want.size());
+  for (auto g = got.begin(), w = want.begin(); g != got.end(); ++g, ++w) EXPECT_NEAR(*g, *w, 1e-12);
+  // The far moved point is clipped at kGapRange: exactly 1.
+  EXPECT_EQ(gap.features.col(1).maxCoeff(), 1.0);
+  // A net built for the column refuses an input without it, naming the count.
+  Rng init(0);
+  nn::CollisionNetConfig c = tiny_config();
+  c.gap_feature = true;
+  c.in_features = 2;
+  const nn::CollisionNet<double> net(c, init);
+  EXPECT_NO_THROW(net.forward(nn::PointCloudBatch<double>::build({gap})));
+  EXPECT_THROW(net.forward(nn::PointCloudBatch<double>::build({plain})), ShapeError);
 }
 
 TEST(CollisionNet, ParameterNamesAndShapesFollowThePaper) {

@@ -206,8 +206,8 @@ TEST(CollisionBatch, InputsDependOnTheKeyNotTheBatch) {
   train::PairStats stats;
   const auto set = train::make_problem_pairs(p, 0, params, 1, stats);
   const Rng base(4);
-  const auto whole = train::collision_batch(set, {0, 1, 2}, {10, 11, 12}, 24, base, true);
-  const auto one = train::collision_batch(set, {1}, {11}, 24, base, true);
+  const auto whole = train::collision_batch(set, {0, 1, 2}, {10, 11, 12}, 24, base, true, false);
+  const auto one = train::collision_batch(set, {1}, {11}, 24, base, true, false);
   ASSERT_EQ(whole.num_clouds(), 3);
   EXPECT_EQ(whole.cloud_size(1), 24);
   EXPECT_TRUE(whole.pos.middleRows(24, 24) == one.pos);

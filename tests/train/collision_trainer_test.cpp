@@ -140,7 +140,7 @@ TEST(CollisionMetrics, NoGradForwardRecordsNoGraph) {
   const auto cfg = tiny_config();
   Rng init(0);
   nn::CollisionNet<float> net(cfg.model, init);
-  const auto x = train::collision_batch(set, {0, 1, 2, 3}, {0, 1, 2, 3}, 32, Rng(1), false);
+  const auto x = train::collision_batch(set, {0, 1, 2, 3}, {0, 1, 2, 3}, 32, Rng(1), false, false);
   ag::Var<float> recorded = net.forward(x);
   EXPECT_FALSE(recorded.node()->inputs.empty());  // with gradients on, a graph is built
   ag::NoGradGuard no_grad;
