@@ -435,7 +435,11 @@ class EvalWorkers {
  private:
   void work(std::vector<std::unique_ptr<MethodInstance>>& policies) {
 #ifdef _OPENMP
-    if (jobs_ > 1) omp_set_num_threads(1);  // this thread's OpenMP regions (PCL), as its GEMMs
+    // A new std::thread starts from OpenMP's default ICVs (all cores), not from the count that
+    // configure_runtime set in the main thread: this thread's OpenMP regions (autograd's segment
+    // max, PCL) take the GEMMs' count. With one worker they had run on all cores, and beside a
+    // busy core spun in barriers for most of the episode.
+    omp_set_num_threads(jobs_ > 1 ? 1 : runtime_threads());
 #endif
     try {
       for (std::size_t t; !stop_ && (t = next_.fetch_add(1)) < todo_.size();) {
