@@ -52,6 +52,10 @@ class CollisionNet : public Module<T> {
 // everything from 5 cm on reads as "far" — after NormalizeScale the positions lose the metric
 // scale that decides contact, and this column keeps it.
 inline constexpr double kGapRange = 0.05;
+// The clouds' density the gap column is measured at: the datasets' points_per_object (256,
+// configs/datagen.yaml), the clouds the pairs are made of. A sparser cloud reads larger gaps, so
+// the trainer refuses other datasets for a gap net and the planner thins clouds to this.
+inline constexpr int kGapCloudPoints = 256;
 
 // The network input for "does `moved` collide with `other`": the union of both clouds with the
 // mask column (0 for moved, 1 for other), a random subsample of `num_points` of its points

@@ -1,5 +1,6 @@
 #include "plan/collision_checker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <numeric>
 
@@ -12,6 +13,10 @@ CollisionNetPairModel::CollisionNetPairModel(const nn::CollisionNet<float>& net,
     : net_(net), num_points_(num_points) {
   NERP_CHECK(num_points >= 1,
              "CollisionNetPairModel: num_points must be >= 1, got " + std::to_string(num_points));
+}
+
+int CollisionNetPairModel::input_points() const {
+  return net_.config().gap_feature ? std::max(num_points_, nn::kGapCloudPoints) : num_points_;
 }
 
 std::vector<float> CollisionNetPairModel::probabilities(const std::vector<CloudPair>& pairs,

@@ -41,7 +41,9 @@ class CollisionNetPairModel : public PairCollisionModel {
   // requires: net outlives this; num_points >= 1.
   CollisionNetPairModel(const nn::CollisionNet<float>& net, int num_points);
   std::vector<float> probabilities(const std::vector<CloudPair>& pairs, Rng& rng) const override;
-  int input_points() const override { return num_points_; }
+  // A gap net (nn::CollisionNetConfig::gap_feature) measures gaps against clouds as dense as
+  // its training clouds: nn::kGapCloudPoints.
+  int input_points() const override;
 
  private:
   const nn::CollisionNet<float>& net_;

@@ -105,6 +105,11 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
                                    const CollisionData& data, const std::string& run_dir,
                                    bool resume, bool show_progress) {
   NERP_CHECK(!data.train.pairs.empty(), "train_collision: no training pairs");
+  NERP_CHECK(!cfg.model.gap_feature || data.train.points == nn::kGapCloudPoints,
+             "model.gap_feature: the gap column is measured on clouds of " +
+                 std::to_string(nn::kGapCloudPoints) +
+                 " points (the planner thins to that), but the dataset's clouds have " +
+                 std::to_string(data.train.points) + " (datagen.points_per_object)");
   const auto t_start = Clock::now();
   configure_runtime(cfg.threads);
   const fs::path dir(run_dir);
