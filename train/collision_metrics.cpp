@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 
 #include "autograd/variable.h"
 #include "core/error.h"
@@ -56,6 +58,47 @@ CollisionMetrics collision_metrics(const std::vector<double>& logits, const Pair
   m.acc_mid = ratio(right[1], count[1]);
   m.acc_far = ratio(right[2], count[2]);
   return m;
+}
+
+GapReference observed_gap_reference(const PairSet& set, std::size_t count) {
+  NERP_CHECK(count <= set.size(), "observed_gap_reference: " + std::to_string(count) +
+                                      " pairs asked of " + std::to_string(set.size()));
+  GapReference ref;
+  if (count == 0) return ref;
+  std::vector<double> gap(count);  // metres, smallest point-to-point distance
+  for (std::size_t i = 0; i < count; ++i) {
+    const MatT<float> moved = set.moved_cloud(set.pairs[i]);  // (P, 3)
+    const auto other = set.cloud(set.pairs[i].other);         // (P, 3)
+    float best = std::numeric_limits<float>::infinity();
+    for (Index a = 0; a < moved.rows(); ++a)
+      best = std::min(best, (other.rowwise() - moved.row(a)).rowwise().squaredNorm().minCoeff());
+    gap[i] = std::sqrt(static_cast<double>(best));
+  }
+  // Accuracy of "gap < cut" at every cut between sorted gaps: one sweep.
+  std::vector<std::size_t> by_gap(count);
+  std::iota(by_gap.begin(), by_gap.end(), 0);
+  std::sort(by_gap.begin(), by_gap.end(),
+            [&](std::size_t a, std::size_t b) { return gap[a] < gap[b]; });
+  std::int64_t free_total = 0;
+  for (std::size_t i = 0; i < count; ++i) free_total += !set.pairs[i].collides;
+  // cut below every gap: all predicted free
+  std::int64_t right = free_total, best_right = right;
+  double best_cut = gap[by_gap[0]] - 1e-6;
+  for (std::size_t k = 0; k < count; ++k) {
+    right += set.pairs[by_gap[k]].collides ? 1 : -1;  // pair k moves to "collides"
+    if (right > best_right && (k + 1 == count || gap[by_gap[k + 1]] > gap[by_gap[k]])) {
+      best_right = right;
+      best_cut =
+          k + 1 == count ? gap[by_gap[k]] + 1e-6 : 0.5 * (gap[by_gap[k]] + gap[by_gap[k + 1]]);
+    }
+  }
+  ref.cut = best_cut;
+  // As logits for collision_metrics at threshold 0.5 (logit cut 0): x = cut - gap, > 0 collides.
+  std::vector<double> x(count);
+  for (std::size_t i = 0; i < count; ++i) x[i] = best_cut - gap[i];
+  ref.metrics = collision_metrics(x, set, 0.5);
+  ref.metrics.loss = 0;
+  return ref;
 }
 
 std::vector<double> collision_logits(const nn::CollisionNet<float>& net, const PairSet& set,

@@ -30,6 +30,18 @@ struct CollisionMetrics {
 CollisionMetrics collision_metrics(const std::vector<double>& logits, const PairSet& set,
                                    double threshold);
 
+// What the observed clouds alone say, with no net: a pair "collides" when the smallest distance
+// between its moved cloud (translated) and its other cloud is below a cut, the cut chosen on the
+// pairs themselves to maximise accuracy (so an optimistic bound for this rule). Its accuracy by
+// distance from contact tells how much of u_ξ's doubt near contact is in its input: partial
+// clouds do not show the surfaces that touch first when those are turned away from the camera.
+struct GapReference {
+  double cut = 0;            // metres: the best cut on the observed gap
+  CollisionMetrics metrics;  // at that cut (loss is not meaningful: 0); auc ranks by -gap
+};
+// Over pairs [0, count) of `set`. requires: count <= set.size().
+GapReference observed_gap_reference(const PairSet& set, std::size_t count);
+
 // The net's logits for pairs [0, count) of `set` without recording gradients, in batches of
 // `batch`; pair i's subsample comes from base.split(i) (no augmentation), so repeated
 // evaluations see the same inputs.

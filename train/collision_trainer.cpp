@@ -273,6 +273,13 @@ CollisionRunResult train_collision(const CollisionTrainConfig& cfg, const std::s
                   {"views", data.stats.views},     {"problems", data.stats.problems}};
   if (fs::exists(model_path)) run["model_bytes"] = fs::file_size(model_path);
   run["final_val"] = metrics_json(last_val);
+  if (n_val > 0) {
+    result.gap_reference = observed_gap_reference(data.val, n_val);
+    nlohmann::json g = metrics_json(result.gap_reference.metrics);
+    g.erase("loss");
+    g["cut_m"] = result.gap_reference.cut;
+    run["gap_reference"] = g;
+  }
   atomic_write((dir / "run.json").string(), run.dump(2) + "\n");
   return result;
 }

@@ -17,11 +17,12 @@
 namespace nerp::train {
 
 struct CollisionRunResult {
-  std::int64_t steps = 0;    // optimiser steps in total (including before a resume)
-  bool interrupted = false;  // stopped by Ctrl-C after saving a checkpoint
-  CollisionMetrics val;      // on the validation pairs at the end (or at the interruption)
-  double seconds = 0;        // wall time of this invocation
-  double train_seconds = 0;  // wall time of the loop over all invocations of the run
+  std::int64_t steps = 0;      // optimiser steps in total (including before a resume)
+  bool interrupted = false;    // stopped by Ctrl-C after saving a checkpoint
+  CollisionMetrics val;        // on the validation pairs at the end (or at the interruption)
+  GapReference gap_reference;  // the same pairs judged by the observed gap alone (no net)
+  double seconds = 0;          // wall time of this invocation
+  double train_seconds = 0;    // wall time of the loop over all invocations of the run
 };
 
 // requires: data.train non-empty. Without resume, run_dir must not hold a run (nothing is

@@ -135,6 +135,39 @@ TEST(CollisionMetrics, CountsAndBinsByDistance) {
   EXPECT_DOUBLE_EQ(train::collision_metrics({2.0, 0.5, -1.0, -3.0}, set, 0.7).acc_mid, 1.0);
 }
 
+TEST(CollisionMetrics, GapReferenceCutsTheObservedGapAtItsBestAccuracy) {
+  // Two one-point clouds: moved at the origin, other at x = 0.1. A pair's observed gap is
+  // 0.1 - translation.x; labels: gaps 1, 2, 4 mm collide, 3, 10, 30 mm do not. The best cut
+  // lies between 2 and 3 mm (5 of 6 right; between 4 and 10 mm also gives 5 of 6, but the
+  // first best is kept).
+  train::PairSet set;
+  set.points = 1;
+  set.add_cloud({0, 0, 0}, MatT<float>::Zero(1, 3));
+  set.add_cloud({0, 0, 1}, (MatT<float>(1, 3) << 0.1f, 0, 0).finished());
+  for (auto [gap, y] : {std::pair{0.004f, true},
+                        {0.001f, true},
+                        {0.03f, false},
+                        {0.002f, true},
+                        {0.003f, false},
+                        {0.01f, false}}) {
+    train::CollisionPair p;
+    p.moved = 0;
+    p.other = 1;
+    p.translation = Eigen::Vector3f(0.1f - gap, 0, 0);
+    p.distance = y ? -gap : gap;
+    p.collides = y;
+    set.pairs.push_back(p);
+  }
+  const auto ref = train::observed_gap_reference(set, set.size());
+  EXPECT_NEAR(ref.cut, 0.0025, 1e-6);
+  EXPECT_NEAR(ref.metrics.accuracy, 5.0 / 6.0, 1e-12);
+  EXPECT_NEAR(ref.metrics.recall, 2.0 / 3.0, 1e-12);
+  // AUC ranks by -gap: colliding gaps {1, 2, 4} vs free {3, 10, 30} mm: 8 of 9 orderings right.
+  EXPECT_NEAR(ref.metrics.auc, 8.0 / 9.0, 1e-12);
+  EXPECT_EQ(train::observed_gap_reference(set, 0).metrics.pairs, 0);
+  EXPECT_THROW(train::observed_gap_reference(set, 7), Error);
+}
+
 TEST(CollisionMetrics, NoGradForwardRecordsNoGraph) {
   const auto set = sphere_pairs(4, 3);
   const auto cfg = tiny_config();

@@ -98,6 +98,12 @@ void run_collision(const TrainArgs& a, Config& cfg, bool resume, const std::stri
       static_cast<long long>(r.steps), r.seconds, r.train_seconds, v.loss, v.accuracy, v.precision,
       v.recall, v.auc, v.acc_near, static_cast<long long>(v.near), v.acc_mid,
       static_cast<long long>(v.mid), v.acc_far, static_cast<long long>(v.far));
+  const auto& g = r.gap_reference.metrics;
+  if (g.pairs > 0)
+    std::printf(
+        "the same pairs by the observed gap alone (no net; best cut %.1f mm): accuracy %.4f, "
+        "AUC %.4f; |d| < 5 mm %.4f, 5 mm-2 cm %.4f, >= 2 cm %.4f\n",
+        1e3 * r.gap_reference.cut, g.accuracy, g.auc, g.acc_near, g.acc_mid, g.acc_far);
   if (r.interrupted) std::exit(130);
 }
 
