@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.h"
@@ -132,7 +133,11 @@ Registration register_translation(const LabelImage& current, int current_segment
   for (auto& p : b) p = into_current.rotation * p + into_current.translation;
   const double total = static_cast<double>(a.size() + b.size());
 
-  auto score = [&](const Eigen::Vector3d& delta) {
+  // The cost of a shift; a candidate is given up (kGivenUp) as soon as its running cost exceeds
+  // `give_up` (a count of cost units): costs only grow, so it could no longer win the search
+  // below, and most grid candidates stop after a few points.
+  constexpr double kGivenUp = std::numeric_limits<double>::infinity();
+  auto score = [&](const Eigen::Vector3d& delta, double give_up) {
     Score s;
     if (total == 0) return s;
     double cost = 0;
@@ -150,10 +155,15 @@ Registration register_translation(const LabelImage& current, int current_segment
             cost += params.unknown_cost;
             break;
         }
+        if (cost > give_up) return false;
       }
+      return true;
     };
-    tally(into_target, a, into_target.rotation * delta);
-    tally(into_current, b, -(into_current.rotation * delta));
+    if (!tally(into_target, a, into_target.rotation * delta) ||
+        !tally(into_current, b, -(into_current.rotation * delta))) {
+      s.cost = kGivenUp;
+      return s;
+    }
     s.cost = cost / total;
     return s;
   };
@@ -163,7 +173,7 @@ Registration register_translation(const LabelImage& current, int current_segment
   Registration r;
   const Eigen::Vector3d d0(delta0.x(), delta0.y(), 0.0);
   r.delta0 = r.delta = delta0;
-  const Score s0 = score(d0);
+  const Score s0 = score(d0, kGivenUp);
   r.cost = r.cost0 = s0.cost;
   r.votes = s0.votes;
 
@@ -179,7 +189,9 @@ Registration register_translation(const LabelImage& current, int current_segment
     for (int i = -n; i <= n; ++i)
       for (int j = -n; j <= n; ++j) {
         const Eigen::Vector3d cand = centre + Eigen::Vector3d(i * step, j * step, 0);
-        const Score s = score(cand);
+        // A candidate wins only with cost <= best_cost + 1e-12; 2e-12 leaves room for the
+        // division's round-off, so giving up never changes the result.
+        const Score s = score(cand, (best_cost + 2e-12) * total);
         const bool better =
             s.cost < best_cost - 1e-12 ||
             (s.cost <= best_cost + 1e-12 && (cand - d0).squaredNorm() < (best - d0).squaredNorm());
