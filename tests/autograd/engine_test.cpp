@@ -125,6 +125,28 @@ TEST(Engine, DropoutKeepsExpectationAndIsReproducible) {
   EXPECT_TRUE(ag::dropout(x, 0.5, false, c).value() == x.value());  // eval: identity
 }
 
+TEST(Engine, DropoutWithoutRecordingDrawsTheSameMask) {
+  // The recorded path (a mask kept for backward) and the inference path (none kept) must give
+  // the same values and leave the stream at the same state; both must be "uniform() < p drops".
+  MatD x = MatD::Random(37, 29);
+  for (double p : {0.5, 0.3, 0.123456789}) {
+    Var<double> leaf(x, /*requires_grad=*/true);
+    Rng a(7), b(7), ref(7);
+    const Var<double> recorded = ag::dropout(leaf, p, true, a);
+    MatD inferred;
+    {
+      const ag::NoGradGuard no_grad;
+      inferred = ag::dropout(leaf, p, true, b).value();
+    }
+    EXPECT_TRUE(recorded.value() == inferred) << p;
+    EXPECT_EQ(a.next_u64(), b.next_u64()) << p;
+    for (Index k = 0; k < x.size(); ++k) {
+      const double want = ref.uniform() < p ? 0.0 : x.data()[k] * (1.0 / (1.0 - p));
+      ASSERT_EQ(inferred.data()[k], want) << p << " at " << k;
+    }
+  }
+}
+
 TEST(Engine, BceValuesMatchClosedForm) {
   MatD logits(2, 1), y(2, 1);
   logits << 2.0, -300.0;  // -300 would overflow a naive exp
