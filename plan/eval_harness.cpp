@@ -34,12 +34,25 @@ namespace nerp::plan {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+
+// How to make the set's folder: its datagen command when that writes this folder; a set pointed
+// elsewhere (problem_sets.NAME.data=...) gets the command for its own folder instead.
+std::string datagen_advice(const ProblemSetSpec& set) {
+  if (set.datagen.empty() || set.datagen.find("--out " + set.data) != std::string::npos)
+    return set.datagen;
+  return "nerp datagen --config CONFIG --out " + set.data + " (problem_sets." + set.name +
+         ".datagen makes another folder: " + set.datagen + ")";
+}
+
+}  // namespace
+
 std::vector<EvalProblem> load_problem_set(const ProblemSetSpec& set, std::int64_t count) {
   const fs::path manifest = fs::path(set.data) / "manifest.json";
   if (!fs::exists(manifest)) {
     std::string msg = set.data + ": no dataset here (problem set '" + set.name + "'";
     msg += fs::exists(fs::path(set.data) / "progress.json") ? ", datagen did not finish)" : ")";
-    if (!set.datagen.empty()) msg += "; make it with:\n  " + set.datagen;
+    if (!set.datagen.empty()) msg += "; make it with:\n  " + datagen_advice(set);
     throw Error(msg);
   }
   sim::DatasetReader reader(set.data);
@@ -49,7 +62,8 @@ std::vector<EvalProblem> load_problem_set(const ProblemSetSpec& set, std::int64_
                  " problems, the evaluation asks for " + std::to_string(count) + " (" +
                  (reader.size() > 0 ? "set problems=" + std::to_string(reader.size()) + " or "
                                     : std::string()) +
-                 "make a larger set" + (set.datagen.empty() ? "" : ": " + set.datagen) + ")");
+                 "make a larger set" + (set.datagen.empty() ? "" : ": " + datagen_advice(set)) +
+                 ")");
   std::vector<EvalProblem> out;
   out.reserve(static_cast<std::size_t>(count));
   for (std::int64_t i = 0; i < count; ++i) {

@@ -368,6 +368,8 @@ TEST(EvalHarness, MissingDataNamesTheDatagenCommand) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("nerp datagen --out somewhere"), std::string::npos)
         << e.what();
+    // The set was pointed elsewhere: the advice makes that folder, not the config's.
+    EXPECT_NE(std::string(e.what()).find("--out /nonexistent/set"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir.path / "out")) << "nothing is written on bad input";
   // More problems than the set holds.
