@@ -49,6 +49,18 @@ std::vector<std::string> render_problem(const Problem& pr, const RenderProblemOp
     write_frame_pngs(camera.render(w), prefix);
     for (const char* kind : {"_rgb.png", "_depth.png", "_mask.png"}) files.push_back(what + kind);
     clouds(pr.observations[static_cast<std::size_t>(v)], what + "_clouds.ply");
+    if (opts.frames) {
+      RenderParams params;
+      params.noise = opts.noise;
+      Rng noise_rng = Rng(opts.noise_seed)
+                          .split(static_cast<std::uint64_t>(pr.index))
+                          .split(static_cast<std::uint64_t>(v));
+      FrameWriteOptions fo = opts.frame;
+      fo.base_from_camera = camera.pose();
+      write_frame_folder((fs::path(out_dir) / what).string(), camera.render(w, params, &noise_rng),
+                         fo);
+      for (const char* f : {"/color.png", "/depth.png", "/camera.json"}) files.push_back(what + f);
+    }
   }
   if (opts.all_steps)
     for (std::size_t v = 2; v < pr.observations.size(); ++v)

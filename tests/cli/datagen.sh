@@ -41,6 +41,25 @@ for f in initial_rgb.png initial_depth.png initial_mask.png target_rgb.png targe
   [[ -s "$tmp/pics/$f" ]] || fail "render did not write $f"
 done
 head -1 "$tmp/pics/initial_clouds.ply" | grep -q ply || fail "not a PLY file"
+# Frames: the files a real camera gives, the same noise draws for the same seed.
+out=$("$nerp" render --data "$tmp/a" --problem 2 --out "$tmp/fr1" --frames --noise 0.001 0.002 \
+  --seed 5 2>&1) || fail "render --frames failed: $out"
+"$nerp" render --data "$tmp/a" --problem 2 --out "$tmp/fr2" --frames --noise 0.001 0.002 \
+  --seed 5 >/dev/null 2>&1 || fail "second render --frames failed"
+for v in initial target; do
+  for f in color.png depth.png camera.json; do
+    [[ -s "$tmp/fr1/$v/$f" ]] || fail "render --frames did not write $v/$f"
+  done
+  cmp -s "$tmp/fr1/$v/depth.png" "$tmp/fr2/$v/depth.png" || fail "$v/depth.png differs for one seed"
+  grep -q '"T_base_camera"' "$tmp/fr1/$v/camera.json" || fail "$v/camera.json has no pose"
+  grep -q '"depth_scale": 0.00025' "$tmp/fr1/$v/camera.json" || fail "$v/camera.json: not 0.25 mm"
+done
+"$nerp" render --data "$tmp/a" --problem 2 --out "$tmp/fr3" --frames --noise 0.001 0.002 \
+  --seed 6 >/dev/null 2>&1 || fail "third render --frames failed"
+cmp -s "$tmp/fr1/initial/depth.png" "$tmp/fr3/initial/depth.png" && fail "the noise ignores --seed"
+msg=$("$nerp" render --data "$tmp/a" --problem 2 --out "$tmp/fr4" --frames --noise 0.001 2>&1) &&
+  fail "--noise with one value accepted"
+grep -q -- "--noise" <<<"$msg" || fail "bad --noise error unclear: $msg"
 msg=$("$nerp" render --data "$tmp/a" --problem 99 --out "$tmp/pics" 2>&1) && fail "problem 99 accepted"
 grep -q "out of range" <<<"$msg" || fail "bad --problem error unclear: $msg"
 # Damaged datasets are clear errors naming the file.

@@ -13,6 +13,10 @@ void register_render(CLI::App& app) {
     long long problem = 0;
     int upscale = 0;
     bool all_steps = false;
+    bool frames = false;
+    double depth_scale = 0.00025;
+    std::vector<double> noise;
+    unsigned long long seed = 0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand(
@@ -32,6 +36,21 @@ void register_render(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 8));
   c->add_flag("--all-steps", a->all_steps, "Also write the clouds seen after every expert step");
+  c->add_flag("--frames", a->frames,
+              "Also write initial/ and target/ as camera frame folders (color.png, 16-bit "
+              "depth.png, camera.json with T_base_camera = the view's pose in the table frame): "
+              "what `nerp plan --current/--target` reads from a real camera");
+  c->add_option("--depth-scale", a->depth_scale,
+                "With --frames: metres per depth.png unit, the quantisation step (0.00025 is an "
+                "L515's, 0.001 a D400's)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 0.1));
+  c->add_option("--noise", a->noise,
+                "With --frames: depth noise SIGMA_CONST SIGMA_QUAD (metres, metres per m^2 of "
+                "depth), e.g. --noise 0.001 0.002; default none")
+      ->expected(2)
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--seed", a->seed, "With --noise: seed of the noise draws")->capture_default_str();
   c->callback([a] {
     sim::DatasetReader data(a->data);
     const sim::Problem p = data.load(a->problem);
@@ -40,6 +59,13 @@ void register_render(CLI::App& app) {
     o.upscale =
         a->upscale > 0 ? a->upscale : std::max(1, (640 + o.camera.width - 1) / o.camera.width);
     o.all_steps = a->all_steps;
+    o.frames = a->frames;
+    o.frame.depth_scale = a->depth_scale;
+    if (!a->noise.empty()) {
+      o.noise.sigma_const = a->noise[0];
+      o.noise.sigma_quad = a->noise[1];
+    }
+    o.noise_seed = a->seed;
     const std::vector<std::string> files = sim::render_problem(p, o, a->out);
     std::printf("render: problem %lld (generator index %lld, %zu expert moves, %s) -> %s:\n",
                 a->problem, static_cast<long long>(p.index), p.steps.size(),
