@@ -363,4 +363,41 @@ PclClusteringResult pcl_cluster(const float* xyz, const float* rgb, std::size_t 
   return out;
 }
 
+PlaneFitResult pcl_fit_plane(const float* xyz, std::size_t n, const PlaneFitParams& p) {
+  PlaneFitResult out;
+  Cloud::Ptr cloud(new Cloud);
+  const std::size_t stride = std::max<std::size_t>(1, n / kMaxPlanePoints);
+  for (std::size_t i = 0; i < n; i += stride) {
+    Point q;
+    q.x = xyz[3 * i];
+    q.y = xyz[3 * i + 1];
+    q.z = xyz[3 * i + 2];
+    cloud->push_back(q);
+  }
+  if (cloud->size() < 3) return out;
+  pcl::SACSegmentation<Point> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  if (p.use_axis) {
+    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    seg.setAxis(Eigen::Vector3f(p.axis[0], p.axis[1], p.axis[2]));
+    seg.setEpsAngle(p.eps_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  } else {
+    seg.setModelType(pcl::SACMODEL_PLANE);
+  }
+  seg.setDistanceThreshold(p.distance);
+  seg.setMaxIterations(p.iterations);
+  seg.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coeffs;
+  seg.segment(inliers, coeffs);
+  if (inliers.indices.empty() || coeffs.values.size() != 4) return out;
+  const float a = coeffs.values[0], b = coeffs.values[1], c = coeffs.values[2];
+  const float norm = std::sqrt(a * a + b * b + c * c);
+  if (!(norm > 0)) return out;
+  out.found = true;
+  out.plane = {a / norm, b / norm, c / norm, coeffs.values[3] / norm};
+  return out;
+}
+
 }  // namespace nerp::graph::detail

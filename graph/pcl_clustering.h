@@ -50,4 +50,21 @@ struct PclClusteringResult {
 PclClusteringResult pcl_cluster(const float* xyz, const float* rgb, std::size_t n,
                                 const PclClusteringParams& params);
 
+// The dominant plane of a cloud in any frame (graph/table_estimate.h): RANSAC over at most ~30k
+// of the points (a fixed stride, so deterministic) with PCL's refit, for SACMODEL_PLANE, or for
+// SACMODEL_PERPENDICULAR_PLANE within eps_angle_deg of `axis` when use_axis.
+struct PlaneFitParams {
+  float distance = 0.005f;  // inlier distance, metres
+  int iterations = 500;
+  bool use_axis = false;
+  std::array<float, 3> axis{0, 0, 1};
+  float eps_angle_deg = 30;
+};
+struct PlaneFitResult {
+  bool found = false;
+  std::array<float, 4> plane{0, 0, 1, 0};  // a x + b y + c z + d = 0, unit normal, sign as fitted
+};
+// xyz: (n, 3) row-major. requires: finite values (checked by the caller).
+PlaneFitResult pcl_fit_plane(const float* xyz, std::size_t n, const PlaneFitParams& params);
+
 }  // namespace nerp::graph::detail

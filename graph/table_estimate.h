@@ -1,0 +1,54 @@
+#pragma once
+// The table perceived from a camera frame, not given (docs/design.md §15): a robot has no true
+// table extents. From the frame's cloud alone:
+//
+//   1. the dominant plane: RANSAC (PCL, graph/pcl_clustering.h), restricted to planes whose
+//      normal is within max_tilt_deg of `up` when an up direction is known (T_base_camera);
+//   2. its inliers: every point within plane_distance of it;
+//   3. the table's rectangle: oriented as the minimum-area rectangle (OpenCV's minAreaRect) of
+//      the inliers projected on the plane, its sides where the inliers' density along each
+//      axis ends (1 mm bins; robust to the few noisy points thrown out at grazing edges);
+//   4. a table frame like the simulator's: z along the plane normal, pointing to the camera's
+//      side (or along `up`), origin on the plane at the rectangle's centre, x along the longer
+//      side, y = z x x.
+//
+// The rectangle is what the camera saw of the table: a table that leaves the image is
+// under-estimated by what is outside it.
+#include <Eigen/Geometry>
+#include <optional>
+
+#include "core/config.h"
+#include "core/tensor.h"
+
+namespace nerp::graph {
+
+struct TableEstimateParams {
+  double plane_distance = 0.006;  // RANSAC / inlier distance, metres (a 1 mm + 2 mm/m^2 camera
+                                  // at 1.2 m has ~4 mm of noise)
+  int plane_iterations = 500;
+  double max_tilt_deg = 30;  // allowed angle between the normal and `up`, when up is given
+  int min_inliers = 500;     // fewer: no table found (an error)
+
+  // Throws nerp::Error naming the field and value when one is out of range.
+  void validate() const;
+  // Keys as the fields (a `table` section); absent keys keep the defaults.
+  static TableEstimateParams from_config(const Config& section);
+};
+
+struct TableEstimate {
+  Eigen::Isometry3d frame_from_table = Eigen::Isometry3d::Identity();  // table -> input frame
+  double size_x = 0, size_y = 0;  // metres, size_x >= size_y (the rectangle's sides)
+  int inliers = 0;                // points within plane_distance of the plane
+};
+
+// points: (N, 3) in any frame (the camera's, or the base's with up = base z); non-finite rows
+// are ignored. up: the table's up direction in that frame, when known.
+//   requires: params valid.
+//   throws:   nerp::Error "no table plane found: ..." when RANSAC finds none or the plane has
+//             fewer than min_inliers points.
+//   ensures:  frame_from_table is rigid; its z axis is the plane normal, pointing to the camera
+//             (the input origin) when up is not given, else within 90 degrees of up.
+TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eigen::Vector3d>& up,
+                             const TableEstimateParams& params);
+
+}  // namespace nerp::graph
