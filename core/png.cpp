@@ -11,6 +11,20 @@
 #include "core/error.h"
 
 namespace nerp {
+namespace {
+
+// Encodes in memory, then writes atomically: a reader never sees half a picture.
+void encode_and_write(const std::string& path, const cv::Mat& img) {
+  std::vector<unsigned char> png;
+  try {
+    NERP_CHECK(cv::imencode(".png", img, png), path + ": cannot encode PNG");
+  } catch (const cv::Exception& e) {
+    throw Error(path + ": cannot encode PNG: " + e.what());
+  }
+  atomic_write(path, png.data(), png.size());
+}
+
+}  // namespace
 
 void write_png(const std::string& path, const std::uint8_t* pixels, int rows, int cols,
                int channels, std::size_t row_stride) {
@@ -21,13 +35,7 @@ void write_png(const std::string& path, const std::uint8_t* pixels, int rows, in
                  std::to_string(row_stride));
   // A header over the caller's bytes (no copy); imencode only reads them.
   const cv::Mat img(rows, cols, CV_8UC(channels), const_cast<std::uint8_t*>(pixels), row_stride);
-  std::vector<unsigned char> png;
-  try {
-    NERP_CHECK(cv::imencode(".png", img, png), path + ": cannot encode PNG");
-  } catch (const cv::Exception& e) {
-    throw Error(path + ": cannot encode PNG: " + e.what());
-  }
-  atomic_write(path, png.data(), png.size());
+  encode_and_write(path, img);
 }
 
 PngImage read_png(const std::string& path) {
@@ -68,13 +76,7 @@ void write_png16(const std::string& path, const std::uint16_t* samples, int rows
   NERP_CHECK(rows >= 1 && cols >= 1, path + ": cannot encode PNG: " + std::to_string(rows) + " x " +
                                          std::to_string(cols) + " samples");
   const cv::Mat img(rows, cols, CV_16UC1, const_cast<std::uint16_t*>(samples));
-  std::vector<unsigned char> png;
-  try {
-    NERP_CHECK(cv::imencode(".png", img, png), path + ": cannot encode PNG");
-  } catch (const cv::Exception& e) {
-    throw Error(path + ": cannot encode PNG: " + e.what());
-  }
-  atomic_write(path, png.data(), png.size());
+  encode_and_write(path, img);
 }
 
 }  // namespace nerp
