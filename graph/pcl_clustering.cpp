@@ -139,27 +139,43 @@ std::vector<pcl::Indices> grid_components(const Cloud& cloud, double tolerance, 
   return out;
 }
 
-// Fits the table plane: RANSAC restricted to planes whose normal is within eps of +z.
-void fit_plane(const Cloud::Ptr& cloud, const PclClusteringParams& p, PclClusteringResult& out) {
+// RANSAC with PCL's refit on a fixed stride of at most kMaxPlanePoints of `cloud`: false when
+// it finds no plane, else the raw coefficients (a, b, c, d, not normalised) and the inliers.
+bool ransac_plane(const Cloud::Ptr& cloud, const PlaneFitParams& p, pcl::PointIndices& inliers,
+                  pcl::ModelCoefficients& coeffs) {
   pcl::IndicesPtr sample(new pcl::Indices);
   const std::size_t stride = std::max<std::size_t>(1, cloud->size() / kMaxPlanePoints);
   for (std::size_t i = 0; i < cloud->size(); i += stride) sample->push_back(static_cast<int>(i));
-  if (sample->size() < 3) return;
-
+  if (sample->size() < 3) return false;
   pcl::SACSegmentation<Point> seg;
   seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
   seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setAxis(Eigen::Vector3f(0, 0, 1));
-  seg.setEpsAngle(p.plane_eps_angle_deg * static_cast<float>(M_PI) / 180.0f);
-  seg.setDistanceThreshold(p.plane_distance);
-  seg.setMaxIterations(p.plane_iterations);
+  if (p.use_axis) {
+    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    seg.setAxis(Eigen::Vector3f(p.axis[0], p.axis[1], p.axis[2]));
+    seg.setEpsAngle(p.eps_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  } else {
+    seg.setModelType(pcl::SACMODEL_PLANE);
+  }
+  seg.setDistanceThreshold(p.distance);
+  seg.setMaxIterations(p.iterations);
   seg.setInputCloud(cloud);
   seg.setIndices(sample);
+  seg.segment(inliers, coeffs);
+  return !inliers.indices.empty() && coeffs.values.size() == 4;
+}
+
+// Fits the table plane: RANSAC restricted to planes whose normal is within eps of +z.
+void fit_plane(const Cloud::Ptr& cloud, const PclClusteringParams& p, PclClusteringResult& out) {
+  PlaneFitParams fit;
+  fit.distance = p.plane_distance;
+  fit.iterations = p.plane_iterations;
+  fit.use_axis = true;
+  fit.axis = {0, 0, 1};
+  fit.eps_angle_deg = p.plane_eps_angle_deg;
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coeffs;
-  seg.segment(inliers, coeffs);
-  if (inliers.indices.empty() || coeffs.values.size() != 4) return;
+  if (!ransac_plane(cloud, fit, inliers, coeffs)) return;
 
   float a = coeffs.values[0], b = coeffs.values[1], c = coeffs.values[2], d = coeffs.values[3];
   const float norm = std::sqrt(a * a + b * b + c * c);
@@ -366,32 +382,16 @@ PclClusteringResult pcl_cluster(const float* xyz, const float* rgb, std::size_t 
 PlaneFitResult pcl_fit_plane(const float* xyz, std::size_t n, const PlaneFitParams& p) {
   PlaneFitResult out;
   Cloud::Ptr cloud(new Cloud);
-  const std::size_t stride = std::max<std::size_t>(1, n / kMaxPlanePoints);
-  for (std::size_t i = 0; i < n; i += stride) {
-    Point q;
+  cloud->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Point& q = (*cloud)[i];
     q.x = xyz[3 * i];
     q.y = xyz[3 * i + 1];
     q.z = xyz[3 * i + 2];
-    cloud->push_back(q);
   }
-  if (cloud->size() < 3) return out;
-  pcl::SACSegmentation<Point> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  if (p.use_axis) {
-    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-    seg.setAxis(Eigen::Vector3f(p.axis[0], p.axis[1], p.axis[2]));
-    seg.setEpsAngle(p.eps_angle_deg * static_cast<float>(M_PI) / 180.0f);
-  } else {
-    seg.setModelType(pcl::SACMODEL_PLANE);
-  }
-  seg.setDistanceThreshold(p.distance);
-  seg.setMaxIterations(p.iterations);
-  seg.setInputCloud(cloud);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coeffs;
-  seg.segment(inliers, coeffs);
-  if (inliers.indices.empty() || coeffs.values.size() != 4) return out;
+  if (!ransac_plane(cloud, p, inliers, coeffs)) return out;
   const float a = coeffs.values[0], b = coeffs.values[1], c = coeffs.values[2];
   const float norm = std::sqrt(a * a + b * b + c * c);
   if (!(norm > 0)) return out;

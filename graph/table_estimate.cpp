@@ -13,14 +13,6 @@
 namespace nerp::graph {
 namespace {
 
-// One range table for the reader and validate().
-struct Range {
-  const char* key;
-  double lo, hi;
-};
-constexpr Range kDistance{"plane_distance", 1e-5, 0.5}, kIterations{"plane_iterations", 1, 1e6},
-    kTilt{"max_tilt_deg", 0.01, 89}, kInliers{"min_inliers", 3, 1e9};
-
 // An orthonormal basis (u, v) of the plane with normal n.
 std::pair<Eigen::Vector3d, Eigen::Vector3d> plane_basis(const Eigen::Vector3d& n) {
   const Eigen::Vector3d seed =
@@ -55,19 +47,10 @@ std::pair<double, double> edges_along(const std::vector<double>& s) {
 
 void TableEstimateParams::validate() const {
   const std::string prefix = "table.";
-  require_in_range(prefix, kDistance.key, plane_distance, kDistance.lo, kDistance.hi);
-  require_in_range(prefix, kIterations.key, plane_iterations, kIterations.lo, kIterations.hi);
-  require_in_range(prefix, kTilt.key, max_tilt_deg, kTilt.lo, kTilt.hi);
-  require_in_range(prefix, kInliers.key, min_inliers, kInliers.lo, kInliers.hi);
-}
-
-TableEstimateParams TableEstimateParams::from_config(const Config& c) {
-  TableEstimateParams p;
-  p.plane_distance = c.get_double(kDistance.key, p.plane_distance, kDistance.lo, kDistance.hi);
-  p.plane_iterations = c.get_int(kIterations.key, p.plane_iterations, 1, 1'000'000);
-  p.max_tilt_deg = c.get_double(kTilt.key, p.max_tilt_deg, kTilt.lo, kTilt.hi);
-  p.min_inliers = c.get_int(kInliers.key, p.min_inliers, 3, 1'000'000'000);
-  return p;
+  require_in_range(prefix, "plane_distance", plane_distance, 1e-5, 0.5);
+  require_in_range(prefix, "plane_iterations", plane_iterations, 1, 1e6);
+  require_in_range(prefix, "max_tilt_deg", max_tilt_deg, 0.01, 89);
+  require_in_range(prefix, "min_inliers", min_inliers, 3, 1e9);
 }
 
 TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eigen::Vector3d>& up,

@@ -17,7 +17,6 @@
 #include <Eigen/Geometry>
 #include <optional>
 
-#include "core/config.h"
 #include "core/tensor.h"
 
 namespace nerp::graph {
@@ -31,8 +30,6 @@ struct TableEstimateParams {
 
   // Throws nerp::Error naming the field and value when one is out of range.
   void validate() const;
-  // Keys as the fields (a `table` section); absent keys keep the defaults.
-  static TableEstimateParams from_config(const Config& section);
 };
 
 struct TableEstimate {

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
@@ -85,12 +84,8 @@ Eigen::Isometry3d read_pose(const json& j, const std::string& file) {
 
 json read_json_file(const std::string& path) {
   NERP_CHECK(fs::is_regular_file(path), path + ": no such file");
-  std::ifstream in(path, std::ios::binary);
-  NERP_CHECK(in.good(), path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
   try {
-    return json::parse(text.str());
+    return json::parse(read_file(path));
   } catch (const json::parse_error& e) {
     throw Error(path + ": not valid JSON (" + e.what() + ")");
   }
@@ -125,10 +120,12 @@ CameraFrame read_frame_folder(const std::string& dir) {
   NERP_CHECK(j.is_object(), camera_file + ": expected a JSON object");
   for (const auto& [key, value] : j.items()) {
     bool known = false;
-    for (const char* k : kKeys) known = known || key == k;
-    NERP_CHECK(known, camera_file + ": unknown key '" + key +
-                          "' (expected width, height, fx, fy, cx, cy, depth_scale, "
-                          "T_base_camera)");
+    std::string expected;
+    for (const char* k : kKeys) {
+      known = known || key == k;
+      expected += (expected.empty() ? "" : ", ") + std::string(k);
+    }
+    NERP_CHECK(known, camera_file + ": unknown key '" + key + "' (expected " + expected + ")");
   }
   CameraFrame f;
   f.intrinsics.width = pixels(j, camera_file, "width");
