@@ -28,4 +28,21 @@ void validate(const ObservedCloud& cloud, const std::string& what, bool require_
   }
 }
 
+Mat transformed_points(const Mat& points, const Eigen::Isometry3d& to_from) {
+  NERP_CHECK_SHAPE(points.cols() == 3 || points.rows() == 0,
+                   "transformed_points: expected (N, 3), got " + shape_str(points));
+  Mat out(points.rows(), 3);
+  const Eigen::Matrix3d r = to_from.linear();
+  const Eigen::Vector3d t = to_from.translation();
+  for (Index i = 0; i < points.rows(); ++i)
+    out.row(i) = (r * points.row(i).transpose().cast<double>() + t).cast<float>().transpose();
+  return out;
+}
+
+ObservedCloud transformed(const ObservedCloud& cloud, const Eigen::Isometry3d& to_from) {
+  ObservedCloud out = cloud;
+  out.points = transformed_points(cloud.points, to_from);
+  return out;
+}
+
 }  // namespace nerp::graph

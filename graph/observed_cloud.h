@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "core/tensor.h"
 
 namespace nerp::graph {
@@ -22,5 +24,10 @@ struct ObservedCloud {
 // N > 0, points and rgb are (N, 3), every value is finite, colours lie in [0, 1], and ids are
 // either empty or N long. require_ids: ids must be present.
 void validate(const ObservedCloud& cloud, const std::string& what, bool require_ids = false);
+
+// The same cloud in another frame: every point p becomes to_from * p (colours and ids kept).
+ObservedCloud transformed(const ObservedCloud& cloud, const Eigen::Isometry3d& to_from);
+// (N, 3) points p -> to_from * p, in double before rounding back to float.
+Mat transformed_points(const Mat& points, const Eigen::Isometry3d& to_from);
 
 }  // namespace nerp::graph

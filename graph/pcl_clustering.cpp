@@ -3,6 +3,7 @@
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/common/io.h>
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
@@ -147,6 +148,14 @@ bool ransac_plane(const Cloud::Ptr& cloud, const PlaneFitParams& p, pcl::PointIn
   const std::size_t stride = std::max<std::size_t>(1, cloud->size() / kMaxPlanePoints);
   for (std::size_t i = 0; i < cloud->size(); i += stride) sample->push_back(static_cast<int>(i));
   if (sample->size() < 3) return false;
+  // PCL prints "Sample points too similar or collinear!" on stderr for each degenerate draw,
+  // which RANSAC simply redraws; the callers check the result, so PCL's console messages are
+  // only noise in an evaluation's log.
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
   pcl::SACSegmentation<Point> seg;
   seg.setOptimizeCoefficients(true);
   seg.setMethodType(pcl::SAC_RANSAC);

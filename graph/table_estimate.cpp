@@ -53,6 +53,15 @@ void TableEstimateParams::validate() const {
   require_in_range(prefix, "min_inliers", min_inliers, 3, 1e9);
 }
 
+TableEstimateParams TableEstimateParams::from_config(const Config& s) {
+  TableEstimateParams p;
+  p.plane_distance = s.get_double("plane_distance", p.plane_distance, 1e-5, 0.5);
+  p.plane_iterations = s.get_int("plane_iterations", p.plane_iterations, 1, 1000000);
+  p.max_tilt_deg = s.get_double("max_tilt_deg", p.max_tilt_deg, 0.01, 89);
+  p.min_inliers = s.get_int("min_inliers", p.min_inliers, 3, 1000000000);
+  return p;
+}
+
 TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eigen::Vector3d>& up,
                              const TableEstimateParams& params) {
   params.validate();

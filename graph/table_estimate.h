@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 
+#include "core/config.h"
 #include "core/tensor.h"
 
 namespace nerp::graph {
@@ -30,6 +31,9 @@ struct TableEstimateParams {
 
   // Throws nerp::Error naming the field and value when one is out of range.
   void validate() const;
+  // Keys: plane_distance, plane_iterations, max_tilt_deg, min_inliers (defaults above); throws
+  // nerp::Error naming the file and key of a bad value.
+  static TableEstimateParams from_config(const Config& section);
 };
 
 struct TableEstimate {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "plan/frames.h"
 
 namespace nerp::plan {
 namespace {
@@ -67,6 +68,7 @@ class EpisodeRun {
         noise_rng_(rng.next_u64()),
         pose_rng_(rng.next_u64()) {
     for (int k = 0; k < K_; ++k) world_ids_.push_back(k + 1);
+    table_.spec = scene.table;
     if (policy_.uses_perception()) perceive_target_view();
   }
 
@@ -85,17 +87,33 @@ class EpisodeRun {
         res_.end_reason = EndReason::kPolicyStop;
         break;
       }
-      carry_out(st, per);
-      account(st, per);
+      // The executor and the observer work in the world frame; the failed-move memory stays in
+      // the planner's (perceived table) frame.
+      const Vec3 planned_delta = st.decision.delta;
+      Perceived per_in_world;
+      const Perceived* seen = &per;
+      if (estimated_) {
+        st.decision = transformed(st.decision, table_.frame_from_table);
+        per_in_world = transformed(per, table_.frame_from_table);
+        seen = &per_in_world;
+      }
+      carry_out(st, *seen);
+      account(st, per, planned_delta);
       st.true_error = mean_of(errors());
       res_.steps.push_back(st);
-      if (observer) observer(res_.steps.back(), policy_.uses_perception() ? &per : nullptr, world_);
+      if (observer) observer(res_.steps.back(), policy_.uses_perception() ? seen : nullptr, world_);
       if (fails_in_row_ >= p_.max_failed_executions) {
         res_.end_reason = EndReason::kFailedExecutions;
         break;
       }
     }
     judge_success();
+    res_.table = table_;
+    if (estimated_) {
+      const auto [t_lo, t_hi] = std::minmax(scene_.table.size_x, scene_.table.size_y);
+      const auto [e_lo, e_hi] = std::minmax(table_.spec.size_x, table_.spec.size_y);
+      res_.table_extent_error = std::max(std::abs(t_lo - e_lo), std::abs(t_hi - e_hi));
+    }
     return std::move(res_);
   }
 
@@ -106,12 +124,29 @@ class EpisodeRun {
                                        : camera_pose_;
   }
 
-  // The target view, rendered and segmented once (Algorithm 1 line 1, target side).
+  // The target view, rendered and segmented once (Algorithm 1 line 1, target side); with
+  // perception.table estimated, the table perceived in it first. The world's z is the up
+  // direction a robot knows from its base (frames from `nerp render --frames` carry it as
+  // T_base_camera).
   void perceive_target_view() {
     const sim::World target_world = sim::build_world(scene_, scene_.target);
-    const ViewGeometry view{p_.view.camera.scaled(p_.view.render_scale), next_pose()};
-    target_ = perceive_target(render_view(target_world, view.pose, p_.view, noise()), p_.perception,
-                              &view);
+    const Eigen::Isometry3d pose = next_pose();
+    graph::ObservedCloud cloud = render_view(target_world, pose, p_.view, noise());
+    if (p_.perception.table == TableSource::kEstimated) {
+      table_ = perceive_table(cloud, Eigen::Vector3d::UnitZ(), p_.perception, "target view");
+      table_from_world_ = table_.frame_from_table.inverse();
+      estimated_ = true;
+    }
+    const ViewGeometry view = view_of(pose);
+    target_ = perceive_target(in_table(cloud), p_.perception, &view);
+  }
+  // An observation and its camera in the frame the planner works in.
+  graph::ObservedCloud in_table(graph::ObservedCloud cloud) const {
+    if (estimated_) return graph::transformed(cloud, table_from_world_);
+    return cloud;
+  }
+  ViewGeometry view_of(const Eigen::Isometry3d& pose) const {
+    return {p_.view.camera.scaled(p_.view.render_scale), table_from_world_ * pose};
   }
 
   // Perceives the world from `pose` into per (policies without perception: nothing); the
@@ -120,8 +155,9 @@ class EpisodeRun {
     double seconds = 0;
     if (policy_.uses_perception()) {
       const auto t0 = Clock::now();
-      const ViewGeometry view{p_.view.camera.scaled(p_.view.render_scale), pose};
-      per = perceive(render_view(world_, pose, p_.view, noise()), target_, p_.perception, &view);
+      const ViewGeometry view = view_of(pose);
+      per = perceive(in_table(render_view(world_, pose, p_.view, noise())), target_, p_.perception,
+                     &view);
       seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     }
     if (h_ < 0) {
@@ -153,7 +189,7 @@ class EpisodeRun {
     ctx.world = &world_;
     ctx.scene = &scene_;
     ctx.world_ids = &world_ids_;
-    ctx.table = &scene_.table;
+    ctx.table = policy_.uses_perception() ? &table_.spec : &scene_.table;
     ctx.horizon_left = h_;
     ctx.step = res_.actions;
     ctx.failed_moves = &failed_moves_;
@@ -205,7 +241,7 @@ class EpisodeRun {
 
   // Success spends one of the budget (line 33) and forgets the failed moves; a failure gives
   // the horizon back (paper IV-C) and is remembered for failed_move_radius.
-  void account(const EpisodeStep& st, const Perceived& per) {
+  void account(const EpisodeStep& st, const Perceived& per, const Vec3& planned_delta) {
     const Decision& d = st.decision;
     if (st.execution.ok) {
       h_ -= 1;
@@ -215,7 +251,7 @@ class EpisodeRun {
     }
     if (st.object >= 0 && d.node >= 0 && d.node < per.num_nodes()) {
       const Vec3 from = per.graph.nodes.block<1, 3>(d.node, 0).transpose();
-      failed_moves_.push_back({from, from + d.delta});
+      failed_moves_.push_back({from, from + planned_delta});
     }
     res_.failed_executions += 1;
     fails_in_row_ += 1;
@@ -257,6 +293,9 @@ class EpisodeRun {
   std::vector<Eigen::Vector3d> centres_;
   Rng noise_rng_, pose_rng_;
   PerceivedTarget target_;
+  PerceivedTable table_;  // the planner's table; its frame in the world's
+  Eigen::Isometry3d table_from_world_ = Eigen::Isometry3d::Identity();
+  bool estimated_ = false;  // perception.table estimated: the planner's frame is table_'s
   EpisodeResult res_;
   int h_ = -1, fails_in_row_ = 0;
   std::vector<FailedMove> failed_moves_;  // since the last successful execution

@@ -34,8 +34,8 @@ struct EpisodeParams {
 };
 
 struct EpisodeStep {
-  Decision decision;
-  int object = -1;  // scene object moved (-1: none, e.g. the node had no object under it)
+  Decision decision;  // world frame (the planner's, moved out of the perceived table frame)
+  int object = -1;    // scene object moved (-1: none, e.g. the node had no object under it)
   ExecutionResult execution;
   double true_error = 0;  // after the step: mean over objects of ||true - target position||
   int horizon_left = 0;   // h when the decision was made
@@ -57,6 +57,12 @@ struct EpisodeResult {
   std::vector<double> decision_seconds;  // planning time of every decision (incl. perception)
   int horizon = 0;  // the initial budget h (2|K| or |K| + 1, K the segments first seen)
   EndReason end_reason = EndReason::kNone;
+  // The table the policy planned on (perception.table): estimated from the target view (its
+  // frame in the world's), or the true one (identity frame, inliers 0).
+  PerceivedTable table;
+  // Estimated table only: max over its two sides of |estimated - true| length (sides sorted by
+  // length), metres; -1 with the true table.
+  double table_extent_error = -1;
 };
 
 // Called after every step (pictures, logs, progress). `world` is the true world after it.

@@ -381,6 +381,7 @@ void fill_record(const EpisodeResult& e, EpisodeRecord& r) {
   r.final_error = e.final_error;
   r.max_error = e.max_error;
   r.decision_seconds = e.decision_seconds;
+  r.table_error = e.table_extent_error;
 }
 
 // The problem sets of c with their manifests; warns when a set was rendered at another

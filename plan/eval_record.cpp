@@ -70,6 +70,7 @@ std::string EpisodeRecord::to_json_line() const {
   if (!nerp_version.empty()) j["nerp_version"] = nerp_version;
   if (!model_hash.empty()) j["model_hash"] = model_hash;
   if (min_moves >= 0) j["min_moves"] = min_moves;
+  if (table_error >= 0) j["table_error"] = table_error;
   return j.dump();
 }
 
@@ -101,6 +102,7 @@ EpisodeRecord EpisodeRecord::from_json_line(const std::string& line, const std::
     r.nerp_version = j.value("nerp_version", std::string());
     r.model_hash = j.value("model_hash", std::string());
     r.min_moves = j.value("min_moves", -1);
+    r.table_error = j.value("table_error", -1.0);
   } catch (const json::exception& e) {
     throw Error(what + ": not an episode record: " + e.what());
   }

@@ -40,6 +40,9 @@ struct EpisodeRecord {
   // sim::min_moves_lower_bound() of the problem: no plan solves it in fewer moves. -1 in logs
   // older than the field.
   int min_moves = -1;
+  // EpisodeResult::table_extent_error with episode.perception.table estimated, else -1 (and in
+  // logs older than the field).
+  double table_error = -1;
 
   // What identifies an episode across runs.
   using Key = std::tuple<std::string, std::string, std::uint64_t, std::int64_t>;

@@ -61,6 +61,9 @@ void take_first_step(const Attempt& first, const Rollout& chosen, bool goal_net,
   d.fallback = first.storage;
   d.rollout_error = chosen.error;
   d.rollout_steps = static_cast<int>(chosen.steps.size());
+  for (std::size_t k = 1; k < chosen.steps.size(); ++k)
+    d.imagined.push_back({chosen.steps[k].node, chosen.steps[k].delta, chosen.steps[k].score,
+                          chosen.steps[k].error});
 }
 
 // Lines 36-38: X_all = p_t + δ of every accepted proposal (x, y, z), the placement_k nearest

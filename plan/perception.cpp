@@ -71,6 +71,14 @@ PerceptionParams PerceptionParams::from_config(const Config& section) {
   p.node_position.top_band = section.get_double("top_band", p.node_position.top_band, 0.0, 1.0);
   p.registration = RegistrationParams::from_config(section.section("registration"));
   p.features = graph::AlignmentParams::from_config(section.section("features"), p.features);
+  // Read only when given, so that the resolved dumps (and fingerprints) of configs without
+  // them hold.
+  if (section.has("table"))
+    p.table = section.get_string("table", "true", {"estimated", "true"}) == "true"
+                  ? TableSource::kTrue
+                  : TableSource::kEstimated;
+  if (section.has("table_estimate"))
+    p.table_estimate = graph::TableEstimateParams::from_config(section.section("table_estimate"));
   return p;
 }
 
@@ -130,6 +138,24 @@ Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& t
     }
   }
   return out;
+}
+
+PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
+                              const std::optional<Eigen::Vector3d>& up,
+                              const PerceptionParams& params, const std::string& what) {
+  graph::validate(cloud, what);
+  graph::TableEstimate e;
+  try {
+    e = graph::estimate_table(cloud.points, up, params.table_estimate);
+  } catch (const Error& err) {
+    throw Error(what + ": " + err.what());
+  }
+  PerceivedTable t;
+  t.spec.size_x = e.size_x;
+  t.spec.size_y = e.size_y;
+  t.frame_from_table = e.frame_from_table;
+  t.inliers = e.inliers;
+  return t;
 }
 
 Perceived perceive(const graph::ObservedCloud& current, const graph::ObservedCloud& target,

@@ -15,11 +15,16 @@
 #include "graph/alignment.h"
 #include "graph/scene_graph.h"
 #include "graph/segmentation.h"
+#include "graph/table_estimate.h"
 #include "plan/view_registration.h"
+#include "sim/table.h"
 
 namespace nerp::plan {
 
 enum class AlignmentMethod { kOracle, kFeatures };
+// Where the planner's table (its frame and extents) comes from: perceived from the target view
+// (a robot's only choice), or the simulator's true table (docs/design.md §15).
+enum class TableSource { kEstimated, kTrue };
 
 struct PerceptionParams {
   graph::SegmentationParams segmentation;                  // oracle | pcl
@@ -29,10 +34,12 @@ struct PerceptionParams {
   // Not in the paper: p_T of every node moved so that p_T - p_t is the translation the two
   // views agree on (plan/view_registration.h); needs both views' cameras.
   RegistrationParams registration;
+  TableSource table = TableSource::kTrue;
+  graph::TableEstimateParams table_estimate;  // table: estimated
 
   // Keys: segmentation.{method, oracle_min_points, pcl.*}, alignment (oracle|features),
-  // features.{max_cost, ...}, node_position (centroid|top), top_band, registration.*. Throws
-  // nerp::Error naming the file and key.
+  // features.{max_cost, ...}, node_position (centroid|top), top_band, registration.*,
+  // table (estimated|true), table_estimate.*. Throws nerp::Error naming the file and key.
   static PerceptionParams from_config(const Config& section);
 };
 
@@ -74,5 +81,18 @@ PerceivedTarget perceive_target(const graph::ObservedCloud& target, const Percep
 // every node's p_T is set to p_t + the registered translation.
 Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& target,
                    const PerceptionParams& params, const ViewGeometry* view = nullptr);
+
+// The table the planner plans on: its extents, and its frame in the observation's frame.
+struct PerceivedTable {
+  sim::TableSpec spec;  // size_x, size_y (thickness as the simulator's)
+  Eigen::Isometry3d frame_from_table = Eigen::Isometry3d::Identity();
+  int inliers = 0;  // the plane's points (0: not estimated)
+};
+// The table seen in `cloud` (graph::estimate_table on its points). up: the cloud frame's up
+// direction when known (a robot's base z; the simulator's table z).
+// throws: nerp::Error "no table plane found: ..." (what names the view) when there is none.
+PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
+                              const std::optional<Eigen::Vector3d>& up,
+                              const PerceptionParams& params, const std::string& what);
 
 }  // namespace nerp::plan

@@ -4,7 +4,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <utility>
 
 #include "core/error.h"
@@ -285,6 +287,135 @@ void write_episode_picture(const sim::SceneSpec& scene,
                 result.failed_executions, to_string(result.end_reason).c_str(), result.final_error,
                 result.max_error);
   text(img, legend, {margin, height - 18}, 0.5);
+  save(path, img);
+}
+
+namespace {
+
+cv::Mat frame_image(const sim::RgbImage& rgb, const sim::CameraIntrinsics& cam) {
+  cv::Mat img(cam.height, cam.width, CV_8UC3);
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const Eigen::Index p = static_cast<Eigen::Index>(v) * cam.width + u;
+      img.at<cv::Vec3b>(v, u) = cv::Vec3b(rgb(p, 2), rgb(p, 1), rgb(p, 0));
+    }
+  return img;
+}
+
+// A table-frame point in a camera's image (camera_from_table, OpenCV axes); nullopt behind it.
+std::optional<cv::Point> project(const Vec3& p, const Eigen::Isometry3d& camera_from_table,
+                                 const sim::CameraIntrinsics& cam) {
+  const Eigen::Vector3d c = camera_from_table * p.cast<double>();
+  if (c.z() <= 1e-6) return std::nullopt;
+  return cv::Point(static_cast<int>(std::lround(cam.fx * c.x() / c.z() + cam.cx)),
+                   static_cast<int>(std::lround(cam.fy * c.y() / c.z() + cam.cy)));
+}
+
+// A colour per node, far apart in hue; grey for segments without a node.
+cv::Scalar node_colour(int node) {
+  if (node < 0) return cv::Scalar(150, 150, 150);
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar((node * 47) % 180, 200, 255)), out;
+  cv::cvtColor(hsv, out, cv::COLOR_HSV2BGR);
+  const cv::Vec3b v = out.at<cv::Vec3b>(0, 0);
+  return cv::Scalar(v[0], v[1], v[2]);
+}
+
+// node_of (segments): the node of each segment, -1 none. Tints each segment's pixels in its
+// node's colour (the same object the same colour in both frames); outlines segment `outline`.
+void draw_segments(cv::Mat& img, const std::vector<graph::Segment>& segments,
+                   const std::vector<int>& node_of, const Eigen::Isometry3d& camera_from_table,
+                   const sim::CameraIntrinsics& cam, int outline, cv::Scalar outline_colour) {
+  cv::Mat tint = img.clone();
+  std::vector<cv::Point> hull;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    std::vector<cv::Point> px;
+    for (Index r = 0; r < segments[k].points.rows(); ++r)
+      if (const auto q = project(segments[k].points.row(r).transpose(), camera_from_table, cam))
+        px.push_back(*q);
+    for (const cv::Point& q : px) cv::circle(tint, q, 1, node_colour(node_of[k]), cv::FILLED);
+    if (static_cast<int>(k) == outline && px.size() >= 3) cv::convexHull(px, hull);
+  }
+  cv::addWeighted(tint, 0.4, img, 0.6, 0, img);
+  if (!hull.empty()) cv::polylines(img, hull, true, outline_colour, 2, cv::LINE_AA);
+}
+
+// (segments) the node of each current (or target) segment of a perception, -1 when unmatched.
+std::vector<int> nodes_of_segments(const Perceived& per, std::size_t segments, bool target) {
+  std::vector<int> out(segments, -1);
+  const std::vector<int>& seg = target ? per.graph.target_segment : per.graph.current_segment;
+  for (std::size_t i = 0; i < seg.size(); ++i)
+    if (seg[i] >= 0 && static_cast<std::size_t>(seg[i]) < segments)
+      out[static_cast<std::size_t>(seg[i])] = static_cast<int>(i);
+  return out;
+}
+
+std::string frame_caption(const FrameAction& a) {
+  const Decision& d = a.decision;
+  char line[320];
+  if (d.stop)
+    std::snprintf(line, sizeof line, "decision %d: stop (%s); %d of %d moves left",
+                  a.decision_index, d.reason.c_str(), a.horizon_left, a.horizon);
+  else if (d.node < 0)
+    std::snprintf(line, sizeof line, "decision %d: no action (%s)", a.decision_index,
+                  d.reason.c_str());
+  else
+    std::snprintf(line, sizeof line,
+                  "decision %d: node %d, %s move, delta (%+.3f, %+.3f, %+.3f) m (table frame), "
+                  "goal score %.2f, %d of %d moves left, %.3f s",
+                  a.decision_index, d.node, d.to_goal ? "goal" : "storage", d.delta.x(),
+                  d.delta.y(), d.delta.z(), d.goal_score, a.horizon_left, a.horizon,
+                  d.timing.total);
+  return line;
+}
+
+}  // namespace
+
+void write_frame_action_picture(const FrameAction& a, const FrameTarget& t,
+                                const std::string& path) {
+  const Decision& d = a.decision;
+  const Perceived& per = a.perceived;
+  const bool move = !d.stop && d.node >= 0 && d.node < per.num_nodes();
+  const auto node = static_cast<std::size_t>(move ? d.node : 0);
+  cv::Mat now = frame_image(a.rgb, a.camera);
+  draw_segments(now, per.current_segments,
+                nodes_of_segments(per, per.current_segments.size(), false), a.camera_from_table,
+                a.camera, move ? per.graph.current_segment[node] : -1, kInk);
+  const Eigen::Isometry3d target_camera = t.table_from_camera.inverse();
+  cv::Mat target = frame_image(t.rgb, t.camera);
+  draw_segments(target, t.perceived.segments,
+                nodes_of_segments(per, t.perceived.segments.size(), true), target_camera, t.camera,
+                move ? per.graph.target_segment[node] : -1, kInk);
+  if (move) {
+    const Vec3 p = per.graph.nodes.block<1, 3>(d.node, 0).transpose();
+    for (Index m = 0; m < d.placement_points.rows(); ++m)
+      if (const auto q =
+              project(d.placement_points.row(m).transpose(), a.camera_from_table, a.camera))
+        cv::circle(now, *q, 3, cv::Scalar(0, 220, 255), cv::FILLED, cv::LINE_AA);
+    const auto from = project(p, a.camera_from_table, a.camera);
+    const auto to = project(Vec3(p + d.delta), a.camera_from_table, a.camera);
+    if (from && to) {
+      const double len = std::max(1.0, cv::norm(*to - *from));
+      cv::arrowedLine(now, *from, *to, d.to_goal ? kGoal : kStorage, 3, cv::LINE_AA, 0,
+                      std::min(0.3, 14.0 / len));
+    }
+  }
+  const int title = 26, gap = 10, foot = 56;
+  const int width = now.cols + gap + target.cols;
+  const int height = title + std::max(now.rows, target.rows) + foot;
+  cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  now.copyTo(img(cv::Rect(0, title, now.cols, now.rows)));
+  target.copyTo(img(cv::Rect(now.cols + gap, title, target.cols, target.rows)));
+  text(img, "current frame: segments tinted by node, chosen object (outline), move", {6, 18}, 0.5);
+  text(img, "target frame: the same nodes' tints, the object's target (outline)",
+       {now.cols + gap + 6, 18}, 0.5);
+  const int ly = title + std::max(now.rows, target.rows) + 22;
+  text(img, frame_caption(a), {6, ly}, 0.45);
+  const cv::Point key(6, ly + 22);
+  cv::arrowedLine(img, key, key + cv::Point(36, 0), kGoal, 2, cv::LINE_AA);
+  text(img, "goal move", key + cv::Point(44, 5), 0.45);
+  cv::arrowedLine(img, key + cv::Point(140, 0), key + cv::Point(176, 0), kStorage, 2, cv::LINE_AA);
+  text(img, "storage move; yellow dots: placement points (Algorithm 1 lines 34-38)",
+       key + cv::Point(184, 5), 0.45);
   save(path, img);
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "plan/episode.h"
+#include "plan/frame_session.h"
 #include "sim/camera.h"
 
 namespace nerp::plan {
@@ -36,6 +37,15 @@ void write_step_picture(const StepPicture& picture, const std::string& path);
 void write_episode_picture(const sim::SceneSpec& scene,
                            const std::vector<Eigen::Isometry3d>& final_poses,
                            const EpisodeResult& result, const std::string& path);
+
+// action.png of a decision from camera frames (`nerp plan --current --target`): the current
+// frame (left) with every segment tinted in its own colour, the chosen object outlined, the move
+// as an arrow to its destination (green goal, orange storage) and the cost map's placement
+// points, all projected with the frame's camera; the target frame (right) with its segments and
+// the chosen node's target segment outlined; a caption with the decision.
+// throws: nerp::Error naming the file when it cannot be written.
+void write_frame_action_picture(const FrameAction& action, const FrameTarget& target,
+                                const std::string& path);
 
 // (K) the World poses of a scene's objects (World id k + 1).
 std::vector<Eigen::Isometry3d> object_poses(const sim::World& world, int num_objects);

@@ -79,7 +79,16 @@ struct Decision {
   double rollout_error = -1;           // e at the end of the chosen rollout, -1 when not planned
   int rollouts = 0;
   int rollout_steps = 0;  // length of the chosen rollout (imagined steps)
-  std::string reason;     // why there is no action (stop, or every proposal rejected)
+  // The chosen rollout's steps after the first (the planner's imagined rest of the plan); empty
+  // for baselines and fallbacks.
+  struct ImaginedStep {
+    int node = -1;
+    Vec3 delta = Vec3::Zero();  // table frame
+    double goal_score = -1;     // r_Psi of the step's δ, -1 when not scored
+    double error = 0;           // e after it
+  };
+  std::vector<ImaginedStep> imagined;
+  std::string reason;  // why there is no action (stop, or every proposal rejected)
   // A storage move from the planner's storage search instead of a δ-proposal: found after the
   // rollouts found none (planner.storage_fallback), or the winning rollout's first step
   // (planner.rollout_storage; proposals is then that one move); `reason` then says which.

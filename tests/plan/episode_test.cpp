@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "plan/nerp_planner.h"
 #include "plan/teleport_executor.h"
@@ -261,6 +263,82 @@ TEST(Episode, FailedMovesAreShownUntilAMoveSucceeds) {
   const FailedMove& f = policy.seen[2][0];
   EXPECT_LT((f.from - policy.tried[1]).norm(), 1e-6f);
   EXPECT_LT((f.to - f.from - r.steps[1].decision.delta).norm(), 1e-6f);
+}
+
+// perception.table estimated: the planner works in the table frame perceived in the target
+// view (a few millimetres and a fraction of a degree off the true one), its extents are the
+// camera's view of the table, the executor gets the move in the world frame, and the
+// failed-move memory stays in the planner's frame.
+TEST(Episode, EstimatedTableFrameCarriesThePlanIntoTheWorld) {
+  const sim::SceneSpec scene =
+      test::make_scene({{-0.1, 0.0, 0.0}, {0.1, 0.0, 0.0}}, {{0.1, 0.0, 0.0}, {-0.1, 0.0, 0.0}});
+  test::ScriptedModel model;
+  test::GeometricCollision collision(0.015f);
+  PlannerConfig cfg;
+  cfg.n_rollouts = 8;
+  cfg.stop_tolerance = 0.01;
+  NerpPlanner planner(cfg, model, &collision);
+  TeleportExecutor teleport;
+  EpisodeParams p = quick_params();
+  p.perception.segmentation.method = graph::SegmentationMethod::kPcl;
+  p.perception.alignment = AlignmentMethod::kFeatures;
+  p.perception.table = TableSource::kEstimated;
+  Rng rng(1);
+  std::vector<Vec3> world_deltas;
+  const EpisodeResult r = run_episode(
+      scene, test::test_camera(), planner, teleport, p, rng,
+      [&](const EpisodeStep& st, const Perceived* per, const sim::World& world) {
+        ASSERT_NE(per, nullptr);
+        // The observer sees the nodes and the move in the world frame: after the step an
+        // object stands where p_t + δ says.
+        if (st.decision.node < 0 || !st.execution.ok) return;
+        const Vec3 p_t = per->graph.nodes.block<1, 3>(st.decision.node, 0).transpose();
+        const Eigen::Vector2d to = (p_t + st.decision.delta).head<2>().cast<double>();
+        double nearest = 1e9;
+        for (int k = 0; k < scene.size(); ++k)
+          nearest = std::min(nearest, (world.pose(k + 1).translation().head<2>() - to).norm());
+        EXPECT_LT(nearest, 0.02) << "no object where the move went: not in the world frame";
+        world_deltas.push_back(st.decision.delta);
+      });
+  EXPECT_TRUE(r.stopped_by_policy) << r.end_reason;
+  EXPECT_TRUE(r.success[1]) << "max error " << r.max_error;
+  EXPECT_GE(r.actions, 3);
+  EXPECT_GT(r.table.inliers, 0);
+  EXPECT_GE(r.table_extent_error, 0);
+  const Eigen::Isometry3d& f = r.table.frame_from_table;
+  EXPECT_LT(std::abs(f.translation().z()), 0.003);
+  EXPECT_GT(f.linear().col(2).z(), std::cos(M_PI / 180));
+  // The true table frame gives the same plan up to the estimate's small rotation and offset.
+  EpisodeParams t = p;
+  t.perception.table = TableSource::kTrue;
+  Rng rng_true(1);
+  const EpisodeResult rt = run_episode(scene, test::test_camera(), planner, teleport, t, rng_true);
+  EXPECT_EQ(rt.table_extent_error, -1);
+  EXPECT_EQ(rt.table.inliers, 0);
+  ASSERT_FALSE(rt.steps.empty());
+  ASSERT_FALSE(world_deltas.empty());
+  EXPECT_LT((world_deltas[0] - rt.steps[0].decision.delta).head<2>().norm(), 0.01f);
+}
+
+TEST(Episode, FailedMovesStayInThePlannersFrameWithAnEstimatedTable) {
+  PerceivedToGoal policy;
+  Flaky ex;
+  EpisodeParams p = quick_params();
+  p.horizon = HorizonMode::kObjectsPlusOne;
+  p.perception.table = TableSource::kEstimated;
+  Rng rng(0);
+  const EpisodeResult r = run_episode(free_goals(), test::test_camera(), policy, ex, p, rng);
+  ASSERT_GE(policy.seen.size(), 3u);
+  ASSERT_EQ(policy.seen[2].size(), 1u);
+  const FailedMove& f = policy.seen[2][0];
+  EXPECT_LT((f.from - policy.tried[1]).norm(), 1e-6f);  // the planner's own p_t
+  // The step records the move in the world frame: the planner's δ rotated by the estimate.
+  const Vec3 planned = f.to - f.from;
+  const Vec3 world = r.steps[1].decision.delta;
+  EXPECT_NEAR(planned.norm(), world.norm(), 1e-5f);
+  const Vec3 back =
+      (r.table.frame_from_table.linear().transpose() * world.cast<double>()).cast<float>();
+  EXPECT_LT((back - planned).norm(), 1e-5f);
 }
 
 }  // namespace

@@ -5,9 +5,17 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
 #include "core/config.h"
+#include "core/error.h"
 #include "core/log.h"
 #include "core/stats.h"
+#include "plan/frame_session.h"
+#include "plan/plan_pictures.h"
 #include "plan/plan_run.h"
 #include "plan/plan_settings.h"
 #include "subcommands.h"
@@ -32,6 +40,7 @@ const char* kSceneHelp =
 
 struct Args {
   std::string model, collision, data, scene, out, config, executor;
+  std::string current, target, state, last_execution = "none";
   long long problem = 0;
   long long seed = -1;
   bool force = false, no_pictures = false, quiet = false;
@@ -89,6 +98,70 @@ void run_plan(const Args& a) {
   print_result(r, st.episode.thresholds, a.out);
 }
 
+// One decision from two camera frames (docs/design.md §15): action.json (+ action.png) in
+// --out, the session carried in --state.
+void run_frame_plan(const Args& a) {
+  namespace fs = std::filesystem;
+  NERP_CHECK(!a.target.empty(),
+             "--current needs --target FRAME (a frame folder of how the table should look)");
+  NERP_CHECK(a.data.empty() && a.scene.empty(),
+             "--current/--target plan from camera frames; --data and --scene are for simulated "
+             "problems: give one or the other");
+  NERP_CHECK(a.executor.empty(),
+             "--executor: planning from frames hands the action to your robot; there is no "
+             "executor to choose");
+  const plan::LastExecution last = plan::parse_last_execution(a.last_execution, "--last-execution");
+  if (fs::exists(a.out)) {
+    NERP_CHECK(fs::is_directory(a.out), "--out " + a.out + ": exists and is not a folder");
+    NERP_CHECK(a.force || !fs::exists(fs::path(a.out) / "action.json"),
+               "--out " + a.out +
+                   ": holds an action.json already; choose another folder (one per step), or "
+                   "pass --force to replace it");
+  }
+  Config resolved;
+  std::vector<std::string> ov = a.overrides;
+  if (a.seed >= 0) ov.push_back("seed=" + std::to_string(a.seed));
+  plan::PlanSettings st = plan::PlanSettings::load(a.config, ov, &resolved);
+  plan::SessionState state;
+  state.seed = st.seed;
+  if (!a.state.empty() && fs::exists(a.state)) {
+    const nlohmann::json j = nlohmann::json::parse(read_file(a.state), nullptr, false);
+    NERP_CHECK(!j.is_discarded(), a.state +
+                                      ": not JSON (a session state written by nerp plan "
+                                      "--state)");
+    state = plan::SessionState::from_json(j, a.state);
+  }
+  const sim::CameraFrame target_frame = sim::read_frame_folder(a.target);
+  const sim::CameraFrame current_frame = sim::read_frame_folder(a.current);
+  plan::FramePlanner planner(a.model, a.collision, st);
+  const plan::FrameTarget target = planner.perceive_target(target_frame, a.target, state.table);
+  if (!state.table) state.table = target.table;
+  const plan::FrameAction action = planner.decide(target, current_frame, a.current, state, last);
+
+  fs::create_directories(a.out);
+  nlohmann::json j = plan::action_to_json(action, target, planner.model_hashes());
+  j["seed"] = state.seed;
+  j["frames"] = {{"current", a.current}, {"target", a.target}};
+  atomic_write((fs::path(a.out) / "action.json").string(), j.dump(2) + "\n");
+  if (!a.no_pictures)
+    plan::write_frame_action_picture(action, target, (fs::path(a.out) / "action.png").string());
+  if (!a.state.empty()) atomic_write(a.state, state.to_json().dump(2) + "\n");
+  const plan::Decision& d = action.decision;
+  if (d.stop || d.node < 0) {
+    std::printf("decision %d: %s (%s) -> %s/action.json\n", action.decision_index,
+                d.stop ? "stop" : "no action", d.reason.c_str(), a.out.c_str());
+    return;
+  }
+  const std::string frame = action.base_from_table ? "base" : "camera";
+  const nlohmann::json& delta = j["delta"][frame];
+  std::printf(
+      "decision %d: move node %d (%s move, goal score %.2f) by (%+.3f, %+.3f, %+.3f) m in the %s "
+      "frame; %d of %d moves left; %.3f s -> %s/action.json\n",
+      action.decision_index, d.node, d.to_goal ? "goal" : "storage", d.goal_score,
+      delta[0].get<double>(), delta[1].get<double>(), delta[2].get<double>(), frame.c_str(),
+      action.horizon_left, action.horizon, d.timing.total, a.out.c_str());
+}
+
 }  // namespace
 
 void register_plan(CLI::App& app) {
@@ -105,6 +178,18 @@ void register_plan(CLI::App& app) {
       "also frames/step-NN-MMM.png (the arm from the scene camera) and plan.avi.");
   c->add_option("--model", a->model, "Core-model run folder (config.yaml + model.safetensors)")
       ->required();
+  c->add_option("--current", a->current,
+                "Plan from camera frames: the current frame folder (color.png, 16-bit depth.png, "
+                "camera.json with fx fy cx cy depth_scale and optionally T_base_camera); makes "
+                "one decision and writes action.json + action.png into --out");
+  c->add_option("--target", a->target, "With --current: the target frame folder");
+  c->add_option("--state", a->state,
+                "With --current: session state file (JSON), read if it exists and written back: "
+                "the horizon left, the failed-move memory, the table, the pending action");
+  c->add_option("--last-execution", a->last_execution,
+                "With --current and --state: how the last action went on the robot")
+      ->check(CLI::IsMember({"ok", "failed", "none"}))
+      ->capture_default_str();
   c->add_option("--collision", a->collision,
                 "Collision-net run folder (config.yaml + model.safetensors)");
   c->add_option("--data", a->data, "Dataset folder (nerp datagen); views use its camera");
@@ -128,7 +213,12 @@ void register_plan(CLI::App& app) {
                 "Config overrides key.sub=value, e.g. planner.n_rollouts=8 episode.horizon=k+1");
   c->callback([a] {
     if (a->quiet) logging::set_level(logging::Level::kWarn);
-    run_plan(*a);
+    NERP_CHECK(a->current.empty() == a->target.empty() || !a->current.empty(),
+               "--target needs --current FRAME (plan one decision from the two frames)");
+    if (!a->current.empty())
+      run_frame_plan(*a);
+    else
+      run_plan(*a);
   });
 }
 

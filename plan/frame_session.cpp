@@ -1,0 +1,410 @@
+#include "plan/frame_session.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/runtime.h"
+#include "plan/model_bundle.h"
+
+namespace nerp::plan {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+bool needs_ids(const PerceptionParams& p) {
+  return p.segmentation.method == graph::SegmentationMethod::kOracle ||
+         p.alignment == AlignmentMethod::kOracle;
+}
+
+json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+json matrix16(const Eigen::Isometry3d& t) {  // row-major, as camera.json's T_base_camera
+  json out = json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) out.push_back(t.matrix()(r, c));
+  return out;
+}
+
+// A position p (table frame) in every frame the action is reported in.
+json position(const Vec3& p, const FrameAction& a) {
+  const Eigen::Vector3d t = p.cast<double>();
+  json j = {{"table", vec(t)}, {"camera", vec(a.camera_from_table * t)}};
+  if (a.base_from_table) j["base"] = vec(*a.base_from_table * t);
+  return j;
+}
+
+// A translation δ (table frame) in every frame.
+json translation(const Vec3& d, const FrameAction& a) {
+  const Eigen::Vector3d t = d.cast<double>();
+  json j = {{"table", vec(t)}, {"camera", vec(a.camera_from_table.linear() * t)}};
+  if (a.base_from_table) j["base"] = vec(a.base_from_table->linear() * t);
+  return j;
+}
+
+json failed_move_json(const FailedMove& m) {
+  return {{"from", vec(m.from.cast<double>())}, {"to", vec(m.to.cast<double>())}};
+}
+
+Vec3 vec3_at(const json& j, const std::string& what) {
+  NERP_CHECK(j.is_array() && j.size() == 3, what + ": expected [x, y, z]");
+  Vec3 v;
+  for (int k = 0; k < 3; ++k) {
+    NERP_CHECK(j[static_cast<std::size_t>(k)].is_number(), what + ": expected numbers");
+    v(k) = j[static_cast<std::size_t>(k)].get<float>();
+    NERP_CHECK(std::isfinite(v(k)), what + ": expected finite numbers");
+  }
+  return v;
+}
+
+FailedMove failed_move_at(const json& j, const std::string& what) {
+  NERP_CHECK(j.is_object() && j.contains("from") && j.contains("to"),
+             what + ": expected {\"from\": [x, y, z], \"to\": [x, y, z]}");
+  return {vec3_at(j["from"], what + ".from"), vec3_at(j["to"], what + ".to")};
+}
+
+// The state's integer `key` (>= lo).
+int int_at(const json& j, const char* key, int lo, const std::string& what) {
+  NERP_CHECK(j.contains(key) && j[key].is_number_integer(),
+             what + ": key '" + key + "': expected an integer");
+  const auto v = j[key].get<std::int64_t>();
+  NERP_CHECK(v >= lo && v <= 1000000,
+             what + ": key '" + key + "': " + std::to_string(v) + " is out of range");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+graph::ObservedCloud frame_cloud(const sim::CameraFrame& frame) {
+  sim::RgbdFrame rgbd = frame.to_rgbd();
+  rgbd.camera_pose = Eigen::Isometry3d::Identity();  // the camera's own frame
+  const sim::PointCloud pc = sim::frame_to_cloud(rgbd, /*include_table=*/true);
+  graph::ObservedCloud out;
+  out.points = pc.points;
+  out.rgb = pc.rgb.cast<float>() / 255.0f;
+  return out;
+}
+
+sim::CameraFrame decimated(const sim::CameraFrame& f, int stride) {
+  NERP_CHECK(stride >= 1, "decimated: stride must be >= 1, got " + std::to_string(stride));
+  if (stride == 1) return f;
+  sim::CameraFrame out = f;
+  const int w = f.intrinsics.width, h = f.intrinsics.height;
+  const int ws = (w + stride - 1) / stride, hs = (h + stride - 1) / stride;
+  out.intrinsics.width = ws;
+  out.intrinsics.height = hs;
+  out.intrinsics.fx = f.intrinsics.fx / stride;
+  out.intrinsics.fy = f.intrinsics.fy / stride;
+  out.intrinsics.cx = f.intrinsics.cx / stride;
+  out.intrinsics.cy = f.intrinsics.cy / stride;
+  out.depth.resize(hs, ws);
+  out.rgb.resize(static_cast<Index>(hs) * ws, 3);
+  for (int v = 0; v < hs; ++v)
+    for (int u = 0; u < ws; ++u) {
+      out.depth(v, u) = f.depth(v * stride, u * stride);
+      out.rgb.row(static_cast<Index>(v) * ws + u) =
+          f.rgb.row(static_cast<Index>(v) * stride * w + static_cast<Index>(u) * stride);
+    }
+  return out;
+}
+
+LastExecution parse_last_execution(const std::string& name, const std::string& what) {
+  if (name == "none") return LastExecution::kNone;
+  if (name == "ok") return LastExecution::kOk;
+  if (name == "failed") return LastExecution::kFailed;
+  throw Error(what + ": '" + name + "': expected ok, failed or none");
+}
+
+json SessionState::to_json() const {
+  json j;
+  j["format"] = "nerp-session-state/1";
+  j["seed"] = seed;
+  j["decisions"] = decisions;
+  j["horizon"] = horizon;
+  j["horizon_left"] = horizon_left;
+  j["actions"] = actions;
+  j["failed_in_row"] = failed_in_row;
+  j["pending"] = pending ? failed_move_json(*pending) : json();
+  j["failed_moves"] = json::array();
+  for (const FailedMove& m : failed_moves) j["failed_moves"].push_back(failed_move_json(m));
+  if (table)
+    j["table"] = {{"size_x", table->spec.size_x},
+                  {"size_y", table->spec.size_y},
+                  {"inliers", table->inliers},
+                  {"T_camera_table", matrix16(table->frame_from_table)}};
+  return j;
+}
+
+SessionState SessionState::from_json(const json& j, const std::string& what) {
+  NERP_CHECK(j.is_object() && j.value("format", std::string()) == "nerp-session-state/1",
+             what + ": not a nerp session state (expected \"format\": \"nerp-session-state/1\")");
+  SessionState s;
+  NERP_CHECK(j.contains("seed") && j["seed"].is_number_unsigned(),
+             what + ": key 'seed': expected an unsigned integer");
+  s.seed = j["seed"].get<std::uint64_t>();
+  s.decisions = int_at(j, "decisions", 0, what);
+  s.horizon = int_at(j, "horizon", -1, what);
+  s.horizon_left = int_at(j, "horizon_left", -1000000, what);
+  s.actions = int_at(j, "actions", 0, what);
+  s.failed_in_row = int_at(j, "failed_in_row", 0, what);
+  if (j.contains("pending") && !j["pending"].is_null())
+    s.pending = failed_move_at(j["pending"], what + ": pending");
+  NERP_CHECK(j.contains("failed_moves") && j["failed_moves"].is_array(),
+             what + ": key 'failed_moves': expected a list");
+  for (std::size_t k = 0; k < j["failed_moves"].size(); ++k)
+    s.failed_moves.push_back(
+        failed_move_at(j["failed_moves"][k], what + ": failed_moves[" + std::to_string(k) + "]"));
+  if (j.contains("table")) {
+    const json& t = j["table"];
+    const std::string tw = what + ": table";
+    NERP_CHECK(t.is_object() && t.contains("size_x") && t["size_x"].is_number() &&
+                   t.contains("size_y") && t["size_y"].is_number() &&
+                   t.contains("T_camera_table") && t["T_camera_table"].is_array() &&
+                   t["T_camera_table"].size() == 16,
+               tw + ": expected size_x, size_y and T_camera_table (16 numbers)");
+    PerceivedTable table;
+    table.spec.size_x = t["size_x"].get<double>();
+    table.spec.size_y = t["size_y"].get<double>();
+    table.inliers = t.value("inliers", 0);
+    Eigen::Matrix4d m;
+    for (int k = 0; k < 16; ++k) {
+      NERP_CHECK(t["T_camera_table"][static_cast<std::size_t>(k)].is_number(),
+                 tw + ".T_camera_table: expected numbers");
+      m(k / 4, k % 4) = t["T_camera_table"][static_cast<std::size_t>(k)].get<double>();
+    }
+    const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+    NERP_CHECK(m.allFinite() && (r * r.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-4 &&
+                   std::abs(r.determinant() - 1) < 1e-4 &&
+                   m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)),
+               tw + ".T_camera_table: not a rigid transform");
+    table.spec.validate();
+    table.frame_from_table.matrix() = m;
+    s.table = table;
+  }
+  return s;
+}
+
+FramePlanner::FramePlanner(const std::string& model, const std::string& collision,
+                           PlanSettings settings)
+    : settings_(std::move(settings)) {
+  const PerceptionParams& per = settings_.episode.perception;
+  NERP_CHECK(!needs_ids(per),
+             "planning from camera frames: episode.perception.segmentation.method and "
+             "episode.perception.alignment must not be oracle (frames carry no instance ids); "
+             "use pcl and features");
+  const bool use_net = settings_.planner.collision == CollisionMode::kNet;
+  NERP_CHECK(!use_net || !collision.empty(),
+             "--collision RUN is required (a collision-net folder), or planner.collision=none");
+  configure_runtime(settings_.planner.threads);
+  models_ = ModelBundle::load(model, use_net ? collision : "", settings_.planner.collision_points);
+  planner_ = std::make_unique<NerpPlanner>(settings_.planner, models_->planner_model(),
+                                           models_->collision_model());
+  hashes_["core"] = model_folder_hash(model);
+  if (use_net) hashes_["collision"] = model_folder_hash(collision);
+}
+
+FramePlanner::~FramePlanner() = default;
+
+int FramePlanner::stride_for(const sim::CameraFrame& frame) const {
+  const double planning_width =
+      settings_.episode.view.camera.width * settings_.episode.view.render_scale;
+  return std::max(1, static_cast<int>(std::lround(frame.intrinsics.width / planning_width)));
+}
+
+FrameTarget FramePlanner::perceive_target(const sim::CameraFrame& full, const std::string& what,
+                                          const std::optional<PerceivedTable>& table) const {
+  const sim::CameraFrame target = decimated(full, stride_for(full));
+  const graph::ObservedCloud cloud = frame_cloud(target);
+  FrameTarget t;
+  if (table) {
+    t.table = *table;
+  } else {
+    std::optional<Eigen::Vector3d> up;  // the base's z seen from the camera
+    if (target.base_from_camera)
+      up = target.base_from_camera->linear().transpose() * Eigen::Vector3d::UnitZ();
+    t.table = perceive_table(cloud, up, settings_.episode.perception, what);
+  }
+  t.table_from_camera = t.table.frame_from_table.inverse();
+  if (target.base_from_camera)
+    t.base_from_table = *target.base_from_camera * t.table.frame_from_table;
+  const ViewGeometry view{target.intrinsics, t.table_from_camera};
+  t.perceived = plan::perceive_target(graph::transformed(cloud, t.table_from_camera),
+                                      settings_.episode.perception, &view);
+  t.camera = full.intrinsics;  // pictures are drawn at the frame's own resolution
+  t.rgb = full.rgb;
+  return t;
+}
+
+FrameAction FramePlanner::decide(const FrameTarget& target, const sim::CameraFrame& current,
+                                 const std::string& what, SessionState& state, LastExecution last) {
+  // The last action's result (Algorithm 1 line 33; a failure gives the horizon back).
+  if (state.pending) {
+    NERP_CHECK(last != LastExecution::kNone,
+               what + ": decision " + std::to_string(state.decisions - 1) +
+                   " handed out an action that has no report; say how it went (last execution "
+                   "ok or failed)");
+    if (last == LastExecution::kOk) {
+      state.horizon_left -= 1;
+      state.failed_in_row = 0;
+      state.failed_moves.clear();  // the scene changed: what failed may fit now
+    } else {
+      state.failed_moves.push_back(*state.pending);
+      state.failed_in_row += 1;
+    }
+    state.actions += 1;
+    state.pending.reset();
+  } else {
+    NERP_CHECK(last == LastExecution::kNone,
+               what +
+                   ": a last execution was reported, but no action is pending (the session "
+                   "is new, or its last decision was a stop or found no action)");
+  }
+
+  // The current frame in the table frame.
+  NERP_CHECK(target.base_from_table.has_value() == current.base_from_camera.has_value(),
+             what + ": the target frame " +
+                 (target.base_from_table ? "has T_base_camera and the current frame has not"
+                                         : "has no T_base_camera and the current frame has") +
+                 "; give it in both (a moving camera) or in neither (a fixed camera)");
+  FrameAction a;
+  a.top_band = settings_.episode.perception.node_position.top_band;
+  a.camera = current.intrinsics;
+  a.rgb = current.rgb;
+  const sim::CameraFrame seen = decimated(current, stride_for(current));
+  const Eigen::Isometry3d table_from_camera =
+      target.base_from_table ? target.base_from_table->inverse() * *current.base_from_camera
+                             : target.table_from_camera;
+  a.camera_from_table = table_from_camera.inverse();
+  if (target.base_from_table) a.base_from_table = target.base_from_table;
+  const auto t0 = Clock::now();
+  const ViewGeometry view{seen.intrinsics, table_from_camera};
+  a.perceived = perceive(graph::transformed(frame_cloud(seen), table_from_camera), target.perceived,
+                         settings_.episode.perception, &view);
+  const double perception_s = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  // The budget, from the first view (Algorithm 1 lines 2-3).
+  if (state.horizon < 0) {
+    const auto k = static_cast<int>(a.perceived.current_segments.size());
+    state.horizon = settings_.episode.horizon == HorizonMode::kTwiceObjects ? 2 * k : k + 1;
+    state.horizon_left = state.horizon;
+  }
+  a.horizon = state.horizon;
+  a.horizon_left = state.horizon_left;
+  a.decision_index = state.decisions;
+  state.decisions += 1;
+
+  auto stop = [&](const std::string& why) {
+    a.decision.stop = true;
+    a.decision.reason = why;
+    a.decision.timing.perception = a.decision.timing.total = perception_s;
+    return a;
+  };
+  if (a.perceived.num_nodes() == 0)
+    return stop("no object perceived that matches one in the target frame");
+  if (state.horizon_left <= 0) return stop("out of budget");
+  if (state.failed_in_row >= settings_.episode.max_failed_executions)
+    return stop(std::to_string(state.failed_in_row) + " failed executions in a row");
+
+  DecisionContext ctx;
+  ctx.perceived = &a.perceived;
+  ctx.table = &target.table.spec;
+  ctx.horizon_left = state.horizon_left;
+  ctx.step = state.actions;
+  ctx.failed_moves = &state.failed_moves;
+  Rng rng = Rng(state.seed).split(static_cast<std::uint64_t>(a.decision_index));
+  a.decision = planner_->decide(ctx, rng);
+  a.decision.timing.perception = perception_s;
+  a.decision.timing.total += perception_s;
+  if (!a.decision.stop && a.decision.node >= 0) {
+    const Vec3 from = a.perceived.graph.nodes.block<1, 3>(a.decision.node, 0).transpose();
+    state.pending = FailedMove{from, from + a.decision.delta};
+  } else if (!a.decision.stop) {
+    state.failed_in_row += 1;  // no action found: a failed step that costs no budget
+  }
+  return a;
+}
+
+json action_to_json(const FrameAction& a, const FrameTarget& target, const json& model_hashes) {
+  const Decision& d = a.decision;
+  json j;
+  j["nerp_version"] = version_string();
+  j["models"] = model_hashes;
+  j["decision"] = a.decision_index;
+  j["status"] = d.stop ? "stop" : d.node < 0 ? "no_action" : "move";
+  j["reason"] = d.reason;
+  j["horizon"] = a.horizon;
+  j["horizon_left"] = a.horizon_left;
+  j["table"] = {{"size_x", target.table.spec.size_x},
+                {"size_y", target.table.spec.size_y},
+                {"T_camera_table", matrix16(a.camera_from_table)}};
+  if (a.base_from_table) j["table"]["T_base_table"] = matrix16(*a.base_from_table);
+
+  const Perceived& per = a.perceived;
+  json nodes = json::array();
+  for (int i = 0; i < per.num_nodes(); ++i) {
+    const Vec3 p_t = per.graph.nodes.block<1, 3>(i, 0).transpose();
+    const Vec3 p_T = per.graph.nodes.block<1, 3>(i, 3).transpose();
+    nodes.push_back({{"node", i},
+                     {"segment", per.graph.current_segment[static_cast<std::size_t>(i)]},
+                     {"target_segment", per.graph.target_segment[static_cast<std::size_t>(i)]},
+                     {"p_t", position(p_t, a)},
+                     {"p_T", position(p_T, a)},
+                     {"error", (p_T - p_t).norm()}});
+  }
+  j["nodes"] = nodes;
+  j["segments"] = {{"current", per.current_segments.size()},
+                   {"target", per.target_segments.size()},
+                   {"unmatched_current", per.alignment.unmatched_current},
+                   {"unmatched_target", per.alignment.unmatched_target}};
+
+  if (!d.stop && d.node >= 0) {
+    const auto seg =
+        static_cast<std::size_t>(per.graph.current_segment[static_cast<std::size_t>(d.node)]);
+    const graph::Segment& s = per.current_segments[seg];
+    const Vec3 p_t = per.graph.nodes.block<1, 3>(d.node, 0).transpose();
+    json points = json::array();  // camera frame
+    const Mat cam = graph::transformed_points(s.points, a.camera_from_table);
+    for (Index r = 0; r < cam.rows(); ++r) points.push_back({cam(r, 0), cam(r, 1), cam(r, 2)});
+    j["object"] = {{"node", d.node},
+                   {"segment", seg},
+                   {"points", s.size()},
+                   {"points_camera", points},
+                   {"position", position(p_t, a)},
+                   {"centroid", position(s.centroid(), a)},
+                   {"top", position(s.top_centroid(a.top_band), a)}};
+    j["move"] = d.to_goal ? "goal" : "storage";
+    j["storage_fallback"] = d.fallback;
+    j["goal_score"] = d.goal_score;
+    j["delta"] = translation(d.delta, a);
+    j["destination"] = position(p_t + d.delta, a);
+    json placements = json::array();
+    for (Index m = 0; m < d.placement_points.rows(); ++m) {
+      json p = position(d.placement_points.row(m).transpose(), a);
+      p["rank"] = m;
+      p["cost"] = d.placement_cost(m);
+      placements.push_back(p);
+    }
+    j["placements"] = placements;
+    json plan = json::array();
+    for (const Decision::ImaginedStep& st : d.imagined)
+      plan.push_back({{"node", st.node},
+                      {"delta", translation(st.delta, a)},
+                      {"goal_score", st.goal_score},
+                      {"error_after", st.error}});
+    j["imagined_plan"] = plan;
+    j["rollout_error"] = d.rollout_error;
+  }
+  j["timing_s"] = {{"perception", d.timing.perception},
+                   {"encoder", d.timing.encoder},
+                   {"proposals", d.timing.proposals},
+                   {"collision", d.timing.collision},
+                   {"goal", d.timing.goal},
+                   {"total", d.timing.total}};
+  return j;
+}
+
+}  // namespace nerp::plan
