@@ -40,20 +40,26 @@ void write_png(const std::string& path, const std::uint8_t* pixels, int rows, in
 
 PngImage read_png(const std::string& path) {
   NERP_CHECK(std::filesystem::is_regular_file(path), path + ": no such file");
+  return decode_png(read_file(path), path);
+}
+
+PngImage decode_png(const std::string& bytes, const std::string& what) {
   cv::Mat img;
   try {
-    img = cv::imread(path, cv::IMREAD_UNCHANGED);
+    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,
+                      const_cast<char*>(bytes.data()));
+    if (!bytes.empty()) img = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    throw Error(path + ": not a readable PNG image (" + e.what() + ")");
+    throw Error(what + ": not a readable PNG image (" + e.what() + ")");
   }
-  NERP_CHECK(!img.empty(), path + ": not a readable PNG image");
+  NERP_CHECK(!img.empty(), what + ": not a readable PNG image");
   PngImage out;
   out.rows = img.rows;
   out.cols = img.cols;
   out.channels = img.channels();
   const int depth = img.depth();
   NERP_CHECK(depth == CV_8U || depth == CV_16U,
-             path + ": " + std::to_string(8 * static_cast<int>(img.elemSize1())) +
+             what + ": " + std::to_string(8 * static_cast<int>(img.elemSize1())) +
                  "-bit samples, expected 8 or 16");
   out.bits = depth == CV_8U ? 8 : 16;
   const std::size_t row =

@@ -33,5 +33,7 @@ struct PngImage {
 // throws: nerp::Error "<path>: no such file", "<path>: not a readable PNG image", or
 //         "<path>: <bits>-bit samples, expected 8 or 16".
 PngImage read_png(const std::string& path);
+// The same from a PNG file's bytes in memory (an upload); `what` names them in errors.
+PngImage decode_png(const std::string& bytes, const std::string& what);
 
 }  // namespace nerp

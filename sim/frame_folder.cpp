@@ -82,15 +82,6 @@ Eigen::Isometry3d read_pose(const json& j, const std::string& file) {
   return pose;
 }
 
-json read_json_file(const std::string& path) {
-  NERP_CHECK(fs::is_regular_file(path), path + ": no such file");
-  try {
-    return json::parse(read_file(path));
-  } catch (const json::parse_error& e) {
-    throw Error(path + ": not valid JSON (" + e.what() + ")");
-  }
-}
-
 void check_size(const PngImage& img, const CameraIntrinsics& c, const std::string& path,
                 const std::string& camera_file) {
   NERP_CHECK(img.cols == c.width && img.rows == c.height,
@@ -101,22 +92,7 @@ void check_size(const PngImage& img, const CameraIntrinsics& c, const std::strin
 
 }  // namespace
 
-RgbdFrame CameraFrame::to_rgbd() const {
-  RgbdFrame f;
-  f.width = intrinsics.width;
-  f.height = intrinsics.height;
-  f.intrinsics = intrinsics;
-  f.camera_pose = base_from_camera.value_or(Eigen::Isometry3d::Identity());
-  f.depth = depth;
-  f.rgb = rgb;
-  f.instance = MatT<std::int32_t>::Constant(depth.rows(), depth.cols(), -1);
-  return f;
-}
-
-CameraFrame read_frame_folder(const std::string& dir) {
-  NERP_CHECK(fs::is_directory(dir), dir + ": not a frame folder (no such directory)");
-  const std::string camera_file = (fs::path(dir) / "camera.json").string();
-  const json j = read_json_file(camera_file);
+CameraFrame camera_of(const nlohmann::json& j, const std::string& camera_file) {
   NERP_CHECK(j.is_object(), camera_file + ": expected a JSON object");
   for (const auto& [key, value] : j.items()) {
     bool known = false;
@@ -145,15 +121,65 @@ CameraFrame read_frame_folder(const std::string& dir) {
                  num(f.depth_scale));
   if (j.contains("T_base_camera"))
     f.base_from_camera = read_pose(j.at("T_base_camera"), camera_file);
+  return f;
+}
 
-  const std::string color_file = (fs::path(dir) / "color.png").string();
-  const PngImage color = read_png(color_file);
+void set_depth(CameraFrame& f, const std::uint16_t* samples, const std::string& depth_file) {
+  const Index n = static_cast<Index>(f.intrinsics.width) * f.intrinsics.height;
+  f.depth.resize(f.intrinsics.height, f.intrinsics.width);
+  Index readings = 0;
+  for (Index p = 0; p < n; ++p) {
+    const std::uint16_t v = samples[p];
+    f.depth.data()[p] = static_cast<float>(v * f.depth_scale);
+    readings += v > 0;
+  }
+  NERP_CHECK(readings > 0, depth_file + ": no depth reading (every pixel is 0)");
+}
+
+RgbdFrame CameraFrame::to_rgbd() const {
+  RgbdFrame f;
+  f.width = intrinsics.width;
+  f.height = intrinsics.height;
+  f.intrinsics = intrinsics;
+  f.camera_pose = base_from_camera.value_or(Eigen::Isometry3d::Identity());
+  f.depth = depth;
+  f.rgb = rgb;
+  f.instance = MatT<std::int32_t>::Constant(depth.rows(), depth.cols(), -1);
+  return f;
+}
+
+CameraFrame read_frame_folder(const std::string& dir) {
+  NERP_CHECK(fs::is_directory(dir), dir + ": not a frame folder (no such directory)");
+  FrameFiles files;
+  files.camera_name = (fs::path(dir) / "camera.json").string();
+  files.color_name = (fs::path(dir) / "color.png").string();
+  files.depth_name = (fs::path(dir) / "depth.png").string();
+  for (const std::string* f : {&files.camera_name, &files.color_name, &files.depth_name})
+    NERP_CHECK(fs::is_regular_file(*f), *f + ": no such file");
+  files.camera_json = read_file(files.camera_name);
+  files.color_png = read_file(files.color_name);
+  files.depth_png = read_file(files.depth_name);
+  return parse_frame(files);
+}
+
+CameraFrame parse_frame(const FrameFiles& files) {
+  const std::string& camera_file = files.camera_name;
+  json j;
+  try {
+    j = json::parse(files.camera_json);
+  } catch (const json::parse_error& e) {
+    throw Error(camera_file + ": not valid JSON (" + e.what() + ")");
+  }
+  NERP_CHECK(j.is_object(), camera_file + ": expected a JSON object");
+  CameraFrame f = camera_of(j, camera_file);
+  const std::string& color_file = files.color_name;
+  const PngImage color = decode_png(files.color_png, color_file);
   NERP_CHECK(color.bits == 8 && (color.channels == 3 || color.channels == 4),
              color_file + ": expected 8-bit RGB, got " + std::to_string(color.bits) + "-bit with " +
                  std::to_string(color.channels) + " channel(s)");
   check_size(color, f.intrinsics, color_file, camera_file);
-  const std::string depth_file = (fs::path(dir) / "depth.png").string();
-  const PngImage depth = read_png(depth_file);
+  const std::string& depth_file = files.depth_name;
+  const PngImage depth = decode_png(files.depth_png, depth_file);
   NERP_CHECK(depth.bits == 16 && depth.channels == 1,
              depth_file + ": expected 16-bit single-channel depth, got " +
                  std::to_string(depth.bits) + "-bit with " + std::to_string(depth.channels) +
@@ -165,14 +191,7 @@ CameraFrame read_frame_folder(const std::string& dir) {
   for (Index p = 0; p < n; ++p)
     for (int c = 0; c < 3; ++c)  // BGR(A) as decoded -> RGB
       f.rgb(p, c) = color.bytes8[static_cast<std::size_t>(p * color.channels + (2 - c))];
-  f.depth.resize(f.intrinsics.height, f.intrinsics.width);
-  Index readings = 0;
-  for (Index p = 0; p < n; ++p) {
-    const std::uint16_t v = depth.samples16[static_cast<std::size_t>(p)];
-    f.depth.data()[p] = static_cast<float>(v * f.depth_scale);
-    readings += v > 0;
-  }
-  NERP_CHECK(readings > 0, depth_file + ": no depth reading (every pixel is 0)");
+  set_depth(f, depth.samples16.data(), depth_file);
   return f;
 }
 

@@ -12,8 +12,11 @@
 // Simulated frames (`nerp render --frames`) go through the same files, so that everything that
 // plans from a real camera can be tested on them; there the base frame is the table frame.
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "sim/camera.h"
 
@@ -39,6 +42,22 @@ struct CameraFrame {
 //         last row 0 0 0 1), an unreadable PNG, a PNG of another bit depth or channel count,
 //         images whose size differs from camera.json's, or a depth image without one reading.
 CameraFrame read_frame_folder(const std::string& dir);
+
+// A frame's three files as bytes (an upload to `nerp serve`), each with the name its errors
+// give (a path, or "request part 'depth'").
+struct FrameFiles {
+  std::string camera_json, color_png, depth_png;
+  std::string camera_name = "camera.json", color_name = "color.png", depth_name = "depth.png";
+};
+// The same checks and errors as read_frame_folder, on bytes in memory.
+CameraFrame parse_frame(const FrameFiles& files);
+
+// camera.json's object -> a frame's intrinsics, depth_scale and pose (no images yet), with
+// read_frame_folder's checks; `camera_file` names it in errors.
+CameraFrame camera_of(const nlohmann::json& camera, const std::string& camera_file);
+// f.depth (H, W) from depth.png's samples (H * W, row-major) x f.depth_scale.
+// throws: nerp::Error "<depth_file>: no depth reading ..." when every sample is 0.
+void set_depth(CameraFrame& f, const std::uint16_t* samples, const std::string& depth_file);
 
 // depth_scale in (0, 0.1]: the quantisation step (0.00025 m ~ an L515's, 0.001 m a D400's).
 struct FrameWriteOptions {

@@ -9,6 +9,11 @@ foreach(lib nerp_core nerp_autograd nerp_nn nerp_graph nerp_sim nerp_train nerp_
     target_compile_definitions(nerp PRIVATE HAVE_${LIBDEF}=1)
   endif()
 endforeach()
+# nerp serve's HTTP edge (tools/cli/serve.cpp) and `nerp bench serve`'s client: Debian's
+# libcpp-httplib-dev, a compiled library whose header must see the same feature macros.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(nerp PRIVATE PkgConfig::HTTPLIB)
 if(CLI11_FOUND)
   target_link_libraries(nerp PRIVATE CLI11::CLI11)
 endif()

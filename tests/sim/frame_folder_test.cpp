@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "core/png.h"
 #include "sim/scene.h"
 #include "support/test_util.h"
@@ -152,6 +153,37 @@ TEST(FrameFolder, BadFramesNameTheFileAndWhatIsWrong) {
   }
   EXPECT_ERROR_HAS(write_frame_folder(dir.file("w"), f, FrameWriteOptions{-1, std::nullopt}),
                    "depth_scale");
+}
+
+// An upload (nerp serve): the same frame from the files' bytes, errors naming the request part.
+TEST(FrameFolder, FramesFromBytesAreTheFolderFramesAndNameTheirParts) {
+  test::ScratchDir dir;
+  FrameWriteOptions o;
+  o.base_from_camera = rendered_frame().camera_pose;
+  write_frame_folder(dir.file("frame"), rendered_frame(), o);
+  FrameFiles files;
+  files.camera_json = read_file(dir.file("frame") + "/camera.json");
+  files.color_png = read_file(dir.file("frame") + "/color.png");
+  files.depth_png = read_file(dir.file("frame") + "/depth.png");
+  files.camera_name = "request part 'camera'";
+  files.color_name = "request part 'color'";
+  files.depth_name = "request part 'depth'";
+  const CameraFrame a = read_frame_folder(dir.file("frame")), b = parse_frame(files);
+  EXPECT_TRUE(a.depth == b.depth);
+  EXPECT_TRUE(a.rgb == b.rgb);
+  EXPECT_TRUE(b.base_from_camera->isApprox(*a.base_from_camera, 0));
+  FrameFiles bad = files;
+  bad.depth_png = "not a png";
+  EXPECT_ERROR_HAS(parse_frame(bad), "request part 'depth'", "not a readable PNG");
+  bad = files;
+  bad.color_png = files.depth_png;
+  EXPECT_ERROR_HAS(parse_frame(bad), "request part 'color'", "expected 8-bit RGB");
+  bad = files;
+  bad.camera_json = "{\"width\": 160";
+  EXPECT_ERROR_HAS(parse_frame(bad), "request part 'camera'", "not valid JSON");
+  bad = files;
+  bad.depth_png.clear();
+  EXPECT_ERROR_HAS(parse_frame(bad), "request part 'depth'");
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   nerp::cli::register_render(app);
   nerp::cli::register_train(app);
   nerp::cli::register_plan(app);
+  nerp::cli::register_serve(app);
   nerp::cli::register_eval(app);
   nerp::cli::register_export(app);
   nerp::cli::register_eval_nets(app);

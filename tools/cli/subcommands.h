@@ -15,6 +15,7 @@ void register_render(CLI::App& app);
 void register_bench_datagen(CLI::App& bench);
 void register_train(CLI::App& app);
 void register_plan(CLI::App& app);
+void register_serve(CLI::App& app);  // tools/cli/serve.cpp
 void register_eval(CLI::App& app);
 void register_export(CLI::App& app);
 void register_eval_nets(CLI::App& app);
