@@ -26,6 +26,17 @@ option(NERP_OPENMP "Use OpenMP so Eigen's GEMM runs on all cores" ON)
 option(NERP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NERP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NERP_FUZZ "Build only core, sim and the libFuzzer targets (clang; tools/fuzz.sh)" OFF)
+option(NERP_PYTHON "Build the Python module nerp (pybind11; python/)" ON)
+if(NERP_SANITIZE)
+  set(NERP_PYTHON OFF)  # an ASan extension module needs the runtime preloaded into Python
+endif()
+if(NERP_PYTHON)
+  # The libraries go into the Python extension module too. -fno-semantic-interposition keeps
+  # GCC inlining and calling our functions directly, as in the position-independent executable
+  # Debian's GCC builds anyway.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 # GCC 12 reports false positives inside its own AVX-512 intrinsics when Eigen's kernels are
@@ -78,4 +89,7 @@ add_subdirectory(tools)
 if(NERP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(NERP_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -93,6 +93,9 @@ DepthNoise DepthNoise::from_config(const Config& s) {
   n.sigma_const = s.get_double("sigma_const", 0, 0, 1);
   n.sigma_quad = s.get_double("sigma_quad", 0, 0, 1);
   n.dropout = s.get_double("dropout", 0, 0, 1);
+  // Read only when given, so that the resolved dumps (and fingerprints) of configs without it
+  // hold.
+  if (s.has("quantisation")) n.quantisation = s.get_double("quantisation", 0, 0, 0.1);
   return n;
 }
 
@@ -192,6 +195,13 @@ RgbdFrame RayCastCamera::render(const World& world, const RenderParams& params,
       }
       z += static_cast<float>((n.sigma_const + n.sigma_quad * z * z) * noise_rng->normal());
       z = std::max(z, 0.0f);
+    }
+  }
+  if (params.noise.quantisation > 0) {
+    const double q = params.noise.quantisation;
+    for (Eigen::Index i = 0; i < f.depth.size(); ++i) {
+      float& z = f.depth.data()[i];
+      if (z > 0) z = static_cast<float>(std::round(z / q) * q);
     }
   }
   return f;

@@ -46,6 +46,9 @@ struct DepthNoise {
   double sigma_const = 0;  // metres
   double sigma_quad = 0;   // metres per metre^2 of depth (structured-light style growth)
   double dropout = 0;      // probability that a pixel returns no depth
+  // Depth rounded to multiples of this after the noise (metres; 0 = none): a camera's depth
+  // image step (0.00025 an L515's, 0.001 a D400's at its default depth unit). Not random.
+  double quantisation = 0;
   bool enabled() const { return sigma_const > 0 || sigma_quad > 0 || dropout > 0; }
 
   // Keys as the fields, each in [0, 1], of a `camera.noise` section (absent: 0, no noise).

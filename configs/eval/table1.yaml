@@ -104,6 +104,13 @@ methods:
     policy: random
     collision: models/default/collision
     settings: {match_planner: true}
+  nerp_table_estimated:      # the table as a robot has it: perceived in the target view (issue 18)
+    label: NeRP (ours), table estimated from the target view
+    policy: nerp
+    paper: nerp
+    model: models/default/core
+    collision: models/default/collision
+    episode_overrides: [perception.table=estimated]
 
 # --- what this evaluation changes in configs/plan/nerp.yaml --------------------------------
 planner:

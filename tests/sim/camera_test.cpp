@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "sim/ray_intersect.h"
+#include "support/test_util.h"
 
 namespace nerp::sim {
 namespace {
@@ -124,6 +125,32 @@ TEST(Camera, DepthNoiseIsSeededAndNeedsRng) {
   EXPECT_EQ(fa.depth, fb.depth);
   const RgbdFrame clean = cam.render(s.world);
   EXPECT_NE(fa.depth, clean.depth);
+}
+
+TEST(Camera, DepthQuantisationRoundsToItsStep) {
+  PrimitiveScene s;
+  const RayCastCamera cam(CameraIntrinsics{}.scaled(0.25),
+                          RayCastCamera::look_at({0.3, 0.3, 0.8}, {0, 0, 0}));
+  RenderParams p;
+  p.noise.quantisation = 0.00025;
+  const RgbdFrame clean = cam.render(s.world), q = cam.render(s.world, p);  // no rng needed
+  double worst = 0;
+  int moved = 0;
+  for (Eigen::Index i = 0; i < q.depth.size(); ++i) {
+    const double z = q.depth.data()[i], c = clean.depth.data()[i];
+    EXPECT_EQ(z > 0, c > 0);
+    if (c <= 0) continue;
+    EXPECT_NEAR(z / 0.00025, std::round(z / 0.00025), 1e-3) << "not on a step: " << z;
+    worst = std::max(worst, std::abs(z - c));
+    moved += z != c;
+  }
+  EXPECT_LE(worst, 0.000125 + 1e-6);
+  EXPECT_GT(moved, 100);
+  EXPECT_DOUBLE_EQ(
+      DepthNoise::from_config(Config::parse("quantisation: 0.001\n", "n.yaml")).quantisation,
+      0.001);
+  EXPECT_ERROR_HAS(DepthNoise::from_config(Config::parse("quantisation: 0.5\n", "n.yaml")),
+                   "n.yaml", "quantisation");
 }
 
 TEST(Camera, RenderSpeed) {

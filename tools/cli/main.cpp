@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   nerp::cli::register_bench_align(*app.get_subcommand("bench"));
   nerp::cli::register_bench_collision(*app.get_subcommand("bench"));
   nerp::cli::register_bench_mppi(*app.get_subcommand("bench"));
+  nerp::cli::register_bench_serve(*app.get_subcommand("bench"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

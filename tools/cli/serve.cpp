@@ -24,10 +24,9 @@
 #include "core/log.h"
 #include "plan/plan_settings.h"
 #include "plan/planning_service.h"
+#include "serve_routes.h"
 #include "sim/frame_folder.h"
 #include "subcommands.h"
-// Last: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen headers included after it.
-#include <httplib.h>
 
 namespace nerp::cli {
 namespace {
@@ -114,7 +113,9 @@ void guarded(httplib::Response& res, F&& f) {
   }
 }
 
-void add_routes(httplib::Server& svr, plan::PlanningService& service) {
+}  // namespace
+
+void add_service_routes(httplib::Server& svr, plan::PlanningService& service) {
   svr.Get("/health", [&](const httplib::Request&, httplib::Response& res) {
     guarded(res, [&] { reply(res, 200, service.health()); });
   });
@@ -128,8 +129,8 @@ void add_routes(httplib::Server& svr, plan::PlanningService& service) {
     guarded(res, [&] {
       const json body = req.is_multipart_form_data() ? json::object() : body_json(req);
       const plan::LastExecution last = request_last(req, body);
-      reply(res, 200, service.step(req.matches[1], request_frame(req, body), last,
-                                   "current frame"));
+      reply(res, 200,
+            service.step(req.matches[1], request_frame(req, body), last, "current frame"));
     });
   });
   svr.Delete(R"(/sessions/([^/]+))", [&](const httplib::Request& req, httplib::Response& res) {
@@ -149,6 +150,8 @@ void add_routes(httplib::Server& svr, plan::PlanningService& service) {
     reply_error(res, res.status, why);
   });
 }
+
+namespace {
 
 void serve(const Args& a) {
   Config resolved;
@@ -174,7 +177,7 @@ void serve(const Args& a) {
   const int threads = a.workers + 2;
   svr.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   svr.set_payload_max_length(static_cast<std::size_t>(a.max_body_mb * 1024 * 1024));
-  add_routes(svr, service);
+  add_service_routes(svr, service);
   int port = a.port;
   if (port == 0)
     port = svr.bind_to_any_port(a.host);

@@ -27,5 +27,7 @@ void register_bench_align(CLI::App& bench);
 void register_bench_collision(CLI::App& bench);
 // Adds `mppi` under the `bench` subcommand (tools/cli/bench_mppi.cpp).
 void register_bench_mppi(CLI::App& bench);
+// Adds `serve` under the `bench` subcommand (tools/cli/bench_serve.cpp).
+void register_bench_serve(CLI::App& bench);
 
 }  // namespace nerp::cli
