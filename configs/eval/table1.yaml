@@ -111,6 +111,14 @@ methods:
     model: models/default/core
     collision: models/default/collision
     episode_overrides: [perception.table=estimated]
+  nerp_depth_noise:          # an L515-like depth image: sigma = 1 mm + 2 mm/m^2, 0.25 mm steps (issue 18)
+    label: NeRP (ours), depth noise 1 mm + 2 mm/m², 0.25 mm steps
+    policy: nerp
+    paper: nerp
+    model: models/default/core
+    collision: models/default/collision
+    episode_overrides: [camera.noise.sigma_const=0.001, camera.noise.sigma_quad=0.002,
+                        camera.noise.quantisation=0.00025]
 
 # --- what this evaluation changes in configs/plan/nerp.yaml --------------------------------
 planner:

@@ -71,10 +71,11 @@ TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
   EXPECT_EQ(c.methods[1].collision, "models/default/collision");  // the shipped model
   EXPECT_EQ(c.problem_sets[0].data, "/data/runs/eval/objects-5");
   const EvalConfig all = EvalConfig::load(config_file("table1"), {});
-  // and NeRP in paper mode, NeRP with the Panda executor, the two matched baselines and NeRP on
-  // the table it estimated
-  EXPECT_EQ(all.methods.size(), 9u);
-  EXPECT_EQ(all.methods.back().episode.perception.table, TableSource::kEstimated);
+  // and NeRP in paper mode, NeRP with the Panda executor, the two matched baselines, NeRP on
+  // the table it estimated and NeRP with a noisy, quantised depth camera
+  EXPECT_EQ(all.methods.size(), 10u);
+  EXPECT_EQ(all.methods[8].episode.perception.table, TableSource::kEstimated);
+  EXPECT_DOUBLE_EQ(all.methods[9].episode.view.render.noise.quantisation, 0.00025);
   EXPECT_EQ(all.methods[1].episode.perception.table, TableSource::kTrue);
   // problems, seeds and only do not change what an episode means; a planner key does.
   EXPECT_EQ(c.fingerprint,
