@@ -69,6 +69,7 @@ if(NERP_OPENMP)
 endif()
 
 set(NERP_VERSION_STRING "${PROJECT_VERSION}")
+include(GNUInstallDirs)
 
 # Each module is one library; its CMakeLists lists what it may depend on (docs/design.md §3).
 if(NERP_FUZZ)
@@ -85,6 +86,7 @@ foreach(module core autograd nn graph sim train plan)
   endif()
 endforeach()
 add_subdirectory(tools)
+include(cmake/install.cmake)
 
 if(NERP_BUILD_TESTS)
   enable_testing()

@@ -2,7 +2,8 @@
 # core/png.cpp only) OpenCV's PNG codec.
 file(GLOB NERP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_core STATIC ${NERP_CORE_SOURCES})
-target_include_directories(nerp_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(nerp_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/nerp>)
 target_link_libraries(nerp_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                                        Threads::Threads)
 if(NERP_OPENMP)

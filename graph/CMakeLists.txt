@@ -3,7 +3,8 @@
 # PRIVATE and users of nerp_graph never compile their headers (docs/design.md §3).
 file(GLOB NERP_GRAPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_graph STATIC ${NERP_GRAPH_SOURCES})
-target_include_directories(nerp_graph PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(nerp_graph PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/nerp>)
 
 # Only the components used: the full PCL config drags in VTK (which needs MPI::MPI_C, hence the
 # C language in the top-level project(), docs/design.md §13) and many more libraries.

@@ -7,7 +7,8 @@ add_library(nerp_plan STATIC ${NERP_PLAN_SOURCES})
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 target_link_libraries(nerp_plan PUBLIC nerp_graph nerp_nn nerp_sim nerp_core
                                 PRIVATE ${OpenCV_LIBS})
-target_include_directories(nerp_plan PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(nerp_plan PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/nerp>)
 target_include_directories(nerp_plan SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # SuiteSparse CHOLMOD factorises the MPPI noise's banded precision matrix (plan/smooth_noise).
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

@@ -21,6 +21,13 @@ add_custom_command(TARGET _nerp POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/nerp/__init__.py
           ${CMAKE_BINARY_DIR}/python/nerp/__init__.py)
 
+# cmake --install: the package into PREFIX/<this>/nerp (Debian's layout for python3 modules;
+# put PREFIX/<this> on PYTHONPATH unless PREFIX is /usr).
+set(NERP_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+    "Where cmake --install puts the Python package nerp, relative to the prefix")
+install(TARGETS _nerp LIBRARY DESTINATION ${NERP_PYTHON_INSTALL_DIR}/nerp)
+install(FILES nerp/__init__.py DESTINATION ${NERP_PYTHON_INSTALL_DIR}/nerp)
+
 if(NERP_BUILD_TESTS)
   add_test(NAME python.pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider

@@ -2,7 +2,8 @@
 # Depends on core; Bullet, HDF5 and OpenCV types stay inside sim/*.cpp (docs/design.md §3).
 file(GLOB NERP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(nerp_sim STATIC ${NERP_SIM_SOURCES})
-target_include_directories(nerp_sim PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(nerp_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/nerp>)
 
 # Debian's BulletConfig.cmake holds relative paths that do not resolve; its pkg-config files are
 # correct. We use the double-precision build ("bullet-float64", which brings
