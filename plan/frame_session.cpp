@@ -7,6 +7,7 @@
 #include "core/log.h"
 #include "core/runtime.h"
 #include "plan/model_bundle.h"
+#include "plan/plan_log.h"
 
 namespace nerp::plan {
 namespace {
@@ -398,12 +399,7 @@ json action_to_json(const FrameAction& a, const FrameTarget& target, const json&
     j["imagined_plan"] = plan;
     j["rollout_error"] = d.rollout_error;
   }
-  j["timing_s"] = {{"perception", d.timing.perception},
-                   {"encoder", d.timing.encoder},
-                   {"proposals", d.timing.proposals},
-                   {"collision", d.timing.collision},
-                   {"goal", d.timing.goal},
-                   {"total", d.timing.total}};
+  j["timing_s"] = timing_to_json(d.timing);
   return j;
 }
 

@@ -42,18 +42,24 @@ nlohmann::json decision_to_json(const Decision& d) {
   j["rollouts"] = d.rollouts;
   j["rollout_steps"] = d.rollout_steps;
   j["rollout_error"] = d.rollout_error;
+  j["imagined"] = nlohmann::json::array();  // the rest of the chosen rollout
+  for (const Decision::ImaginedStep& st : d.imagined)
+    j["imagined"].push_back({{"node", st.node},
+                             {"delta", vec(st.delta)},
+                             {"goal_score", st.goal_score},
+                             {"error_after", st.error}});
   j["proposals"] = rows(d.proposals);
   j["rejected"] = d.rejected;
   j["proposal_scores"] = list(d.proposal_scores);
   j["placement_points"] = rows(d.placement_points);
   j["placement_cost"] = list(d.placement_cost);
-  j["timing_s"] = {{"perception", d.timing.perception},
-                   {"encoder", d.timing.encoder},
-                   {"proposals", d.timing.proposals},
-                   {"collision", d.timing.collision},
-                   {"goal", d.timing.goal},
-                   {"total", d.timing.total}};
+  j["timing_s"] = timing_to_json(d.timing);
   return j;
+}
+
+nlohmann::json timing_to_json(const DecisionTiming& t) {
+  return {{"perception", t.perception}, {"encoder", t.encoder}, {"proposals", t.proposals},
+          {"collision", t.collision},   {"goal", t.goal},       {"total", t.total}};
 }
 
 nlohmann::json episode_to_json(const EpisodeResult& r, const std::vector<double>& thresholds) {

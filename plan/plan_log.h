@@ -26,6 +26,8 @@ struct PlanLogInfo {
 };
 
 nlohmann::json decision_to_json(const Decision& d);
+// {"perception", "encoder", "proposals", "collision", "goal", "total"}: seconds.
+nlohmann::json timing_to_json(const DecisionTiming& t);
 nlohmann::json episode_to_json(const EpisodeResult& r, const std::vector<double>& thresholds);
 nlohmann::json scene_to_json(const sim::SceneSpec& scene);
 // What perception saw: segment sizes, the graph's nodes, node -> object, the unmatched segments.

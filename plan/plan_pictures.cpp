@@ -187,17 +187,20 @@ std::pair<std::string, std::string> step_caption(const StepPicture& in) {
   return {line1, line2};
 }
 
+// The key to the arrows at `key`: goal and storage move, then `more`.
+void draw_move_key(cv::Mat& img, cv::Point key, const std::string& more) {
+  cv::arrowedLine(img, key, key + cv::Point(36, 0), kGoal, 2, cv::LINE_AA);
+  text(img, "goal move", key + cv::Point(44, 5), 0.45);
+  cv::arrowedLine(img, key + cv::Point(140, 0), key + cv::Point(176, 0), kStorage, 2, cv::LINE_AA);
+  text(img, "storage move; " + more, key + cv::Point(184, 5), 0.45);
+}
+
 // The caption lines and the key to the arrows, from row ly down.
 void draw_caption(cv::Mat& img, const StepPicture& in, int ly) {
   const auto [line1, line2] = step_caption(in);
   text(img, line1, {10, ly}, 0.45);
   text(img, line2, {10, ly + 24}, 0.45);
-  const cv::Point key(10, ly + 50);
-  cv::arrowedLine(img, key, key + cv::Point(36, 0), kGoal, 2, cv::LINE_AA);
-  text(img, "goal move", key + cv::Point(44, 5), 0.45);
-  cv::arrowedLine(img, key + cv::Point(140, 0), key + cv::Point(176, 0), kStorage, 2, cv::LINE_AA);
-  text(img, "storage move; black outline: pose after the step; cost map bright = cheap",
-       key + cv::Point(184, 5), 0.45);
+  draw_move_key(img, {10, ly + 50}, "black outline: pose after the step; cost map bright = cheap");
 }
 
 }  // namespace
@@ -410,12 +413,7 @@ void write_frame_action_picture(const FrameAction& a, const FrameTarget& t,
        {now.cols + gap + 6, 18}, 0.5);
   const int ly = title + std::max(now.rows, target.rows) + 22;
   text(img, frame_caption(a), {6, ly}, 0.45);
-  const cv::Point key(6, ly + 22);
-  cv::arrowedLine(img, key, key + cv::Point(36, 0), kGoal, 2, cv::LINE_AA);
-  text(img, "goal move", key + cv::Point(44, 5), 0.45);
-  cv::arrowedLine(img, key + cv::Point(140, 0), key + cv::Point(176, 0), kStorage, 2, cv::LINE_AA);
-  text(img, "storage move; yellow dots: placement points (Algorithm 1 lines 34-38)",
-       key + cv::Point(184, 5), 0.45);
+  draw_move_key(img, {6, ly + 22}, "yellow dots: placement points (Algorithm 1 lines 34-38)");
   save(path, img);
 }
 

@@ -35,8 +35,8 @@ class ServiceError : public Error {
 };
 
 struct ServiceOptions {
-  int workers = 2;         // planners (model copies) in the pool: steps that run at once
-  int max_sessions = 64;   // open sessions; more is kBusy until one is deleted
+  int workers = 2;        // planners (model copies) in the pool: steps that run at once
+  int max_sessions = 64;  // open sessions; more is kBusy until one is deleted
 };
 
 class PlanningService {
@@ -54,8 +54,8 @@ class PlanningService {
   // One decision of session `id` from `current` (action_to_json's object, plus "session").
   // throws: ServiceError kNotFound for an unknown id; nerp::Error for a bad frame or report
   //         (FramePlanner::decide's).
-  nlohmann::json step(const std::string& id, const sim::CameraFrame& current,
-                      LastExecution last, const std::string& what);
+  nlohmann::json step(const std::string& id, const sim::CameraFrame& current, LastExecution last,
+                      const std::string& what);
 
   // false: no such session.
   bool remove(const std::string& id);
