@@ -27,7 +27,10 @@
 #include "core/log.h"
 #include "core/rng.h"
 #include "plan/frame_session.h"
+#include "plan/frames.h"
+#include "plan/model_bundle.h"
 #include "plan/observed_view.h"
+#include "plan/panda_executor.h"
 #include "plan/plan_log.h"
 #include "plan/plan_settings.h"
 #include "plan/teleport_executor.h"
@@ -155,6 +158,9 @@ struct Session {
   plan::FrameTarget target;
   plan::SessionState state;
   py::dict camera;  // the target's, for steps that give none
+  // The last decision with what it saw (table frame): what a robot executor (Env's Panda)
+  // grasps from.
+  std::shared_ptr<plan::FrameAction> last;
 
   py::object step(const py::array& rgb, const py::array& depth, const py::object& last_ok,
                   const py::object& camera_or_none) {
@@ -166,9 +172,11 @@ struct Session {
       const py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(*mutex);
       plan::SessionState next = state;  // unchanged when the step throws
-      const plan::FrameAction a = planner->decide(target, frame, "current frame", next, last);
+      auto a = std::make_shared<plan::FrameAction>(
+          planner->decide(target, frame, "current frame", next, last));
       state = next;
-      j = plan::action_to_json(a, target, planner->model_hashes());
+      j = plan::action_to_json(*a, target, planner->model_hashes());
+      this->last = std::move(a);
     }
     return to_py(j);
   }
@@ -250,16 +258,24 @@ struct Dataset {
 };
 
 // A simulated robot cell for closed loops from Python: the problem's world, its camera (the
-// dataset's, as rendered; the pose of its first view), the teleport executor.
+// dataset's, as rendered; the pose of its first view), the teleport executor or the simulated
+// Panda (grasp from the observed cloud, MPPI with u_xi, place: plan/panda_executor.h).
 struct Env {
   Env(const Dataset& data, std::int64_t problem, const std::string& executor,
-      const std::string& config, const std::vector<std::string>& overrides)
-      : settings(plan::PlanSettings::load(config, overrides)) {
-    NERP_CHECK(executor == "teleport",
-               "executor '" + executor +
-                   "': nerp.Env carries actions out with the teleport executor only; the Panda "
-                   "needs the planner's perception of the view (use nerp eval or nerp plan "
-                   "--executor panda)");
+      const std::string& config, const std::vector<std::string>& overrides,
+      const std::string& collision)
+      : settings(plan::PlanSettings::load(config, overrides)), executor(executor) {
+    NERP_CHECK(executor == "teleport" || executor == "panda",
+               "executor '" + executor + "': expected teleport or panda");
+    if (executor == "panda") {
+      NERP_CHECK(!collision.empty(),
+                 "executor 'panda': give collision= (the collision-net folder; the Panda checks "
+                 "the held object with u_xi)");
+      coll = std::make_unique<plan::LoadedCollisionNet>(plan::load_collision_net(collision));
+      pair = std::make_unique<plan::CollisionNetPairModel>(*coll->net, coll->num_points);
+      panda = std::make_unique<plan::PandaExecutor>(settings.panda, pair.get());
+    }
+    exec_rng = Rng(settings.seed).split(static_cast<std::uint64_t>(problem)).split("execute");
     const sim::Problem p = data.load(problem);
     scene = p.scene;
     NERP_CHECK(!p.observations.empty(),
@@ -300,8 +316,10 @@ struct Env {
   py::dict observe() { return view_of(*world); }
   py::dict target() { return view_of(sim::build_world(scene, scene.target)); }
 
-  // The object nearest (in x, y) to the action's object position, moved by its base-frame δ.
-  bool execute(const py::dict& action) {
+  // The object nearest (in x, y) to the action's object position (the one a grasp of the
+  // segment takes), moved by the action's base-frame δ: teleported, or carried by the Panda,
+  // which grasps from the session's last perception (so `session` is required with it).
+  bool execute(const py::dict& action, const py::object& session) {
     const json a =
         json::parse(py::module_::import("json").attr("dumps")(action).cast<std::string>());
     NERP_CHECK(a.value("status", "") == "move",
@@ -322,8 +340,29 @@ struct Env {
     req.world_id = best;
     req.delta = Vec3(a["delta"]["base"][0].get<float>(), a["delta"]["base"][1].get<float>(),
                      a["delta"]["base"][2].get<float>());
+    if (!panda) {
+      const py::gil_scoped_release release;
+      return teleport.execute(*world, req).ok;
+    }
+    NERP_CHECK(!session.is_none(),
+               "execute: executor 'panda' needs session= (the Session whose "
+               "step gave the action: the grasp uses its perception)");
+    const Session& s = session.cast<const Session&>();
+    NERP_CHECK(
+        s.last && s.last->decision_index == a.value("decision", -1) && s.last->base_from_table,
+        "execute: the action is not the session's last decision");
+    // The simulator's base frame is its world frame: the Panda works there.
+    const plan::Perceived per = plan::transformed(s.last->perceived, *s.last->base_from_table);
+    const plan::Decision d = plan::transformed(s.last->decision, *s.last->base_from_table);
+    req.delta = d.delta;
+    req.decision = &d;
+    req.perceived = &per;
+    req.node = d.node;
+    Rng r = exec_rng.split(static_cast<std::uint64_t>(executed++));
+    req.rng = &r;
     const py::gil_scoped_release release;
-    return teleport.execute(*world, req).ok;
+    last_failure = panda->execute(*world, req);
+    return last_failure.ok;
   }
 
   // Every object's true reference position against its target, as the evaluation judges it.
@@ -357,6 +396,13 @@ struct Env {
   std::unique_ptr<sim::World> world;
   plan::TeleportExecutor teleport;
   Rng noise_rng;
+  std::string executor;
+  std::unique_ptr<plan::LoadedCollisionNet> coll;
+  std::unique_ptr<plan::CollisionNetPairModel> pair;
+  std::unique_ptr<plan::PandaExecutor> panda;
+  Rng exec_rng;
+  int executed = 0;
+  plan::ExecutionResult last_failure;
 };
 
 }  // namespace
@@ -392,16 +438,25 @@ PYBIND11_MODULE(_nerp, m) {
            "target poses) and views (camera pose, per-object clouds as arrays).");
   py::class_<Env>(m, "Env", "A simulated cell: render, execute, judge (teleport executor).")
       .def(py::init([](const py::object& data, std::int64_t problem, const std::string& executor,
-                       const std::string& config, const std::vector<std::string>& overrides) {
+                       const std::string& config, const std::vector<std::string>& overrides,
+                       const std::string& collision) {
              const Dataset d = py::isinstance<Dataset>(data) ? data.cast<Dataset>()
                                                              : Dataset(data.cast<std::string>());
-             return std::make_unique<Env>(d, problem, executor, config, overrides);
+             return std::make_unique<Env>(d, problem, executor, config, overrides, collision);
            }),
            py::arg("dataset"), py::arg("problem"), py::arg("executor") = "teleport",
-           py::arg("config") = "", py::arg("overrides") = std::vector<std::string>{})
+           py::arg("config") = "", py::arg("overrides") = std::vector<std::string>{},
+           py::arg("collision") = "",
+           "executor: teleport, or panda (the simulated arm; needs collision=, the collision-net "
+           "folder, and execute(action, session=))")
       .def("observe", &Env::observe, "The current view: dict(rgb, depth (metres), camera).")
       .def("target", &Env::target, "The target view, as observe().")
-      .def("execute", &Env::execute, py::arg("action"),
-           "Carries out a move (its base-frame position and delta); True when it went through.")
+      .def("execute", &Env::execute, py::arg("action"), py::arg("session") = py::none(),
+           "Carries out a move (its base-frame position and delta); True when it went through. "
+           "With the Panda, session= is the Session whose step gave the action.")
+      .def_property_readonly(
+          "last_failure",
+          [](const Env& e) { return e.last_failure.ok ? std::string() : e.last_failure.failure; },
+          "Why the Panda's last execution failed ('' when it went through)")
       .def("success", &Env::success, "Per success radius whether every object is within it.");
 }

@@ -119,8 +119,10 @@ def test_bad_arrays_and_reports_raise_nerp_errors(planner, data):
     with pytest.raises(nerp.Error, match="has no report"):
         s.step(o["rgb"], o["depth"])
     assert s.state["decisions"] == 1  # a refused step leaves the session as it was
-    with pytest.raises(nerp.Error, match="panda"):
+    with pytest.raises(nerp.Error, match="collision="):
         nerp.Env(data, 0, executor="panda")
+    with pytest.raises(nerp.Error, match="teleport or panda"):
+        nerp.Env(data, 0, executor="robot")
     with pytest.raises(nerp.Error, match="not a move"):
         env.execute({"status": "stop"})
 
@@ -128,3 +130,26 @@ def test_bad_arrays_and_reports_raise_nerp_errors(planner, data):
 def test_planner_refuses_missing_models():
     with pytest.raises(nerp.Error, match="no-such-model"):
         nerp.Planner("/no-such-model", COLLISION, CONFIG)
+
+
+def test_the_panda_carries_out_a_planned_move(planner, data):
+    env = nerp.Env(data, 0, executor="panda", config=CONFIG, collision=COLLISION)
+    t = env.target()
+    s = planner.start(t["rgb"], t["depth"], t["camera"])
+    o = env.observe()
+    a = s.step(o["rgb"], o["depth"], camera=o["camera"])
+    assert a["status"] == "move"
+    with pytest.raises(nerp.Error, match="session="):
+        env.execute(a)
+    before = env.success()["mean_error"]
+    ok = env.execute(a, session=s)
+    if ok:  # the arm put it down near the planned destination: the scene changed
+        assert env.last_failure == ""
+        assert env.success()["mean_error"] != before
+    else:  # a failure says why (no grasp, no ik, collision, timeout, placement)
+        assert env.last_failure
+    o = env.observe()
+    b = s.step(o["rgb"], o["depth"], last_ok=ok, camera=o["camera"])
+    with pytest.raises(nerp.Error, match="last decision"):
+        env.execute(a, session=s)  # a stale action
+    assert b["decision"] == 1
