@@ -12,6 +12,10 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search sample_consensus 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 target_link_libraries(nerp_graph PUBLIC nerp_core PRIVATE pcl_common pcl_kdtree pcl_search
                                                    pcl_sample_consensus pcl_segmentation ${OpenCV_LIBS})
+# graph/ply_cloud.cpp: PCL's PLY parser alone (libpcl_io_ply; pcl_io itself would bring ~30 VTK
+# libraries into every binary).
+find_library(NERP_PCL_IO_PLY_LIBRARY pcl_io_ply REQUIRED)
+target_link_libraries(nerp_graph PRIVATE ${NERP_PCL_IO_PLY_LIBRARY})
 # SYSTEM: warnings inside PCL/OpenCV headers are not ours to fix.
 target_include_directories(nerp_graph SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 

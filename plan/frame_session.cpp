@@ -2,10 +2,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/runtime.h"
+#include "graph/ply_cloud.h"
 #include "plan/model_bundle.h"
 #include "plan/plan_log.h"
 
@@ -79,6 +82,42 @@ int int_at(const json& j, const char* key, int lo, const std::string& what) {
 }
 
 }  // namespace
+
+sim::CameraFrame read_frame(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path ply = fs::path(dir) / "cloud.ply";
+  if (!fs::exists(ply) || fs::exists(fs::path(dir) / "depth.png"))
+    return sim::read_frame_folder(dir);
+  const std::string camera_file = (fs::path(dir) / "camera.json").string();
+  NERP_CHECK(fs::is_regular_file(camera_file),
+             camera_file + ": no such file (a cloud.ply frame needs the camera's intrinsics)");
+  json j = json::parse(read_file(camera_file), nullptr, false);
+  NERP_CHECK(!j.is_discarded(), camera_file + ": not valid JSON");
+  if (j.is_object() && !j.contains("depth_scale")) j["depth_scale"] = 0.001;  // unused here
+  sim::CameraFrame f = sim::camera_of(j, camera_file);
+  const graph::PlyCloud c = graph::read_ply_cloud(ply.string());
+  const int w = f.intrinsics.width, h = f.intrinsics.height;
+  f.depth = MatT<float>::Zero(h, w);
+  f.rgb = sim::RgbImage::Constant(static_cast<Index>(w) * h, 3, 0);
+  Index placed = 0;
+  for (Index i = 0; i < c.points.rows(); ++i) {
+    const float x = c.points(i, 0), y = c.points(i, 1), z = c.points(i, 2);
+    if (!(z > 0) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
+    const auto u = static_cast<long>(std::lround(f.intrinsics.fx * x / z + f.intrinsics.cx));
+    const auto v = static_cast<long>(std::lround(f.intrinsics.fy * y / z + f.intrinsics.cy));
+    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    float& d = f.depth(v, u);
+    if (d > 0 && d <= z) continue;  // a nearer point owns the pixel
+    placed += d == 0;
+    d = z;
+    f.rgb.row(v * w + u) = c.rgb.row(i);
+  }
+  NERP_CHECK(placed > 0, ply.string() + ": none of its " + std::to_string(c.points.rows()) +
+                             " points lies in front of the camera and inside the " +
+                             std::to_string(w) + " x " + std::to_string(h) + " image of " +
+                             camera_file + " (is the cloud in the camera frame, in metres?)");
+  return f;
+}
 
 graph::ObservedCloud frame_cloud(const sim::CameraFrame& frame) {
   sim::RgbdFrame rgbd = frame.to_rgbd();

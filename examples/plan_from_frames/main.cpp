@@ -17,12 +17,11 @@ int main(int argc, char** argv) {
     const nerp::plan::PlanSettings settings = nerp::plan::PlanSettings::load(argv[3], {});
     nerp::plan::FramePlanner planner(argv[1], argv[2], settings);
     const nerp::plan::FrameTarget target =
-        planner.perceive_target(nerp::sim::read_frame_folder(argv[5]), argv[5]);
+        planner.perceive_target(nerp::plan::read_frame(argv[5]), argv[5]);
     nerp::plan::SessionState state;
     state.seed = settings.seed;
-    const nerp::plan::FrameAction action =
-        planner.decide(target, nerp::sim::read_frame_folder(argv[4]), argv[4], state,
-                       nerp::plan::LastExecution::kNone);
+    const nerp::plan::FrameAction action = planner.decide(
+        target, nerp::plan::read_frame(argv[4]), argv[4], state, nerp::plan::LastExecution::kNone);
     std::printf("%s\n",
                 nerp::plan::action_to_json(action, target, planner.model_hashes()).dump(2).c_str());
     return 0;

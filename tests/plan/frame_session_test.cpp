@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "plan/plan_settings.h"
 #include "plan/teleport_executor.h"
@@ -268,6 +271,80 @@ TEST(FrameCloud, DecimatedFramesKeepThePointsOfThePixelsTheyKeep) {
   EXPECT_LT((point_of(half, 100, 80) - point_of(full, 200, 160)).norm(), 1e-9);
   EXPECT_EQ(decimated(full, 1).depth, full.depth);
   EXPECT_ERROR_HAS(decimated(full, 0), "stride");
+}
+
+// A cloud.ply frame (x, y, z in the camera frame) with camera.json's intrinsics is the image
+// frame its points came from: every pixel back at its depth and colour.
+TEST(FrameCloud, PlyFramesBecomeTheFramesTheirPointsCameFrom) {
+  sim::World world(sim::TableSpec{0.8, 0.6, 0.04});
+  world.add(sim::make_shape(sim::ShapeFamily::kBox, {0.08, 0.06, 0.1}), sim::PlanarPose{0, 0, 0.3});
+  const sim::RayCastCamera camera(sim::CameraIntrinsics{}.scaled(0.5), test::test_camera());
+  nerp::test::ScratchDir dir;
+  sim::FrameWriteOptions o;
+  o.base_from_camera = test::test_camera();
+  sim::write_frame_folder(dir.file("img"), camera.render(world), o);
+  const sim::CameraFrame img = sim::read_frame_folder(dir.file("img"));
+  const graph::ObservedCloud cloud = frame_cloud(img);
+  nlohmann::json cam = nlohmann::json::parse(read_file(dir.file("img") + "/camera.json"));
+  cam.erase("depth_scale");  // not needed for a cloud
+  const auto write_ply = [&](const std::string& name, bool binary, bool colour) {
+    std::filesystem::create_directories(dir.file(name));
+    atomic_write(dir.file(name) + "/camera.json", cam.dump());
+    std::string out = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
+                      " 1.0\nelement vertex " + std::to_string(cloud.size()) + "\nproperty " +
+                      (binary ? "float" : "double") + " x\nproperty " +
+                      (binary ? "float" : "double") + " y\nproperty " +
+                      (binary ? "float" : "double") + " z\n" +
+                      (colour ? "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                              : "property float nx\n") +
+                      "end_header\n";
+    for (Index i = 0; i < cloud.size(); ++i) {
+      if (binary) {
+        for (int k = 0; k < 3; ++k) {
+          const float v = cloud.points(i, k);
+          out.append(reinterpret_cast<const char*>(&v), sizeof v);
+        }
+        for (int k = 0; k < 3; ++k)
+          out.push_back(static_cast<char>(std::lround(cloud.rgb(i, k) * 255.0f)));
+      } else {
+        char line[128];
+        std::snprintf(line, sizeof line, "%.9g %.9g %.9g 0\n", cloud.points(i, 0),
+                      cloud.points(i, 1), cloud.points(i, 2));
+        out += line;
+      }
+    }
+    atomic_write(dir.file(name) + "/cloud.ply", out);
+  };
+  write_ply("bin", true, true);
+  write_ply("ascii", false, false);
+  for (const char* name : {"bin", "ascii"}) {
+    const sim::CameraFrame f = read_frame(dir.file(name));
+    ASSERT_EQ(f.depth.rows(), img.depth.rows());
+    int same = 0, readings = 0;
+    for (Index p = 0; p < img.depth.size(); ++p) {
+      if (img.depth.data()[p] <= 0) continue;
+      ++readings;
+      same += std::abs(f.depth.data()[p] - img.depth.data()[p]) < 1e-5f;
+    }
+    EXPECT_EQ(same, readings) << name;
+    ASSERT_TRUE(f.base_from_camera) << name;
+    if (std::string(name) == "bin") {
+      EXPECT_TRUE(f.rgb == img.rgb);
+    }
+  }
+  // Errors name the file and what is wrong.
+  atomic_write(dir.file("bin") + "/cloud.ply",
+               "ply\nformat ascii 1.0\nelement vertex 2\n"
+               "property float x\nend_header\n1\n2\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bin")), "cloud.ply", "x, y, z");
+  atomic_write(dir.file("bin") + "/cloud.ply", "not a ply file");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bin")), "cloud.ply", "not a readable PLY");
+  atomic_write(dir.file("bin") + "/cloud.ply",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+               "property float z\nend_header\n0 0 -1\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bin")), "cloud.ply", "in front of the camera");
+  std::filesystem::remove(dir.file("bin") + "/camera.json");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bin")), "camera.json", "intrinsics");
 }
 
 TEST(FramePlanner, RefusesPerceptionThatNeedsInstanceIds) {

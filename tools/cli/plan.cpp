@@ -131,8 +131,8 @@ void run_frame_plan(const Args& a) {
                                       "--state)");
     state = plan::SessionState::from_json(j, a.state);
   }
-  const sim::CameraFrame target_frame = sim::read_frame_folder(a.target);
-  const sim::CameraFrame current_frame = sim::read_frame_folder(a.current);
+  const sim::CameraFrame target_frame = plan::read_frame(a.target);
+  const sim::CameraFrame current_frame = plan::read_frame(a.current);
   plan::FramePlanner planner(a.model, a.collision, st);
   const plan::FrameTarget target = planner.perceive_target(target_frame, a.target, state.table);
   if (!state.table) state.table = target.table;
@@ -175,13 +175,17 @@ void register_plan(CLI::App& app) {
       "versions, config, every decision with its proposals and timing, execution and failure "
       "mode, true errors, the result), step-NN.png (current and target views, proposals, cost "
       "map and the chosen move from above), episode.png and config.yaml; with --executor panda "
-      "also frames/step-NN-MMM.png (the arm from the scene camera) and plan.avi.");
+      "also frames/step-NN-MMM.png (the arm from the scene camera) and plan.avi. With --current "
+      "and --target instead of --data/--scene: one decision from two camera frames for a robot's "
+      "loop, written as action.json (the move in the table, camera and base frames) and "
+      "action.png, the session carried in --state (README \"Use it on your robot\").");
   c->add_option("--model", a->model, "Core-model run folder (config.yaml + model.safetensors)")
       ->required();
   c->add_option("--current", a->current,
                 "Plan from camera frames: the current frame folder (color.png, 16-bit depth.png, "
-                "camera.json with fx fy cx cy depth_scale and optionally T_base_camera); makes "
-                "one decision and writes action.json + action.png into --out");
+                "camera.json with fx fy cx cy depth_scale and optionally T_base_camera; or "
+                "cloud.ply in the camera frame + camera.json); makes one decision and writes "
+                "action.json + action.png into --out");
   c->add_option("--target", a->target, "With --current: the target frame folder");
   c->add_option("--state", a->state,
                 "With --current: session state file (JSON), read if it exists and written back: "

@@ -81,7 +81,7 @@ sim::CameraFrame request_frame(const httplib::Request& req, const json& body) {
     throw plan::ServiceError(plan::ServiceStatus::kBadRequest,
                              "request body: expected {\"frame\": \"FOLDER\"} (a frame folder on "
                              "the server) or multipart parts color, depth, camera");
-  return sim::read_frame_folder(body["frame"].get<std::string>());
+  return plan::read_frame(body["frame"].get<std::string>());
 }
 
 plan::LastExecution request_last(const httplib::Request& req, const json& body) {
