@@ -90,8 +90,13 @@ DatagenReport run_datagen(const DatagenParams& params, const DatagenRunOptions& 
   report.shards_reused = static_cast<std::int64_t>(progress.shards.size());
   // The old manifest is no longer true once any shard is redone; it is rewritten at the end.
   fs::remove(fs::path(dir) / "manifest.json");
-  for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.path().extension() == ".tmp") fs::remove(entry.path());  // half-written shards
+  // Half-written shards (<shard>.tmp) and the temp files of an atomic_write that a kill cut
+  // short (<file>.tmp.<pid>, e.g. progress.json's): the folder lock says no writer is alive.
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".tmp" || name.find(".tmp.") != std::string::npos)
+      fs::remove(entry.path());
+  }
 
   std::vector<std::int64_t> todo;
   std::int64_t todo_problems = 0;
