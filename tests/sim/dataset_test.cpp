@@ -150,11 +150,14 @@ TEST(Dataset, ResumeRedoesOnlyTheMissingShard) {
   fs::remove(dir.path / "shard-00001.h5");
   // A half-written shard from a crash is discarded.
   { std::ofstream(dir.path / "shard-00002.h5.tmp") << "torn"; }
+  // So is the temp file of an atomic_write that a kill cut short.
+  { std::ofstream(dir.path / "progress.json.tmp.4242") << "{\"shar"; }
   const DatagenReport again = run(p, dir);
   EXPECT_EQ(again.shards_made, 1);
   EXPECT_EQ(again.shards_reused, 2);
   EXPECT_EQ(again.problems_attempted, 3);
   EXPECT_FALSE(fs::exists(dir.path / "shard-00002.h5.tmp"));
+  EXPECT_FALSE(fs::exists(dir.path / "progress.json.tmp.4242"));
   EXPECT_EQ(read_file((dir.path / "manifest.json").string()), manifest);
   EXPECT_EQ(sha256_file((dir.path / "shard-00001.h5").string()), first.manifest.shards[1].sha256);
 }
