@@ -27,6 +27,7 @@ option(NERP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(NERP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NERP_FUZZ "Build only core, sim and the libFuzzer targets (clang; tools/fuzz.sh)" OFF)
 option(NERP_PYTHON "Build the Python module nerp (pybind11; python/)" ON)
+option(NERP_MPI "Run datagen across MPI processes when Open MPI is found (mpirun -np N nerp ...)" ON)
 if(NERP_SANITIZE)
   set(NERP_PYTHON OFF)  # an ASan extension module needs the runtime preloaded into Python
 endif()

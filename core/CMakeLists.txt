@@ -25,6 +25,19 @@ find_library(NERP_OPENBLAS_LIBRARY openblas PATHS /usr/lib/${NERP_OPENBLAS_HINT}
              NO_DEFAULT_PATH REQUIRED)
 target_include_directories(nerp_core SYSTEM PRIVATE ${NERP_CBLAS_INCLUDE_DIR})
 target_link_libraries(nerp_core PRIVATE ${NERP_OPENBLAS_LIBRARY})
+# core/distributed.cpp: MPI (issue 20), the only file that includes mpi.h, PRIVATE. NERP_MPI: ON
+# when Open MPI is found (tools/install-deps.sh installs it), OFF builds a one-process nerp.
+if(NERP_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(NERP_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(nerp_core PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/distributed.cpp PROPERTIES
+                              COMPILE_DEFINITIONS NERP_WITH_MPI)
+  message(STATUS "nerp: MPI ${MPI_CXX_VERSION} (mpirun -np N nerp ...)")
+else()
+  message(STATUS "nerp: without MPI (one process per job)")
+endif()
 # core/png.cpp: the one PNG writer (encode in memory, then atomic_write).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 target_link_libraries(nerp_core PRIVATE ${OpenCV_LIBS})

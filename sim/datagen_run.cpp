@@ -7,9 +7,11 @@
 #include <exception>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/distributed.h"
 #include "core/error.h"
 #include "core/folder_lock.h"
 #include "core/interrupt.h"
@@ -49,31 +51,62 @@ DatasetManifest blank_manifest(const DatagenParams& p, const std::string& config
 // finished manifest.json) and present with the recorded size and SHA-256 (a shard damaged in
 // place keeps its size).
 std::vector<ShardEntry> finished_shards(const std::string& dir, const DatasetManifest& want) {
-  const fs::path progress = fs::path(dir) / "progress.json",
-                 manifest = fs::path(dir) / "manifest.json";
-  const fs::path from = fs::exists(progress) ? progress : manifest;
-  if (!fs::exists(from)) return {};
-  const DatasetManifest had = DatasetManifest::load(from.string());
-  if (had.format != want.format || had.seed != want.seed || had.config != want.config)
-    throw Error(from.string() + ": this folder holds a datagen run with another " +
-                (had.format != want.format ? "format ('" + had.format + "')"
-                 : had.seed != want.seed   ? "seed (" + std::to_string(had.seed) + ")"
-                                           : std::string("configuration")) +
-                "; use another --out, or delete the folder to start over");
-  if (had.nerp_version != want.nerp_version)
-    logging::warn(from.string(), ": written by ", had.nerp_version, ", resuming with ",
-                  want.nerp_version);
-  std::vector<ShardEntry> keep;
-  for (const ShardEntry& e : had.shards) {
-    std::error_code ec;
-    const auto size = fs::file_size(fs::path(dir) / e.file, ec);
-    if (!ec && static_cast<std::int64_t>(size) == e.bytes && e.shard < want.num_shards &&
-        sha256_file((fs::path(dir) / e.file).string()) == e.sha256)
-      keep.push_back(e);
-    else
-      logging::info(e.file, ": missing or changed, will be redone");
+  // progress.json is rank 0's record (the only one of a one-process run), progress.rank-R.json
+  // rank R's in an MPI job (docs/design.md §16), whatever the number of ranks that wrote them.
+  std::vector<fs::path> records;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "progress.json" || (name.starts_with("progress.rank-") && name.ends_with(".json")))
+      records.push_back(entry.path());
   }
+  std::sort(records.begin(), records.end());
+  const fs::path manifest = fs::path(dir) / "manifest.json";
+  if (records.empty() && fs::exists(manifest)) records.push_back(manifest);
+  std::vector<ShardEntry> keep;
+  for (const fs::path& from : records) {
+    const DatasetManifest had = DatasetManifest::load(from.string());
+    if (had.format != want.format || had.seed != want.seed || had.config != want.config)
+      throw Error(from.string() + ": this folder holds a datagen run with another " +
+                  (had.format != want.format ? "format ('" + had.format + "')"
+                   : had.seed != want.seed   ? "seed (" + std::to_string(had.seed) + ")"
+                                             : std::string("configuration")) +
+                  "; use another --out, or delete the folder to start over");
+    if (had.nerp_version != want.nerp_version)
+      logging::warn(from.string(), ": written by ", had.nerp_version, ", resuming with ",
+                    want.nerp_version);
+    for (const ShardEntry& e : had.shards) {
+      if (std::any_of(keep.begin(), keep.end(),
+                      [&](const ShardEntry& k) { return k.shard == e.shard; }))
+        continue;
+      std::error_code ec;
+      const auto size = fs::file_size(fs::path(dir) / e.file, ec);
+      if (!ec && static_cast<std::int64_t>(size) == e.bytes && e.shard < want.num_shards &&
+          sha256_file((fs::path(dir) / e.file).string()) == e.sha256)
+        keep.push_back(e);
+      else
+        logging::info(e.file, ": missing or changed, will be redone");
+    }
+  }
+  std::sort(keep.begin(), keep.end(),
+            [](const ShardEntry& a, const ShardEntry& b) { return a.shard < b.shard; });
   return keep;
+}
+
+// The file this rank records its finished shards in.
+std::string progress_file(const std::string& dir) {
+  return (fs::path(dir) / (dist::is_root()
+                               ? std::string("progress.json")
+                               : "progress.rank-" + std::to_string(dist::rank()) + ".json"))
+      .string();
+}
+
+// Removes every rank's progress record (the manifest now holds them all).
+void remove_progress_files(const std::string& dir) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "progress.json" || (name.starts_with("progress.rank-") && name.ends_with(".json")))
+      fs::remove(entry.path());
+  }
 }
 
 }  // namespace
@@ -83,32 +116,58 @@ DatagenReport run_datagen(const DatagenParams& params, const DatagenRunOptions& 
   const auto t0 = std::chrono::steady_clock::now();
   const std::string& dir = opts.out_dir;
   fs::create_directories(dir);
-  const FolderLock lock(dir, "nerp datagen");
+  // An MPI job (docs/design.md §16): rank 0 holds the folder, finds what an earlier run left
+  // and tells the others; rank r makes every size()-th missing shard from the r-th; each rank
+  // records its own in progress.json / progress.rank-R.json; rank 0 writes the manifest once
+  // every rank is done. One process: rank 0 of 1.
+  dist::check_same("the datagen configuration and --out",
+                   opts.config_dump + "\n" + std::to_string(params.seed) + "\n" +
+                       std::to_string(params.problems) + "\n" + fs::absolute(dir).string());
+  std::optional<FolderLock> lock;
   DatagenReport report;
   DatasetManifest progress = blank_manifest(params, opts.config_dump);
-  progress.shards = finished_shards(dir, progress);
-  report.shards_reused = static_cast<std::int64_t>(progress.shards.size());
-  // The old manifest is no longer true once any shard is redone; it is rewritten at the end.
-  fs::remove(fs::path(dir) / "manifest.json");
-  // Half-written shards (<shard>.tmp) and the temp files of an atomic_write that a kill cut
-  // short (<file>.tmp.<pid>, e.g. progress.json's): the folder lock says no writer is alive.
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.path().extension() == ".tmp" || name.find(".tmp.") != std::string::npos)
-      fs::remove(entry.path());
+  std::string error;  // rank 0's setup error, told to every rank
+  if (dist::is_root()) {
+    try {
+      lock.emplace(dir, "nerp datagen");
+      progress.shards = finished_shards(dir, progress);
+      // The old manifest is no longer true once any shard is redone; rewritten at the end.
+      fs::remove(fs::path(dir) / "manifest.json");
+      // Half-written shards (<shard>.tmp) and the temp files of an atomic_write that a kill cut
+      // short (<file>.tmp.<pid>, e.g. progress.json's): the folder lock says no writer is alive.
+      for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        if (entry.path().extension() == ".tmp" || name.find(".tmp.") != std::string::npos)
+          fs::remove(entry.path());
+      }
+      remove_progress_files(dir);
+      if (!progress.shards.empty())
+        atomic_write((fs::path(dir) / "progress.json").string(), progress.to_json());
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
   }
+  error = dist::broadcast(error);
+  NERP_CHECK(error.empty(), error);
+  const DatasetManifest reused =
+      DatasetManifest::from_json(dist::broadcast(progress.to_json()), "rank 0's progress");
+  report.shards_reused = static_cast<std::int64_t>(reused.shards.size());
+  // What this rank records: rank 0 keeps the reused shards in its own record.
+  if (!dist::is_root()) progress.shards.clear();
 
   std::vector<std::int64_t> todo;
   std::int64_t todo_problems = 0;
   const std::int64_t pps = params.problems_per_shard;
+  std::int64_t missing = 0;
   for (std::int64_t s = 0; s < params.num_shards(); ++s) {
-    const bool done = std::any_of(progress.shards.begin(), progress.shards.end(),
+    const bool done = std::any_of(reused.shards.begin(), reused.shards.end(),
                                   [&](const ShardEntry& e) { return e.shard == s; });
     if (done) continue;
+    if (missing++ % dist::size() != dist::rank()) continue;  // another rank's
     todo.push_back(s);
     todo_problems += std::min(params.problems, (s + 1) * pps) - s * pps;
   }
-  if (report.shards_reused > 0)
+  if (report.shards_reused > 0 && dist::is_root())
     logging::info(dir, ": resuming, ", report.shards_reused, " of ", params.num_shards(),
                   " shards already done");
 
@@ -123,7 +182,7 @@ DatagenReport run_datagen(const DatagenParams& params, const DatagenRunOptions& 
     progress.shards.push_back(e);
     std::sort(progress.shards.begin(), progress.shards.end(),
               [](const ShardEntry& a, const ShardEntry& b) { return a.shard < b.shard; });
-    atomic_write((fs::path(dir) / "progress.json").string(), progress.to_json());
+    atomic_write(progress_file(dir), progress.to_json());
     ++report.shards_made;
     bar.set_postfix("shards " + std::to_string(progress.shards.size()) + "/" +
                     std::to_string(params.num_shards()));
@@ -200,14 +259,36 @@ DatagenReport run_datagen(const DatagenParams& params, const DatagenRunOptions& 
                   std::to_string(params.num_shards()));
   bar.finish();
   if (!opts.progress_bar) ProgressBar::set_quiet(false);
-  if (first_error) std::rethrow_exception(first_error);
-
-  report.interrupted = static_cast<std::int64_t>(progress.shards.size()) < params.num_shards();
-  if (!report.interrupted) {
-    progress.complete = true;
-    atomic_write((fs::path(dir) / "manifest.json").string(), progress.to_json());
-    fs::remove(fs::path(dir) / "progress.json");
+  // Every rank reaches the gather, interrupted or failed too, so that none waits forever.
+  std::string mine = progress.to_json();
+  if (first_error) {
+    try {
+      std::rethrow_exception(first_error);
+    } catch (const std::exception& e) {
+      if (dist::size() > 1) dist::abort(e.what(), 2);  // the others would wait for this rank
+      throw;
+    }
   }
+  const std::vector<std::string> all = dist::gather(mine);
+  DatasetManifest total = progress;
+  if (dist::is_root()) {
+    for (std::size_t r = 1; r < all.size(); ++r)
+      for (const ShardEntry& e : DatasetManifest::from_json(all[r], "rank progress").shards) {
+        total.shards.push_back(e);
+        report.shards_made += 1;  // the job's totals, on rank 0
+        report.problems_attempted += e.end_problem - e.first_problem;
+      }
+    std::sort(total.shards.begin(), total.shards.end(),
+              [](const ShardEntry& a, const ShardEntry& b) { return a.shard < b.shard; });
+    report.interrupted = static_cast<std::int64_t>(total.shards.size()) < params.num_shards();
+    if (!report.interrupted) {
+      total.complete = true;
+      atomic_write((fs::path(dir) / "manifest.json").string(), total.to_json());
+      remove_progress_files(dir);
+    }
+  }
+  report.interrupted = dist::broadcast(report.interrupted ? "1" : "0") == "1";
+  progress = total;
   report.manifest = progress;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;

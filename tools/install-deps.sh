@@ -15,6 +15,7 @@ BUILD_PKGS=(
   libsuitesparse-dev
   libopenblas-openmp-dev libopenblas-serial-dev   # core/gemm.cpp (OpenMP build; -DNERP_OPENMP=OFF)
   python3                     # the CLI tests read JSON outputs with it
+  openmpi-bin libopenmpi-dev  # mpirun -np N nerp datagen (core/distributed.cpp)
   libcpp-httplib-dev          # nerp serve (tools/cli/serve.cpp): the HTTP/JSON planning service
   python3-dev python3-pybind11 python3-numpy python3-pytest   # the Python module (python/) and its tests
 )

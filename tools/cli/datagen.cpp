@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "core/distributed.h"
 #include "core/interrupt.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -57,10 +58,13 @@ void register_datagen(CLI::App& app) {
     warn_if_oversubscribed(a->jobs, "--jobs");
     opts.jobs = a->jobs;
     opts.config_dump = cfg.dump();
-    opts.progress_bar = !a->quiet;
+    opts.progress_bar = !a->quiet && dist::is_root();
     logging::info(version_string(), ": datagen ", p.problems, " problems of ", p.scene.num_objects,
                   " objects, seed ", p.seed, ", ", p.num_shards(), " shards, ", p.camera.width, "x",
-                  p.camera.height, " views, ", a->jobs, " jobs -> ", a->out);
+                  p.camera.height, " views, ", a->jobs, " jobs",
+                  dist::size() > 1 ? " on each of " + std::to_string(dist::size()) + " MPI ranks"
+                                   : std::string(),
+                  " -> ", a->out);
     const sim::DatagenReport r = sim::run_datagen(p, opts);
     const sim::DatasetManifest& m = r.manifest;
     if (r.interrupted) {
@@ -68,6 +72,7 @@ void register_datagen(CLI::App& app) {
                     " shards finished; rerun the same command to resume");
       throw CLI::RuntimeError(130);
     }
+    if (!dist::is_root()) return;  // rank 0 reports the job
     std::printf(
         "datagen: %lld problems written, %lld skipped (sampler), %lld solved by the expert "
         "(%.1f%%); %lld shards made, %lld reused; %.1f s, %.2f problems/s -> %s/manifest.json\n",
