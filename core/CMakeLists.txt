@@ -35,8 +35,10 @@ if(NERP_MPI AND MPI_CXX_FOUND)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/distributed.cpp PROPERTIES
                               COMPILE_DEFINITIONS NERP_WITH_MPI)
   message(STATUS "nerp: MPI ${MPI_CXX_VERSION} (mpirun -np N nerp ...)")
+  set(NERP_USES_MPI ON CACHE INTERNAL "nerp_core links MPI (cmake/nerpConfig.cmake.in)")
 else()
   message(STATUS "nerp: without MPI (one process per job)")
+  set(NERP_USES_MPI OFF CACHE INTERNAL "nerp_core links MPI (cmake/nerpConfig.cmake.in)")
 endif()
 # core/png.cpp: the one PNG writer (encode in memory, then atomic_write).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
