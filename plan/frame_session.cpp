@@ -11,6 +11,7 @@
 #include "graph/ply_cloud.h"
 #include "plan/model_bundle.h"
 #include "plan/plan_log.h"
+#include "sim/sha256.h"
 
 namespace nerp::plan {
 namespace {
@@ -171,6 +172,7 @@ json SessionState::to_json() const {
   j["pending"] = pending ? failed_move_json(*pending) : json();
   j["failed_moves"] = json::array();
   for (const FailedMove& m : failed_moves) j["failed_moves"].push_back(failed_move_json(m));
+  if (!target.empty()) j["target"] = target;
   if (table)
     j["table"] = {{"size_x", table->spec.size_x},
                   {"size_y", table->spec.size_y},
@@ -198,6 +200,10 @@ SessionState SessionState::from_json(const json& j, const std::string& what) {
   for (std::size_t k = 0; k < j["failed_moves"].size(); ++k)
     s.failed_moves.push_back(
         failed_move_at(j["failed_moves"][k], what + ": failed_moves[" + std::to_string(k) + "]"));
+  if (j.contains("target")) {
+    NERP_CHECK(j["target"].is_string(), what + ": key 'target': expected the target's digest");
+    s.target = j["target"].get<std::string>();
+  }
   if (j.contains("table")) {
     const json& t = j["table"];
     const std::string tw = what + ": table";
@@ -276,11 +282,24 @@ FrameTarget FramePlanner::perceive_target(const sim::CameraFrame& full, const st
                                       settings_.episode.perception, &view);
   t.camera = full.intrinsics;  // pictures are drawn at the frame's own resolution
   t.rgb = full.rgb;
+  sim::Sha256 h;
+  const sim::CameraIntrinsics& k = full.intrinsics;
+  const double intrinsics[] = {double(k.width), double(k.height), k.fx, k.fy, k.cx, k.cy};
+  h.update(intrinsics, sizeof intrinsics);
+  if (full.base_from_camera) h.update(full.base_from_camera->data(), 16 * sizeof(double));
+  h.update(full.depth.data(), sizeof(float) * static_cast<std::size_t>(full.depth.size()));
+  h.update(full.rgb.data(), static_cast<std::size_t>(full.rgb.size()));
+  t.digest = h.hex_digest();
   return t;
 }
 
 FrameAction FramePlanner::decide(const FrameTarget& target, const sim::CameraFrame& current,
                                  const std::string& what, SessionState& state, LastExecution last) {
+  NERP_CHECK(state.target.empty() || state.target == target.digest,
+             what +
+                 ": the session state was made for another target frame (a state belongs to "
+                 "one rearrangement: start a new state file for a new target)");
+  state.target = target.digest;
   // The last action's result (Algorithm 1 line 33; a failure gives the horizon back).
   if (state.pending) {
     NERP_CHECK(last != LastExecution::kNone,

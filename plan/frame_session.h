@@ -65,6 +65,9 @@ struct SessionState {
   // The table estimated from the target frame at the first decision, kept so that every
   // decision plans in the same frame (frame_from_table: target camera <- table).
   std::optional<PerceivedTable> table;
+  // FrameTarget::digest of the target frame the session plans towards ("" before the first
+  // decision): a state file given with another target frame is refused, not silently reused.
+  std::string target;
 
   nlohmann::json to_json() const;
   // throws: nerp::Error "<what>: ..." naming the key that is missing or malformed.
@@ -79,6 +82,7 @@ struct FrameTarget {
   sim::CameraIntrinsics camera;
   PerceivedTarget perceived;  // segments in the table frame
   sim::RgbImage rgb;          // (H * W, 3) for pictures
+  std::string digest;         // SHA-256 of the frame's intrinsics, pose, depth and colour
 };
 
 // One decision, with what it was made from.

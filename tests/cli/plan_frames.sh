@@ -59,6 +59,11 @@ if b["status"] == "move" and b["object"]["node"] == a["object"]["node"]:
     assert d ** 0.5 > 0.03, "the failed move was proposed again"
 PY
 
+# The state belongs to its target frame: another target is refused, not planned with the old table.
+msg=$("$nerp" plan "${models[@]}" --current "$tmp/fr/initial" --target "$tmp/fr/initial" \
+  --out "$tmp/t" --state "$tmp/state.json" --last-execution ok 2>&1)
+[[ $? -eq 2 && "$msg" == *"another target frame"* ]] || fail "a state reused for another target: $msg"
+
 # The same frames and seed: the same action, byte for byte apart from the timings.
 plan "$tmp/c" >/dev/null 2>&1 || fail "plan without --state failed"
 python3 - "$tmp/a/action.json" "$tmp/c/action.json" <<'PY' || fail "not deterministic"

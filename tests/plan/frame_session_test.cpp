@@ -42,7 +42,9 @@ TEST(SessionState, RoundTripsThroughJson) {
   t.frame_from_table = Eigen::Translation3d(0.1, -0.2, 0.9) *
                        Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 0.5, 0.2).normalized());
   s.table = t;
+  s.target = "ab12";
   const SessionState r = SessionState::from_json(s.to_json(), "state.json");
+  EXPECT_EQ(r.target, "ab12");
   EXPECT_EQ(r.seed, 7u);
   EXPECT_EQ(r.decisions, 3);
   EXPECT_EQ(r.horizon, 6);
@@ -210,6 +212,12 @@ TEST_F(FrameLoop, TheLoopsBookkeepingAndItsErrors) {
     EXPECT_GT((state.pending->to - sent.to).head<2>().norm(),
               settings().planner.failed_move_radius - 1e-6);
   }
+  // A state made for one target is not used with another.
+  SessionState other = state;
+  const FrameTarget elsewhere = p.perceive_target(frame(world_, "x"), "x");
+  EXPECT_NE(elsewhere.digest, target.digest);
+  EXPECT_ERROR_HAS(p.decide(elsewhere, frame(world_, "y"), "y", other, LastExecution::kFailed),
+                   "another target frame");
   // Frames with and without T_base_camera do not mix.
   EXPECT_ERROR_HAS(p.decide(target, frame(world_, "e", false), "e", state, LastExecution::kFailed),
                    "e:", "T_base_camera");
