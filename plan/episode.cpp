@@ -26,6 +26,16 @@ std::vector<Eigen::Vector3d> local_centres(const sim::SceneSpec& scene) {
 
 }  // namespace
 
+std::vector<double> object_errors(const sim::SceneSpec& scene, const sim::World& world) {
+  const std::vector<Eigen::Vector3d> centres = local_centres(scene);
+  std::vector<double> e(centres.size());
+  for (std::size_t k = 0; k < centres.size(); ++k)
+    e[k] =
+        (world.pose(static_cast<int>(k) + 1) * centres[k] - scene.target[k].isometry() * centres[k])
+            .norm();
+  return e;
+}
+
 EpisodeParams EpisodeParams::from_config(const Config& s) {
   EpisodeParams p;
   p.perception = PerceptionParams::from_config(s.section("perception"));
@@ -62,7 +72,6 @@ class EpisodeRun {
         rng_(rng),
         K_(scene.size()),
         world_(sim::build_world(scene, scene.initial)),
-        centres_(local_centres(scene)),
         // Separate streams for the camera noise and new poses, so that the policy's numbers do
         // not depend on whether noise is on.
         noise_rng_(rng.next_u64()),
@@ -257,16 +266,7 @@ class EpisodeRun {
     fails_in_row_ += 1;
   }
 
-  std::vector<double> errors() const {  // (K) ||true centre - target centre||
-    std::vector<double> e(static_cast<std::size_t>(K_));
-    for (int k = 0; k < K_; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
-      e[kk] =
-          (world_.pose(world_ids_[kk]) * centres_[kk] - scene_.target[kk].isometry() * centres_[kk])
-              .norm();
-    }
-    return e;
-  }
+  std::vector<double> errors() const { return object_errors(scene_, world_); }
   static double mean_of(const std::vector<double>& v) {
     double s = 0;
     for (double x : v) s += x;
@@ -290,7 +290,6 @@ class EpisodeRun {
   int K_;
   sim::World world_;
   std::vector<int> world_ids_;
-  std::vector<Eigen::Vector3d> centres_;
   Rng noise_rng_, pose_rng_;
   PerceivedTarget target_;
   PerceivedTable table_;  // the planner's table; its frame in the world's

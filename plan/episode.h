@@ -68,6 +68,11 @@ struct EpisodeResult {
 // Called after every step (pictures, logs, progress). `world` is the true world after it.
 using StepObserver = std::function<void(const EpisodeStep&, const Perceived*, const sim::World&)>;
 
+// (K) each object's distance from its target: its reference point (the mean of its rendering
+// mesh's vertices, so that a tipped-over object counts) in `world` (World id k + 1) against the
+// same point at scene.target[k], metres. What success is judged on.
+std::vector<double> object_errors(const sim::SceneSpec& scene, const sim::World& world);
+
 // requires: scene valid (from a dataset or the scene sampler), params valid.
 // ensures: deterministic given rng's state. Throws nerp::Error only on invalid inputs; a policy
 //          or perception that finds no objects ends the episode (stopped, not a crash).

@@ -19,11 +19,6 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-bool needs_ids(const PerceptionParams& p) {
-  return p.segmentation.method == graph::SegmentationMethod::kOracle ||
-         p.alignment == AlignmentMethod::kOracle;
-}
-
 json vec(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
@@ -208,27 +203,14 @@ SessionState SessionState::from_json(const json& j, const std::string& what) {
     const json& t = j["table"];
     const std::string tw = what + ": table";
     NERP_CHECK(t.is_object() && t.contains("size_x") && t["size_x"].is_number() &&
-                   t.contains("size_y") && t["size_y"].is_number() &&
-                   t.contains("T_camera_table") && t["T_camera_table"].is_array() &&
-                   t["T_camera_table"].size() == 16,
+                   t.contains("size_y") && t["size_y"].is_number() && t.contains("T_camera_table"),
                tw + ": expected size_x, size_y and T_camera_table (16 numbers)");
     PerceivedTable table;
     table.spec.size_x = t["size_x"].get<double>();
     table.spec.size_y = t["size_y"].get<double>();
     table.inliers = t.value("inliers", 0);
-    Eigen::Matrix4d m;
-    for (int k = 0; k < 16; ++k) {
-      NERP_CHECK(t["T_camera_table"][static_cast<std::size_t>(k)].is_number(),
-                 tw + ".T_camera_table: expected numbers");
-      m(k / 4, k % 4) = t["T_camera_table"][static_cast<std::size_t>(k)].get<double>();
-    }
-    const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-    NERP_CHECK(m.allFinite() && (r * r.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-4 &&
-                   std::abs(r.determinant() - 1) < 1e-4 &&
-                   m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)),
-               tw + ".T_camera_table: not a rigid transform");
     table.spec.validate();
-    table.frame_from_table.matrix() = m;
+    table.frame_from_table = sim::rigid_from_json(t["T_camera_table"], tw + ".T_camera_table");
     s.table = table;
   }
   return s;
@@ -238,7 +220,7 @@ FramePlanner::FramePlanner(const std::string& model, const std::string& collisio
                            PlanSettings settings)
     : settings_(std::move(settings)) {
   const PerceptionParams& per = settings_.episode.perception;
-  NERP_CHECK(!needs_ids(per),
+  NERP_CHECK(!needs_instance_ids(per),
              "planning from camera frames: episode.perception.segmentation.method and "
              "episode.perception.alignment must not be oracle (frames carry no instance ids); "
              "use pcl and features");

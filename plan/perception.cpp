@@ -51,12 +51,12 @@ graph::Alignment align_by_id(const std::vector<int>& current_ids,
   return a;
 }
 
-bool needs_ids(const PerceptionParams& params) {
+}  // namespace
+
+bool needs_instance_ids(const PerceptionParams& params) {
   return params.segmentation.method == graph::SegmentationMethod::kOracle ||
          params.alignment == AlignmentMethod::kOracle;
 }
-
-}  // namespace
 
 PerceptionParams PerceptionParams::from_config(const Config& section) {
   PerceptionParams p;
@@ -91,7 +91,7 @@ double Perceived::error() const {
 
 PerceivedTarget perceive_target(const graph::ObservedCloud& target, const PerceptionParams& params,
                                 const ViewGeometry* view) {
-  graph::validate(target, "perceive: target view", needs_ids(params));
+  graph::validate(target, "perceive: target view", needs_instance_ids(params));
   PerceivedTarget t;
   t.segments = graph::segment(target, params.segmentation);
   for (const auto& s : t.segments) t.ids.push_back(majority_id(s, target));
@@ -101,7 +101,7 @@ PerceivedTarget perceive_target(const graph::ObservedCloud& target, const Percep
 
 Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& target,
                    const PerceptionParams& params, const ViewGeometry* view) {
-  graph::validate(current, "perceive: current view", needs_ids(params));
+  graph::validate(current, "perceive: current view", needs_instance_ids(params));
   Perceived out;
   out.current_segments = graph::segment(current, params.segmentation);
   out.target_segments = target.segments;

@@ -43,6 +43,10 @@ struct PerceptionParams {
   static PerceptionParams from_config(const Config& section);
 };
 
+// Whether the settings read the renderer's instance ids (oracle segmentation or alignment),
+// which only simulated views carry.
+bool needs_instance_ids(const PerceptionParams& params);
+
 struct Perceived {
   std::vector<graph::Segment> current_segments, target_segments;
   graph::Alignment alignment;      // which current segment is which target segment

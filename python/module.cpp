@@ -26,6 +26,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "plan/episode.h"
 #include "plan/frame_session.h"
 #include "plan/frames.h"
 #include "plan/model_bundle.h"
@@ -367,25 +368,15 @@ struct Env {
 
   // Every object's true reference position against its target, as the evaluation judges it.
   py::dict success() const {
+    const std::vector<double> e = plan::object_errors(scene, *world);
     double worst = 0, sum = 0;
-    for (int k = 0; k < scene.size(); ++k) {
-      const sim::Shape& s = scene.shapes[static_cast<std::size_t>(k)];
-      const Eigen::Vector3d c =
-          s.mesh.vertices.rows() > 0
-              ? Eigen::Vector3d(s.mesh.vertices.cast<double>().colwise().mean().transpose())
-              : Eigen::Vector3d(0, 0, s.height / 2);
-      const double e =
-          (world->pose(k + 1) * c - scene.target[static_cast<std::size_t>(k)].isometry() * c)
-              .norm();
-      worst = std::max(worst, e);
-      sum += e;
-    }
+    for (const double x : e) worst = std::max(worst, x), sum += x;
     py::dict out;
     py::dict within;
     for (const double r : settings.episode.thresholds) within[py::float_(r)] = worst <= r;
     out["within"] = within;
     out["max_error"] = worst;
-    out["mean_error"] = scene.size() ? sum / scene.size() : 0.0;
+    out["mean_error"] = e.empty() ? 0.0 : sum / static_cast<double>(e.size());
     return out;
   }
 

@@ -45,8 +45,9 @@ int pixels(const json& j, const std::string& file, const std::string& key) {
 }
 
 // T_base_camera: 16 numbers row-major or 4 rows of 4; a rigid transform.
-Eigen::Isometry3d read_pose(const json& j, const std::string& file) {
-  const std::string key = file + ": T_base_camera";
+}  // namespace
+
+Eigen::Isometry3d rigid_from_json(const json& j, const std::string& key) {
   std::vector<double> m;
   NERP_CHECK(j.is_array(), key + ": expected 16 numbers (row-major) or 4 rows of 4");
   for (const json& e : j) {
@@ -81,6 +82,8 @@ Eigen::Isometry3d read_pose(const json& j, const std::string& file) {
   pose.translation() = t.topRightCorner<3, 1>();
   return pose;
 }
+
+namespace {
 
 void check_size(const PngImage& img, const CameraIntrinsics& c, const std::string& path,
                 const std::string& camera_file) {
@@ -120,7 +123,7 @@ CameraFrame camera_of(const nlohmann::json& j, const std::string& camera_file) {
              camera_file + ": depth_scale: expected metres per unit in (0, 0.1], got " +
                  num(f.depth_scale));
   if (j.contains("T_base_camera"))
-    f.base_from_camera = read_pose(j.at("T_base_camera"), camera_file);
+    f.base_from_camera = rigid_from_json(j.at("T_base_camera"), camera_file + ": T_base_camera");
   return f;
 }
 

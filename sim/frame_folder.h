@@ -55,6 +55,10 @@ CameraFrame parse_frame(const FrameFiles& files);
 // camera.json's object -> a frame's intrinsics, depth_scale and pose (no images yet), with
 // read_frame_folder's checks; `camera_file` names it in errors.
 CameraFrame camera_of(const nlohmann::json& camera, const std::string& camera_file);
+// A 4x4 rigid transform from JSON (16 numbers row-major, or 4 rows of 4), checked as
+// T_base_camera is (orthonormal rotation within 1e-4, det > 0, last row 0 0 0 1).
+// throws: nerp::Error "<key>: ..." saying what is wrong.
+Eigen::Isometry3d rigid_from_json(const nlohmann::json& j, const std::string& key);
 // f.depth (H, W) from depth.png's samples (H * W, row-major) x f.depth_scale.
 // throws: nerp::Error "<depth_file>: no depth reading ..." when every sample is 0.
 void set_depth(CameraFrame& f, const std::uint16_t* samples, const std::string& depth_file);
