@@ -93,10 +93,19 @@ Var<T> neighbour_max(const Var<T>& x, const std::vector<std::int32_t>& table, in
 template <typename T>
 Var<T> pooled_linear(const Var<T>& h, const Var<T>& w, const Var<T>& b, const IndexLists& sets);
 
+// Where a batch's rows sit in a larger batch that was split among processes (data-parallel
+// training, docs/design.md §16): `before` rows precede them and `after` rows follow. A random
+// op draws the numbers of those rows too and drops them, so that every share of the larger
+// batch gets the numbers the whole batch would have got, and `rng` ends where it would.
+struct RowShare {
+  Index before = 0, after = 0;
+};
+
 // Inverted dropout: in training zeroes each element with probability p and scales the rest by
-// 1/(1-p), drawing the mask from `rng`; with training == false or p == 0 it returns x itself.
+// 1/(1-p), drawing the mask from `rng` (row by row: the rows of `share` around x's own are
+// drawn and skipped); with training == false or p == 0 it returns x itself.
 template <typename T>
-Var<T> dropout(const Var<T>& x, double p, bool training, Rng& rng);
+Var<T> dropout(const Var<T>& x, double p, bool training, Rng& rng, RowShare share = {});
 
 // Binary cross-entropy on logits (N, 1) against constant targets (N, 1) in [0, 1].
 // With weights (N, 1): Σ_i w_i l_i; without: mean_i l_i (PyTorch BCEWithLogitsLoss). -> (1, 1)

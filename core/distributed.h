@@ -5,7 +5,11 @@
 // build without MPI runs everything on one process as before.
 //
 // Collective calls (barrier, broadcast, gather, check_same) must be reached by every rank in the
-// same order.
+// same order. Every wait (collective or point-to-point) sleeps between tests of its request
+// instead of spinning as Open MPI's blocking calls do: a rank that waits for another must not
+// take the core that the other's worker threads compute on (2 ranks on 2 cores, §16).
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +35,37 @@ std::vector<std::string> gather(const std::string& value);
 // throws: nerp::Error on every rank, naming the first rank whose `value` differs from rank 0's,
 //         when they are not all equal (`what` says what was compared, e.g. "the datagen config").
 void check_same(const std::string& what, const std::string& value);
+// Whether check_same or check_all has thrown on this rank: every rank then holds the same error
+// and ends on its own. An error that was not agreed (one rank's) must end the job with abort():
+// the other ranks would wait for this one in their next collective call.
+bool error_agreed();
+
+// Every rank's `values` summed element by element, in place on every rank (MPI_Allreduce: the
+// same bytes on every rank; for a given number of ranks the same bytes on every run).
+//   requires: every rank passes as many values.
+void allreduce_sum(float* values, std::size_t count);
+
+// Agrees on the outcome of a step every rank took on its own (loading inputs, checking a folder):
+// `error` is this rank's error message, "" when its step went well.
+//   throws: nerp::Error on every rank when any rank's error is not empty: the first such rank's
+//           message ("rank R: " before it when R != 0), so that no rank goes on to a collective
+//           call that the failed one never reaches.
+void check_all(const std::string& error);
+
+// Point to point (the work queue of core/work_queue.h). Tags are the caller's (0 .. 32767);
+// messages from one rank to another arrive in the order they were sent.
+struct Message {
+  int source = -1;
+  int tag = 0;
+  std::string payload;
+};
+// Sends `payload` to rank `dest`; returns when it is delivered or buffered (waits sleeping).
+//   requires: 0 <= dest < size(), dest != rank().
+void send(int dest, int tag, const std::string& payload);
+// A message that has arrived from any rank with any tag, without waiting; nullopt when none
+// has (always without MPI).
+std::optional<Message> try_receive();
+
 // Prints "nerp (rank R of N): error: message" and ends the whole job (MPI_Abort with `code`);
 // without MPI, exits the process with `code`.
 [[noreturn]] void abort(const std::string& message, int code);

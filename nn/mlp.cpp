@@ -20,13 +20,14 @@ Mlp<T>::Mlp(const MlpSpec& spec, Rng& init_rng) : spec_(spec) {
 }
 
 template <typename T>
-ag::Var<T> Mlp<T>::forward(const ag::Var<T>& x, bool stochastic, Rng& rng) const {
+ag::Var<T> Mlp<T>::forward(const ag::Var<T>& x, bool stochastic, Rng& rng,
+                           ag::RowShare share) const {
   ag::Var<T> h = x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     h = layers_[i]->forward(h);
     if (i + 1 == layers_.size()) break;
     h = ag::relu(h);
-    if (spec_.dropout_after[i]) h = ag::dropout(h, spec_.dropout, stochastic, rng);
+    if (spec_.dropout_after[i]) h = ag::dropout(h, spec_.dropout, stochastic, rng, share);
   }
   return h;
 }

@@ -20,8 +20,8 @@ class Mlp : public Module<T> {
  public:
   Mlp(const MlpSpec& spec, Rng& init_rng);
   // x (N, sizes.front()) -> (N, sizes.back()). Dropout is active when `stochastic` (training, or
-  // the planner's proposals); its masks come from `rng`.
-  ag::Var<T> forward(const ag::Var<T>& x, bool stochastic, Rng& rng) const;
+  // the planner's proposals); its masks come from `rng`, as for x's rows within `share`.
+  ag::Var<T> forward(const ag::Var<T>& x, bool stochastic, Rng& rng, ag::RowShare share = {}) const;
   ag::Var<T> forward(const ag::Var<T>& x) const;  // deterministic (no dropout)
   const MlpSpec& spec() const { return spec_; }
 

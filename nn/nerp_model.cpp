@@ -126,8 +126,8 @@ MatT<T> storage_targets(const NerpTargets<T>& targets, const MatT<T>& pred, cons
 
 template <typename T>
 ag::Var<T> NerpModel<T>::propose(const ag::Var<T>& z_rows, const MatT<T>& v_rows, bool stochastic,
-                                 Rng& rng) const {
-  ag::Var<T> out = delta_.forward(z_rows, stochastic, rng);  // (B, 3) in units of s
+                                 Rng& rng, ag::RowShare share) const {
+  ag::Var<T> out = delta_.forward(z_rows, stochastic, rng, share);  // (B, 3) in units of s
   const auto unit = static_cast<T>(config_.delta_unit());
   if (unit != T(1)) out = ag::scale(out, unit);
   if (!config_.relative_delta) return out;
@@ -149,9 +149,18 @@ ag::Var<T> NerpModel<T>::goal_logits(const ag::Var<T>& z_rows, const MatT<T>& v_
 
 template <typename T>
 NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
-                               const NerpTargets<T>& targets, Rng& rng) const {
+                               const NerpTargets<T>& targets, Rng& rng,
+                               const BatchShare* share) const {
   const std::int32_t g_count = batch.num_graphs();
   NERP_CHECK(g_count > 0, "NerpModel::loss: empty batch");
+  NERP_CHECK(
+      !share ||
+          (share->graphs_before >= 0 && share->graphs_before + g_count <= share->graphs_total),
+      "NerpModel::loss: a share of graphs [" + std::to_string(share ? share->graphs_before : 0) +
+          ", +" + std::to_string(g_count) + ") in a batch of " +
+          std::to_string(share ? share->graphs_total : 0));
+  // The means' denominators: this batch's, or the larger batch's that it is a share of.
+  const std::int32_t g_total = share ? share->graphs_total : g_count;
   NERP_CHECK_SHAPE(static_cast<std::int32_t>(targets.selected.size()) == g_count &&
                        targets.delta.rows() == g_count && targets.delta.cols() == 3 &&
                        targets.goal.rows() == g_count && targets.goal.cols() == 1,
@@ -170,7 +179,7 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
                                            std::to_string(size));
     rows[g] = batch.node_offset[g] + sel;
     y(rows[g], 0) = 1;
-    w.middleRows(batch.node_offset[g], size).setConstant(T(1) / (T(size) * T(g_count)));
+    w.middleRows(batch.node_offset[g], size).setConstant(T(1) / (T(size) * T(g_total)));
   }
   const ag::Var<T> z = encode(batch, x);
   NerpLoss<T> out;
@@ -180,23 +189,27 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   MatT<T> v_sel(g_count, 6);                          // (G, 6): V of the selected nodes
   for (std::int32_t g = 0; g < g_count; ++g) v_sel.row(g) = x.value().row(rows[g]);
   const bool stochastic = this->is_training();
-  out.delta_pred = propose(z_sel, v_sel, stochastic, rng);
+  const ag::RowShare rows_share =
+      share ? ag::RowShare{share->graphs_before, g_total - share->graphs_before - g_count}
+            : ag::RowShare{};
+  out.delta_pred = propose(z_sel, v_sel, stochastic, rng, rows_share);
   out.delta_target = storage_targets(targets, out.delta_pred.value(), v_sel);
   const ag::Var<T> delta_bar(out.delta_target);
   const ag::Var<T> errors = ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar));  // (G, 1)
   if (config_.storage_delta_weight == 1.0) {
-    out.delta = ag::mean(errors);
+    out.delta = share ? ag::scale(ag::sum(errors), T(1) / T(g_total)) : ag::mean(errors);
   } else {  // Σ_g w_g e_g / Σ_g w_g, w = 1 for goal moves, storage_delta_weight for storage
     MatT<T> w = MatT<T>::Ones(g_count, 1);
     for (std::int32_t g = 0; g < g_count; ++g)
       if (targets.goal(g, 0) < T(0.5)) w(g, 0) = static_cast<T>(config_.storage_delta_weight);
-    w /= w.sum();
+    w /= share ? static_cast<T>(share->delta_weight_total) : w.sum();
     out.delta = ag::sum(ag::mul(errors, ag::Var<T>(std::move(w))));
   }
   const auto m = static_cast<std::int32_t>(targets.extra_graph.size());
   if (m == 0) {
     out.goal_logits = goal_logits(z_sel, v_sel, delta_bar);
     out.goal = ag::bce_with_logits(out.goal_logits, targets.goal);
+    if (share) out.goal = ag::scale(out.goal, T(g_count) / T(share->goal_rows_total));
   } else {
     NERP_CHECK_SHAPE(targets.extra_delta.rows() == m && targets.extra_delta.cols() == 3 &&
                          targets.extra_goal.rows() == m && targets.extra_goal.cols() == 1,
@@ -223,6 +236,7 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
     goal_rows.resize(static_cast<std::size_t>(g_count));  // 0..G-1: the expert's rows
     out.goal_logits = ag::gather_rows(all, goal_rows);
     out.goal = ag::bce_with_logits(all, labels);
+    if (share) out.goal = ag::scale(out.goal, T(g_count + m) / T(share->goal_rows_total));
   }
   out.total = ag::add(ag::add(out.selector, out.delta), out.goal);
   return out;

@@ -69,6 +69,17 @@ struct NerpTargets {
   std::vector<FreeRegion> storage_free;  // (G) or empty
 };
 
+// A batch that is one process's share of a larger batch (data-parallel training,
+// docs/design.md §16): its G graphs are graphs [graphs_before, graphs_before + G) of a batch of
+// graphs_total. Each loss term is then the larger batch's mean restricted to these graphs (its
+// sum over the share divided by the larger batch's count), so the shares' losses and gradients
+// sum to the larger batch's, and dropout draws the larger batch's masks (ag::RowShare).
+struct BatchShare {
+  std::int32_t graphs_before = 0, graphs_total = 0;
+  double delta_weight_total = 0;     // Σ_g w_g of eq. 6's weights over the larger batch
+  std::int32_t goal_rows_total = 0;  // its G + M goal-net rows
+};
+
 template <typename T>
 struct NerpLoss {
   ag::Var<T> total;     // (1, 1) eq. 9: mean over graphs of the three terms
@@ -94,8 +105,9 @@ class NerpModel : public Module<T> {
   // z_rows (B, hidden), v_rows (B, 6) the node features V_i = [p_t, p_T] of each row's node
   // (read only with relative_delta) -> δ (B, 3), metres. With `stochastic`, each row gets its
   // own dropout mask (training, and the planner's B replicas).
-  ag::Var<T> propose(const ag::Var<T>& z_rows, const MatT<T>& v_rows, bool stochastic,
-                     Rng& rng) const;
+  // The dropout masks are those of rows in `share` (ag::RowShare).
+  ag::Var<T> propose(const ag::Var<T>& z_rows, const MatT<T>& v_rows, bool stochastic, Rng& rng,
+                     ag::RowShare share = {}) const;
   // z_rows (B, hidden), v_rows (B, 6) as propose, delta (B, 3) metres -> goal logits (B, 1)
   ag::Var<T> goal_logits(const ag::Var<T>& z_rows, const MatT<T>& v_rows,
                          const ag::Var<T>& delta) const;
@@ -103,9 +115,10 @@ class NerpModel : public Module<T> {
   // scene-centred and scaled (coordinate_scale > 0), then the occupancy columns o, b if asked.
   ag::Var<T> encoder_input(const GraphBatch& batch, const ag::Var<T>& x) const;
 
-  // The joint objective (eq. 9) on a batch; dropout draws from `rng` when in train mode.
+  // The joint objective (eq. 9) on a batch; dropout draws from `rng` when in train mode. With
+  // `share`, the batch's part of the larger batch's objective (BatchShare).
   NerpLoss<T> loss(const GraphBatch& batch, const ag::Var<T>& x, const NerpTargets<T>& targets,
-                   Rng& rng) const;
+                   Rng& rng, const BatchShare* share = nullptr) const;
 
   const NerpNetConfig& config() const { return config_; }
 

@@ -9,19 +9,23 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <thread>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 #include "core/atomic_file.h"
+#include "core/distributed.h"
 #include "core/error.h"
 #include "core/folder_lock.h"
 #include "core/interrupt.h"
 #include "core/log.h"
 #include "core/progress.h"
 #include "core/runtime.h"
+#include "core/work_queue.h"
 #include "plan/eval_outputs.h"
 #include "plan/model_bundle.h"
 #include "plan/nerp_planner.h"
@@ -420,31 +424,55 @@ std::vector<WorkItem> work_list(const EvalConfig& c,
   return todo;
 }
 
-// The work list on worker threads, each with its own policies and networks; every finished
-// episode is appended to the log at once. Stops early on Ctrl-C; rethrows the first error that
-// is not an episode's own (an episode that throws is recorded as a failure).
+// The work list on worker threads, each with its own policies and networks, on every rank of
+// the job (core/work_queue.h deals the episodes one at a time, so ranks and threads that finish
+// early take the next one); every finished episode reaches rank 0's log at once. Stops early on
+// Ctrl-C; rethrows the first error that is not an episode's own (an episode that throws is
+// recorded as a failure).
 class EvalWorkers {
  public:
+  // log: rank 0's episode log (null on the other ranks).
   EvalWorkers(const EvalConfig& c, const std::vector<std::vector<EvalProblem>>& problems,
-              const std::vector<WorkItem>& todo, const Provenance& now, EpisodeLog& log,
+              const std::vector<WorkItem>& todo, const Provenance& now, EpisodeLog* log,
               EvalReport& rep, int jobs)
-      : c_(c), problems_(problems), todo_(todo), now_(now), log_(log), rep_(rep), jobs_(jobs) {}
+      : c_(c),
+        problems_(problems),
+        todo_(todo),
+        now_(now),
+        log_(log),
+        rep_(rep),
+        jobs_(jobs),
+        queue_(todo.size()) {}
 
   // workers: one list of method instances per thread (c.methods order).
   void run(std::vector<std::vector<std::unique_ptr<MethodInstance>>>& workers, bool progress) {
-    if (!progress) ProgressBar::set_quiet(true);
+    const bool quiet = !progress || !dist::is_root();
+    if (quiet) ProgressBar::set_quiet(true);
     ProgressBar bar("eval", static_cast<std::int64_t>(todo_.size()));
-    bar_ = &bar;
-    std::vector<std::thread> threads;
     const std::size_t n_threads =
         std::min<std::size_t>(workers.size(), std::max<std::size_t>(todo_.size(), 1));
+    std::atomic<std::size_t> returned{0};
+    std::vector<std::thread> threads;
     for (std::size_t k = 0; k < n_threads; ++k)
-      threads.emplace_back([this, &workers, k] { work(workers[k]); });
+      threads.emplace_back([this, &workers, &returned, k] {
+        work(workers[k]);
+        ++returned;
+      });
+    try {
+      queue_.serve([&] { return returned == n_threads; },
+                   [&](const std::string& line) { record(line, bar); });
+    } catch (...) {
+      // The log could not take a record (a full disk): no new episodes; the ones in flight end.
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (!first_error_) first_error_ = std::current_exception();
+      }
+      queue_.stop();
+    }
     for (auto& t : threads) t.join();
     bar.finish();
-    if (!progress) ProgressBar::set_quiet(false);
+    if (quiet) ProgressBar::set_quiet(false);
     if (first_error_) std::rethrow_exception(first_error_);
-    rep_.episodes_run = run_;
   }
 
  private:
@@ -457,27 +485,29 @@ class EvalWorkers {
     omp_set_num_threads(jobs_ > 1 ? 1 : runtime_threads());
 #endif
     try {
-      for (std::size_t t; !stop_ && (t = next_.fetch_add(1)) < todo_.size();) {
+      while (const std::optional<std::size_t> t = queue_.next()) {
         if (interrupted()) {
-          stop_ = true;
+          queue_.stop();
           break;
         }
-        const EpisodeRecord r = episode(todo_[t], policies);
-        log_.append(r);
-        {
-          std::lock_guard<std::mutex> lock(mu_);
-          ++run_;
-          solved_ += r.success[static_cast<std::size_t>(c_.primary_threshold)] ? 1 : 0;
-          rep_.episode_errors += r.error.empty() ? 0 : 1;
-          bar_->set_postfix("solved " + std::to_string(solved_) + "/" + std::to_string(run_));
-        }
-        bar_->tick();
+        queue_.finish(episode(todo_[*t], policies).to_json_line());
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu_);
       if (!first_error_) first_error_ = std::current_exception();
-      stop_ = true;
+      queue_.stop();
     }
+  }
+
+  // Rank 0's main thread: a finished episode (from any rank) into the log and the counters.
+  void record(const std::string& line, ProgressBar& bar) {
+    const EpisodeRecord r = EpisodeRecord::from_json_line(line, "an episode from a worker");
+    log_->append(r);
+    ++rep_.episodes_run;
+    solved_ += r.success[static_cast<std::size_t>(c_.primary_threshold)] ? 1 : 0;
+    rep_.episode_errors += r.error.empty() ? 0 : 1;
+    bar.set_postfix("solved " + std::to_string(solved_) + "/" + std::to_string(rep_.episodes_run));
+    bar.tick();
   }
 
   // One episode as its record; an nerp::Error inside it is the record's error.
@@ -508,16 +538,29 @@ class EvalWorkers {
   const std::vector<std::vector<EvalProblem>>& problems_;
   const std::vector<WorkItem>& todo_;
   const Provenance& now_;
-  EpisodeLog& log_;
+  EpisodeLog* log_;
   EvalReport& rep_;
   int jobs_;
-  ProgressBar* bar_ = nullptr;
-  std::mutex mu_;  // guards first_error_, the counters
+  dist::WorkQueue queue_;
+  std::mutex mu_;  // guards first_error_
   std::exception_ptr first_error_;
-  std::atomic<std::size_t> next_{0};
-  std::atomic<bool> stop_{false};
-  std::int64_t solved_ = 0, run_ = 0;
+  std::int64_t solved_ = 0;
 };
+
+// The work list as text (rank 0 tells the other ranks what is left to run), and back.
+std::string work_list_text(const std::vector<WorkItem>& todo) {
+  std::string out;
+  for (const WorkItem& w : todo)
+    out += std::to_string(w.set) + " " + std::to_string(w.method) + " " +
+           std::to_string(w.problem) + " " + std::to_string(w.seed) + "\n";
+  return out;
+}
+std::vector<WorkItem> parse_work_list(const std::string& text) {
+  std::vector<WorkItem> todo;
+  std::istringstream in(text);
+  for (WorkItem w; in >> w.set >> w.method >> w.problem >> w.seed;) todo.push_back(w);
+  return todo;
+}
 
 // The records of the log that this configuration asks for (a log may hold more problems).
 std::vector<EpisodeRecord> wanted_records(const EvalConfig& c,
@@ -541,67 +584,103 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
   NERP_CHECK(o.jobs >= 1, "--jobs: expected >= 1, got " + std::to_string(o.jobs));
   NERP_CHECK(!o.out_dir.empty(), "run_evaluation: no output folder");
   const auto t0 = std::chrono::steady_clock::now();
+  // An MPI job (docs/design.md §16): every rank loads the problems and its own networks; rank 0
+  // alone holds the folder (checks, lock, log, outputs) and tells the others what is left to
+  // run; the episodes are dealt one at a time (core/work_queue.h) and recorded by rank 0.
+  dist::check_same("the evaluation configuration and --out, --resume, --allow-version-change",
+                   c.resolved + "\n" + fs::absolute(o.out_dir).string() + "\n" +
+                       std::to_string(o.resume) + std::to_string(o.allow_version_change));
   const std::string log_path = (fs::path(o.out_dir) / "episodes.jsonl").string();
-  const std::vector<EpisodeRecord> recorded =
-      fs::exists(log_path) ? EpisodeLog::read(log_path) : std::vector<EpisodeRecord>{};
-  check_folder(c, o, recorded.size());
-
-  // Everything that can fail on bad input, before any work: datasets, then networks.
+  const int jobs = o.jobs;
   std::vector<std::vector<EvalProblem>> problems;
   std::vector<sim::DatasetManifest> manifests;
-  load_sets(c, problems, manifests);
-  check_splits(c, manifests);
-  check_model_folders(c);
-  const int jobs = o.jobs;
-  // One worker: the planner's own GEMM threads (planner.threads, 1 by default: its GEMMs have
-  // tens of rows, and a two-thread GEMM beside a busy core waits in OpenMP barriers; it was 0 =
-  // all cores here, README "Performance"). Several workers: one thread each.
-  // The most any NeRP method asks for; planner.threads = 0 (all cores) stays 0.
-  int threads = 1;
-  for (const MethodSpec& m : c.methods)
-    if (m.kind == PolicyKind::kNerp && threads != 0)
-      threads = m.planner.threads == 0 ? 0 : std::max(threads, m.planner.threads);
-  configure_runtime(jobs > 1 ? 1 : threads);
   std::vector<std::vector<std::unique_ptr<MethodInstance>>> workers(static_cast<std::size_t>(jobs));
-  for (auto& w : workers)
-    for (const MethodSpec& m : c.methods) w.push_back(instantiate(m));
-
   Provenance now;
-  now.nerp_version = version_string();
-  for (const MethodSpec& m : c.methods) now.model_hashes[m.name] = method_model_hash(m);
-  const fs::path meta_path = fs::path(o.out_dir) / "eval.json";
-  const std::vector<std::string> differences = provenance_differences(
-      fs::exists(meta_path) ? read_file(meta_path.string()) : "", recorded, now);
-  check_provenance(o, differences);
-  if (!differences.empty())
-    logging::warn(o.out_dir,
-                  ": resuming across a version or model change (--allow-version-change)");
-
-  fs::create_directories(o.out_dir);
-  const FolderLock lock(o.out_dir, "nerp eval");
-  claim_folder(c, o, now, differences, recorded.size());
-  EpisodeLog log(log_path);
+  std::optional<FolderLock> lock;
+  std::optional<EpisodeLog> log;
   EvalReport rep;
-  rep.torn_lines = log.torn_lines();
-  if (rep.torn_lines)
-    logging::warn(log_path, ": dropped a torn last line (an episode interrupted mid-write)");
-  std::set<EpisodeRecord::Key> done;
-  for (const EpisodeRecord& r : log.records()) done.insert(r.key());
-  const std::vector<WorkItem> todo = work_list(c, problems, done, rep);
-  atomic_write((fs::path(o.out_dir) / "config.yaml").string(), c.resolved);
+  rep.ranks = dist::size();
+  std::vector<WorkItem> todo;
+  std::string error;  // this rank's setup error; every rank stops on any rank's
+  try {
+    std::vector<EpisodeRecord> recorded;
+    if (dist::is_root()) {
+      if (fs::exists(log_path)) recorded = EpisodeLog::read(log_path);
+      check_folder(c, o, recorded.size());
+    }
+    // Everything that can fail on bad input, before any work: datasets, then networks.
+    load_sets(c, problems, manifests);
+    check_splits(c, manifests);
+    check_model_folders(c);
+    // One worker: the planner's own GEMM threads (planner.threads, 1 by default: its GEMMs have
+    // tens of rows, and a two-thread GEMM beside a busy core waits in OpenMP barriers; it was
+    // 0 = all cores here, README "Performance"). Several workers: one thread each.
+    // The most any NeRP method asks for; planner.threads = 0 (all cores) stays 0.
+    int threads = 1;
+    for (const MethodSpec& m : c.methods)
+      if (m.kind == PolicyKind::kNerp && threads != 0)
+        threads = m.planner.threads == 0 ? 0 : std::max(threads, m.planner.threads);
+    configure_runtime(jobs > 1 ? 1 : threads);
+    for (auto& w : workers)
+      for (const MethodSpec& m : c.methods) w.push_back(instantiate(m));
+    now.nerp_version = version_string();
+    for (const MethodSpec& m : c.methods) now.model_hashes[m.name] = method_model_hash(m);
+    if (dist::is_root()) {
+      const fs::path meta_path = fs::path(o.out_dir) / "eval.json";
+      const std::vector<std::string> differences = provenance_differences(
+          fs::exists(meta_path) ? read_file(meta_path.string()) : "", recorded, now);
+      check_provenance(o, differences);
+      if (!differences.empty())
+        logging::warn(o.out_dir,
+                      ": resuming across a version or model change (--allow-version-change)");
+      fs::create_directories(o.out_dir);
+      lock.emplace(o.out_dir, "nerp eval");
+      claim_folder(c, o, now, differences, recorded.size());
+      log.emplace(log_path);
+      rep.torn_lines = log->torn_lines();
+      if (rep.torn_lines)
+        logging::warn(log_path, ": dropped a torn last line (an episode interrupted mid-write)");
+      std::set<EpisodeRecord::Key> done;
+      for (const EpisodeRecord& r : log->records()) done.insert(r.key());
+      todo = work_list(c, problems, done, rep);
+      atomic_write((fs::path(o.out_dir) / "config.yaml").string(), c.resolved);
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  dist::check_all(error);
+  if (dist::size() > 1) todo = parse_work_list(dist::broadcast(work_list_text(todo)));
   logging::info(version_string(), ": eval ", c.methods.size(), " methods x ", c.problem_sets.size(),
                 " sets x ", c.problems, " problems x ", c.seeds.size(),
                 " seeds = ", rep.episodes_total, " episodes (", rep.episodes_reused, " recorded, ",
-                todo.size(), " to run) on ", jobs, " workers -> ", o.out_dir);
+                todo.size(), " to run) on ", jobs, " workers",
+                dist::size() > 1 ? " on each of " + std::to_string(dist::size()) + " MPI ranks"
+                                 : std::string(),
+                " -> ", o.out_dir);
 
-  EvalWorkers(c, problems, todo, now, log, rep, jobs).run(workers, o.progress_bar);
-  rep.interrupted = rep.episodes_reused + rep.episodes_run < rep.episodes_total;
-
-  const std::vector<EpisodeRecord> records = wanted_records(c, problems, log.records());
-  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep.summary =
-      summarize(records, row_specs(c), c.episode.thresholds, c.primary_threshold, c.table, c.title);
-  detail::write_eval_outputs(c, rep, manifests, problems, records, jobs, o.out_dir);
+  try {
+    EvalWorkers(c, problems, todo, now, log ? &*log : nullptr, rep, jobs)
+        .run(workers, o.progress_bar);
+  } catch (const std::exception& e) {
+    // Every episode finished so far is in rank 0's log; the job ends now rather than wait for
+    // this rank in a collective it will not reach.
+    if (dist::size() > 1) dist::abort(e.what(), 2);
+    throw;
+  }
+  if (dist::is_root()) {
+    try {
+      rep.interrupted = rep.episodes_reused + rep.episodes_run < rep.episodes_total;
+      const std::vector<EpisodeRecord> records = wanted_records(c, problems, log->records());
+      rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rep.summary = summarize(records, row_specs(c), c.episode.thresholds, c.primary_threshold,
+                              c.table, c.title);
+      detail::write_eval_outputs(c, rep, manifests, problems, records, jobs, o.out_dir);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  dist::check_all(error);
+  rep.interrupted = dist::broadcast(rep.interrupted ? "1" : "0") == "1";
   return rep;
 }
 

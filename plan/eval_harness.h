@@ -122,9 +122,14 @@ struct EvalReport {
   int torn_lines = 0;                // dropped from episodes.jsonl
   bool interrupted = false;          // Ctrl-C / SIGTERM: rerun with resume to finish
   double seconds = 0;
-  EvalSummary summary;  // over every recorded episode of this config (also when interrupted)
+  int ranks = 1;  // MPI ranks of the job, each with `jobs` workers
+  // Over every recorded episode of this config (also when interrupted); empty on ranks > 0.
+  EvalSummary summary;
 };
 
+// Under mpirun every rank calls it with the same config and options (checked): the episodes
+// are shared among the ranks' workers, rank 0 writes the folder, and the report's counts and
+// summary are rank 0's (`interrupted` is every rank's).
 // requires: opts.jobs >= 1. Writes only into opts.out_dir (created).
 //   throws: nerp::Error when out_dir holds an evaluation and !opts.resume, when it holds one of
 //           another configuration, when a problem set or run folder is missing or bad.

@@ -38,10 +38,15 @@ std::string throughput(const EvalConfig& c, const EvalReport& rep,
   char buf[256];
   std::string out;
   if (rep.episodes_run > 0 && rep.seconds > 0) {
+    const int workers = jobs * rep.ranks;
+    std::string how;  // "", or " (2 MPI ranks x 1)"
+    if (rep.ranks > 1)
+      how = " (" + std::to_string(rep.ranks) + " MPI ranks x " + std::to_string(jobs) + ")";
     std::snprintf(buf, sizeof buf,
-                  "Throughput: this call ran %lld episodes in %.1f s on %d worker%s (%.2f "
+                  "Throughput: this call ran %lld episodes in %.1f s on %d worker%s%s (%.2f "
                   "episodes/s)",
-                  static_cast<long long>(rep.episodes_run), rep.seconds, jobs, jobs == 1 ? "" : "s",
+                  static_cast<long long>(rep.episodes_run), rep.seconds, workers,
+                  workers == 1 ? "" : "s", how.c_str(),
                   static_cast<double>(rep.episodes_run) / rep.seconds);
     out = buf;
   }
@@ -113,7 +118,8 @@ json eval_meta(const EvalConfig& c, const EvalReport& rep,
   meta["config"] = c.resolved;
   meta["seeds"] = c.seeds;
   meta["problems"] = c.problems;
-  meta["jobs"] = jobs;
+  meta["jobs"] = jobs;  // worker threads per rank
+  meta["ranks"] = rep.ranks;
   meta["episodes_total"] = rep.episodes_total;
   meta["episodes_recorded"] = rep.episodes_reused + rep.episodes_run;
   meta["complete"] = !rep.interrupted;

@@ -76,8 +76,13 @@ void GoalNegativeOptions::validate() const {
       "data.goal_positive_radius: expected metres >= 0, got " + std::to_string(positive_radius));
 }
 
-void add_goal_negatives(CoreBatch& batch, const GoalNegativeOptions& options, Rng& rng) {
+void add_goal_negatives(CoreBatch& batch, const GoalNegativeOptions& options, Rng& rng,
+                        Index goal_moves_before, Index goal_moves_after) {
   options.validate();
+  const auto skip = [&](Index goal_moves) {
+    for (Index k = 0; k < 2 * goal_moves * options.count; ++k) (void)rng.normal();
+  };
+  skip(goal_moves_before);
   auto& t = batch.targets;
   const Index g_count = t.goal.rows();
   Index goal_moves = 0;
@@ -100,6 +105,7 @@ void add_goal_negatives(CoreBatch& batch, const GoalNegativeOptions& options, Rn
       t.extra_goal(k, 0) = ex * ex + ey * ey <= r2 ? 1.0f : 0.0f;
     }
   }
+  skip(goal_moves_after);
 }
 
 }  // namespace nerp::train

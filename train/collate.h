@@ -56,7 +56,11 @@ struct GoalNegativeOptions {
 };
 
 // For every graph of `batch` whose target is a goal move: `count` rows δ̄ + ε with labels, in
-// batch.targets.extra_* (graph order, then draw order). Draws only from `rng`.
-void add_goal_negatives(CoreBatch& batch, const GoalNegativeOptions& options, Rng& rng);
+// batch.targets.extra_* (graph order, then draw order). Draws only from `rng`. A batch that is a
+// share of a larger one (data-parallel training) passes the goal moves of the larger batch
+// before and after its graphs: their draws are made and dropped, so the share gets the rows the
+// larger batch would have and `rng` ends where it would.
+void add_goal_negatives(CoreBatch& batch, const GoalNegativeOptions& options, Rng& rng,
+                        Index goal_moves_before = 0, Index goal_moves_after = 0);
 
 }  // namespace nerp::train

@@ -7,15 +7,19 @@
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/atomic_file.h"
+#include "core/distributed.h"
 #include "core/folder_lock.h"
+#include "core/interrupt.h"
 #include "core/log.h"
 #include "core/runtime.h"
 #include "nn/checkpoint.h"
 #include "nn/state_dict.h"
 #include "train/collate.h"
 #include "train/curve_plot.h"
+#include "train/data_parallel.h"
 #include "train/run_folder.h"
 #include "train/train_loop.h"
 
@@ -75,9 +79,39 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   configure_runtime(cfg.threads);
   const fs::path dir(run_dir);
   const std::string metrics_path = (dir / "metrics.csv").string();
-  if (!resume) refuse_existing_run(run_dir);
-  fs::create_directories(dir / "checkpoints");
-  const FolderLock lock(run_dir, "nerp train");
+  // An MPI job (docs/design.md §16, train/data_parallel.h): every rank holds the model and the
+  // optimiser and takes its share of every batch; rank 0 alone writes the run folder.
+  const bool rank0 = dist::is_root(), parallel = dist::size() > 1;
+  dist::check_same("the training configuration, --out and --resume",
+                   config_yaml + "\n" + fs::absolute(dir).string() + "\n" + std::to_string(resume) +
+                       " " + std::to_string(train.size()) + " " + std::to_string(val.size()));
+  std::optional<FolderLock> lock;
+  std::string error;
+  const std::size_t last_batch = train.size() % static_cast<std::size_t>(cfg.batch);
+  if (parallel && (cfg.batch < dist::size() ||
+                   (last_batch != 0 && last_batch < static_cast<std::size_t>(dist::size()))))
+    error = "train.batch: " + std::to_string(cfg.batch) +
+            " samples per batch (the last of an "
+            "epoch: " +
+            std::to_string(last_batch == 0 ? cfg.batch : last_batch) +
+            ") cannot "
+            "be shared among " +
+            std::to_string(dist::size()) +
+            " MPI ranks (every rank needs "
+            "at least one sample of every batch)";
+  std::string ckpt;  // rank 0's newest checkpoint of a resumed run
+  if (rank0 && error.empty()) {
+    try {
+      if (!resume) refuse_existing_run(run_dir);
+      fs::create_directories(dir / "checkpoints");
+      lock.emplace(run_dir, "nerp train");
+      if (resume) ckpt = latest_checkpoint(run_dir);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  dist::check_all(error);
+  ckpt = dist::broadcast(ckpt);
 
   Rng root(cfg.seed);
   Rng init = root.split("init");
@@ -91,28 +125,35 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   LoopState st;
   // A run stopped before its first checkpoint (a full disk, a kill) resumes from step 0: the
   // nets start from the seeded init, so that is the uninterrupted run.
-  const std::string ckpt = resume ? latest_checkpoint(run_dir) : std::string();
-  if (resume && ckpt.empty()) {
-    NERP_CHECK(fs::exists(dir / "config.yaml"),
-               run_dir + ": --resume needs a run folder (config.yaml and checkpoints/), found " +
-                   "neither");
-    logging::info(run_dir, ": no checkpoint yet, starting from step 0 with its config.yaml");
-    truncate_metrics(metrics_path, -1, kCsvHeader);
-  } else if (resume) {
-    st = from_meta(nn::load_checkpoint(ckpt, model, optim), dropout, ckpt);
-    truncate_metrics(metrics_path, st.at.step, kCsvHeader);
-    logging::info("resuming ", run_dir, " from step ", st.at.step, " (epoch ", st.at.epoch, ")");
-  } else {
-    atomic_write((dir / "config.yaml").string(), config_yaml);
-    atomic_write(metrics_path, std::string(kCsvHeader));
+  try {
+    if (!rank0) {
+      if (!ckpt.empty()) st = from_meta(nn::load_checkpoint(ckpt, model, optim), dropout, ckpt);
+    } else if (resume && ckpt.empty()) {
+      NERP_CHECK(fs::exists(dir / "config.yaml"),
+                 run_dir + ": --resume needs a run folder (config.yaml and checkpoints/), found " +
+                     "neither");
+      logging::info(run_dir, ": no checkpoint yet, starting from step 0 with its config.yaml");
+      truncate_metrics(metrics_path, -1, kCsvHeader);
+    } else if (resume) {
+      st = from_meta(nn::load_checkpoint(ckpt, model, optim), dropout, ckpt);
+      truncate_metrics(metrics_path, st.at.step, kCsvHeader);
+      logging::info("resuming ", run_dir, " from step ", st.at.step, " (epoch ", st.at.epoch, ")");
+    } else {
+      atomic_write((dir / "config.yaml").string(), config_yaml);
+      atomic_write(metrics_path, std::string(kCsvHeader));
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
   }
+  dist::check_all(error);
 
   const std::size_t n = train.size();
   const std::int64_t steps_per_epoch =
       static_cast<std::int64_t>((n + static_cast<std::size_t>(cfg.batch) - 1) / cfg.batch);
   const std::int64_t total_steps = steps_per_epoch * cfg.epochs;
-  CheckpointRing ring(run_dir, cfg.keep_checkpoints);
-  TrainingLoop loop(st.at, total_steps, show_progress);
+  std::optional<CheckpointRing> ring;
+  if (rank0) ring.emplace(run_dir, cfg.keep_checkpoints);
+  TrainingLoop loop(st.at, total_steps, show_progress && rank0);
 
   // A checkpoint carries the training time so far (resume continues the count); best.safetensors
   // is an output and carries none, so the same config and seed give the same bytes.
@@ -125,7 +166,7 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   bool have_val = false;
   bool plot_pending = false;  // redraw curves.png after the validation row is written
   auto validate = [&] {
-    if (val.empty()) return;
+    if (val.empty() || !rank0) return;
     last_val = evaluate(model, val, cfg.batch, cfg.storage);
     have_val = true;
     plot_pending = true;
@@ -143,28 +184,51 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
     Rng epoch_rng = shuffle.split(static_cast<std::uint64_t>(epoch));
     epoch_rng.shuffle(order);
   };
+  bool stop = false;             // Ctrl-C on any rank, agreed in the step's allreduce
+  double allreduce_seconds = 0;  // this invocation's, waiting for the slowest rank included
+  const auto params = model.named_parameters();
   steps.train_step = [&] {
-    std::vector<const CoreSample*> part;
+    std::vector<const CoreSample*> global;
     for (std::size_t i = st.at.pos; i < std::min(n, st.at.pos + cfg.batch); ++i)
-      part.push_back(&train[order[i]]);
+      global.push_back(&train[order[i]]);
+    // One rank: the whole batch. Several: this rank's share, whose losses sum to the batch's.
+    const RankShare mine = parallel ? rank_share(global.size()) : RankShare{0, global.size()};
+    const std::vector<const CoreSample*> part(global.begin() + mine.first,
+                                              global.begin() + mine.last);
+    const nn::BatchShare share =
+        batch_share(global, mine, cfg.model.storage_delta_weight, cfg.goal_negatives.count);
     CoreBatch b = collate(part, cfg.storage);
     if (cfg.goal_negatives.count > 0) {
       Rng step_rng = negatives.split(static_cast<std::uint64_t>(st.at.step));
-      add_goal_negatives(b, cfg.goal_negatives, step_rng);
+      const auto [before, after] = goal_moves_around(global, mine);
+      add_goal_negatives(b, cfg.goal_negatives, step_rng, before, after);
     }
     optim.zero_grad();
-    const auto loss = model.loss(b.graphs, ag::Var<float>(b.x), b.targets, dropout);
-    const double parts[4] = {loss.total.item(), loss.selector.item(), loss.delta.item(),
-                             loss.goal.item()};
+    const auto loss =
+        model.loss(b.graphs, ag::Var<float>(b.x), b.targets, dropout, parallel ? &share : nullptr);
+    loss.total.backward();
+    // The loss parts and the stop flag ride along with the gradients.
+    std::vector<float> extra{loss.total.item(), loss.selector.item(), loss.delta.item(),
+                             loss.goal.item(), interrupted() ? 1.0f : 0.0f};
+    const auto r0 = std::chrono::steady_clock::now();
+    allreduce_gradients(params, extra);
+    allreduce_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    stop = extra[4] > 0;
+    const double parts[4] = {extra[0], extra[1], extra[2], extra[3]};
     NERP_CHECK(std::isfinite(parts[0]), "training diverged: loss is " + fmt(parts[0]) +
                                             " at step " + std::to_string(st.at.step + 1));
-    loss.total.backward();
     optim.step();
     for (int k = 0; k < 4; ++k) st.sum[k] += parts[k];
-    return part.size();
+    return global.size();
   };
+  steps.stop = [&] { return stop; };
   steps.validate = validate;
   steps.write_row = [&](bool validated, double graphs_per_s) {
+    if (!rank0) {
+      for (double& x : st.sum) x = 0;
+      return;
+    }
     const auto count = static_cast<double>(st.at.sum_count);
     std::string row = std::to_string(st.at.step) + "," + std::to_string(st.at.epoch) + ",";
     for (int k = 0; k < 4; ++k) row += fmt(st.sum[k] / count) + ",";
@@ -184,11 +248,16 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
                            (have_val ? " val " + fmt(last_val.loss) : ""));
     for (double& x : st.sum) x = 0;
   };
-  steps.checkpoint = [&] { ring.save(st.at.step, [&](const std::string& p) { save(p); }); };
+  steps.checkpoint = [&] {
+    check_same_weights(params);
+    if (rank0) ring->save(st.at.step, [&](const std::string& p) { save(p); });
+  };
 
   CoreRunResult result;
   result.interrupted = loop.run(LoopCadence::of(cfg), n, steps);
   loop.finish();
+  result.steps = st.at.step;
+  if (!rank0) return result;  // rank 0 writes the outputs
   plot_training_curves(metrics_path, (dir / "curves.png").string());
   // Every epoch ends with a checkpoint, so a finished run needs only the inference weights.
   if (!result.interrupted) nn::save_weights(model, (dir / "model.safetensors").string());
@@ -209,6 +278,9 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   run["val_samples"] = val.size();
   run["parameters"] = model.num_parameters();
   run["threads"] = runtime_threads();
+  run["ranks"] = dist::size();
+  // This invocation's time in the gradient allreduce, waiting for the slowest rank included.
+  run["allreduce_seconds"] = allreduce_seconds;
   run["train_seconds"] = result.train_seconds;
   run["final_val"] = {{"loss", last_val.loss},
                       {"selector_top1", last_val.selector_top1},

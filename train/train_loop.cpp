@@ -61,7 +61,7 @@ bool TrainingLoop::run(const LoopCadence& c, std::size_t n, const LoopSteps& ste
         p_.pos = 0;
       }
       if (p_.step % c.checkpoint_every == 0 || epoch_end) steps.checkpoint();
-      if (interrupted()) {
+      if (steps.stop ? steps.stop() : interrupted()) {
         steps.checkpoint();
         return true;
       }

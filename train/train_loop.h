@@ -45,6 +45,9 @@ struct LoopSteps {
   // sums are reset (the loop resets sum_count).
   std::function<void(bool validated, double items_per_s)> write_row;
   std::function<void()> checkpoint;  // a step checkpoint of the current position
+  // Whether to stop after this step (with its checkpoint); empty: on Ctrl-C (core/interrupt.h).
+  // A data-parallel trainer agrees on it across ranks, which must stop at the same step.
+  std::function<bool()> stop;
 };
 
 class TrainingLoop {

@@ -217,6 +217,82 @@ TEST(NerpModel, RelativeDeltaIsTheNodeOffsetPlusTheHeadsResidual) {
   EXPECT_FALSE(model.goal_logits(Var<double>(z), v2, Var<double>(d)).value().isApprox(same, 1e-6));
 }
 
+// Data-parallel training (docs/design.md §16): the shares of a batch, each with its BatchShare,
+// have losses and gradients that sum to the whole batch's, with dropout on (each share draws the
+// whole batch's masks), eq. 6's storage weights and extra goal rows; the mask stream ends where
+// the whole batch's does.
+TEST(NerpModel, SharesOfABatchSumToTheBatchsLossAndGradients) {
+  Rng rng(21);
+  Rng init = rng.split("init");
+  nn::NerpModel<double> model(scaled_relative_config(), init);
+  model.train();
+  const std::vector<int> counts{4, 1, 2, 3, 2};
+  const auto whole = nn::GraphBatch::build(counts);
+  auto targets = random_targets(rng, counts);  // goal = 0, 1, 0, 1, 0
+  targets.extra_graph = {1, 1, 3, 0};
+  targets.extra_delta = MatD::Random(4, 3) * 0.1;
+  targets.extra_goal = (MatD(4, 1) << 1, 0, 0, 1).finished();
+  const MatD x = random_features(rng, whole.num_nodes());
+  const auto params = model.named_parameters();
+  const auto grads = [&] {
+    std::vector<MatD> g;
+    for (const auto& p : params) g.push_back(p.var->grad());
+    return g;
+  };
+  for (const auto& p : params) p.var->zero_grad();
+  Rng full_rng(5);
+  const auto full = model.loss(whole, Var<double>(x), targets, full_rng);
+  full.total.backward();
+  const std::vector<MatD> want = grads();
+
+  nn::BatchShare share;
+  share.graphs_total = 5;
+  share.delta_weight_total = 3 + 1 + 3 + 1 + 3;  // goal 0, 1, 0, 1, 0; storage weight 3
+  share.goal_rows_total = 5 + 4;
+  std::vector<MatD> sum;
+  double total = 0;
+  for (const auto& [first, last] : {std::pair{0, 2}, std::pair{2, 5}}) {
+    const std::vector<int> part(counts.begin() + first, counts.begin() + last);
+    const auto batch = nn::GraphBatch::build(part);
+    nn::NerpTargets<double> t;
+    t.delta = targets.delta.middleRows(first, last - first);
+    t.goal = targets.goal.middleRows(first, last - first);
+    t.selected.assign(targets.selected.begin() + first, targets.selected.begin() + last);
+    std::vector<Index> extra;
+    for (Index k = 0; k < 4; ++k)
+      if (targets.extra_graph[k] >= first && targets.extra_graph[k] < last) extra.push_back(k);
+    t.extra_delta.resize(static_cast<Index>(extra.size()), 3);
+    t.extra_goal.resize(static_cast<Index>(extra.size()), 1);
+    for (std::size_t k = 0; k < extra.size(); ++k) {
+      t.extra_graph.push_back(targets.extra_graph[extra[k]] - first);
+      t.extra_delta.row(static_cast<Index>(k)) = targets.extra_delta.row(extra[k]);
+      t.extra_goal.row(static_cast<Index>(k)) = targets.extra_goal.row(extra[k]);
+    }
+    const Index node0 = whole.node_offset[first];
+    share.graphs_before = first;
+    for (const auto& p : params) p.var->zero_grad();
+    Rng r(5);
+    const auto loss =
+        model.loss(batch, Var<double>(x.middleRows(node0, batch.num_nodes())), t, r, &share);
+    loss.total.backward();
+    total += loss.total.item();
+    const std::vector<MatD> g = grads();
+    if (sum.empty())
+      sum = g;
+    else
+      for (std::size_t k = 0; k < g.size(); ++k) sum[k] += g[k];
+    // The share's predictions are the whole batch's rows (the same dropout masks).
+    EXPECT_LT((loss.delta_pred.value() - full.delta_pred.value().middleRows(first, last - first))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-12);
+    EXPECT_TRUE(r == full_rng) << "share " << first << ": the mask stream ends elsewhere";
+  }
+  EXPECT_NEAR(total, full.total.item(), 1e-12);
+  for (std::size_t k = 0; k < want.size(); ++k)
+    test::expect_close(sum[k], want[k], 1e-9, 1e-12, params[k].name);
+}
+
 TEST(NerpModel, BadTargetsAreRejected) {
   Rng rng(6);
   nn::NerpModel<double> model(test::small_config(), rng);

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "core/distributed.h"
 #include "core/interrupt.h"
 #include "core/log.h"
 #include "core/runtime.h"
@@ -35,7 +36,10 @@ void register_eval(CLI::App& app) {
       "eval.json.\n"
       "Episode (set, method, seed, problem) uses Rng(seed).split(problem), so results do not "
       "depend on --jobs. Ctrl-C stops cleanly; rerun with --resume to finish (recorded episodes "
-      "are skipped; `problems`, `seeds` and `only` may change on resume). Every episode records "
+      "are skipped; `problems`, `seeds` and `only` may change on resume). Under mpirun (mpirun "
+      "-np N nerp eval ...) the episodes are dealt one at a time to the --jobs workers of every "
+      "rank and rank 0 writes the folder; the records equal a one-process run's. Every episode "
+      "records "
       "the nerp version (git commit) and a SHA-256 of its method's model files; --resume "
       "refuses to add episodes of another build or other models to a folder unless "
       "--allow-version-change is given (recorded in eval.json). A missing problem set is "
@@ -75,6 +79,10 @@ void register_eval(CLI::App& app) {
     opts.allow_version_change = a->allow_version_change;
     opts.progress_bar = !a->quiet;
     const plan::EvalReport r = plan::run_evaluation(cfg, opts);
+    if (!dist::is_root()) {  // rank 0 reports the job
+      if (r.interrupted) throw CLI::RuntimeError(130);
+      return;
+    }
     std::printf("%s", plan::results_markdown(r.summary, "").c_str());
     std::printf(
         "\neval: %lld of %lld episodes recorded (%lld run now, %lld reused, %lld errors); "

@@ -13,9 +13,12 @@
 namespace {
 
 // The subcommands that share their work among MPI ranks (docs/design.md §16); any other run under
-// mpirun would do the whole job once per rank.
+// mpirun would do the whole job once per rank. (`train` shares the core trainer's batches; its
+// collision trainer refuses to run on several ranks.)
 bool runs_distributed(int argc, char** argv) {
-  return argc > 1 && std::string(argv[1]) == "datagen";
+  if (argc < 2) return false;
+  const std::string command = argv[1];
+  return command == "datagen" || command == "eval" || command == "train";
 }
 
 // The job's exit: MPI ends with every rank.
@@ -31,8 +34,8 @@ int main(int argc, char** argv) {
   if (nerp::dist::size() > 1 && !runs_distributed(argc, argv)) {
     if (nerp::dist::is_root())
       std::fprintf(stderr,
-                   "nerp: error: %s runs on one process; under mpirun (%d ranks) only datagen "
-                   "shares its work (run the others without mpirun)\n",
+                   "nerp: error: %s runs on one process; under mpirun (%d ranks) only datagen, "
+                   "eval and train share their work (run the others without mpirun)\n",
                    argc > 1 ? argv[1] : "this command", nerp::dist::size());
     return finish(2);
   }
@@ -61,25 +64,29 @@ int main(int argc, char** argv) {
                               ? " (rank " + std::to_string(nerp::dist::rank()) + " of " +
                                     std::to_string(nerp::dist::size()) + ")"
                               : "";
+  // An error every rank holds (dist::error_agreed) ends each rank on its own; any other error of
+  // an MPI job ends the whole job, since the other ranks would wait for this one.
+  const auto fail = [&who](const std::string& message, int code, const char* kind = "error") {
+    if (nerp::dist::size() > 1 && !nerp::dist::error_agreed())
+      nerp::dist::abort(
+          std::string(kind == std::string("error") ? "" : "internal error: ") + message, code);
+    std::fprintf(stderr, "nerp%s: %s: %s\n", who.c_str(), kind, message.c_str());
+    return finish(code);
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return finish(app.exit(e));
   } catch (const nerp::Error& e) {
-    std::fprintf(stderr, "nerp%s: error: %s\n", who.c_str(), e.what());
-    return finish(2);
+    return fail(e.what(), 2);
   } catch (const std::filesystem::filesystem_error& e) {
     // A path the user gave that cannot be made or written (a file in the way, no permission,
     // a full disk): the user's to fix, so an error, not an internal one. Path first, as ours.
-    std::fprintf(stderr, "nerp%s: error: %s: %s\n", who.c_str(), e.path1().string().c_str(),
-                 e.code().message().c_str());
-    return finish(2);
+    return fail(e.path1().string() + ": " + e.code().message(), 2);
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "nerp%s: error: out of memory\n", who.c_str());
-    return finish(2);
+    return fail("out of memory", 2);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "nerp%s: internal error: %s\n", who.c_str(), e.what());
-    return finish(3);
+    return fail(e.what(), 3, "internal error");
   }
   return finish(0);
 }

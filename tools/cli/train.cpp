@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config.h"
+#include "core/distributed.h"
 #include "core/interrupt.h"
 #include "core/log.h"
 #include "subcommands.h"
@@ -22,15 +23,30 @@ struct TrainArgs {
   bool quiet = false;
 };
 
+// Rank 0's verdict on the run folder before the data is read (every rank ends on an error).
+void refuse_existing_run(const std::string& run_dir) {
+  std::string error;
+  if (dist::is_root()) try {
+      train::refuse_existing_run(run_dir);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  dist::check_all(error);
+}
+
 void run_core(const TrainArgs& a, Config& cfg, bool resume, const std::string& run_dir,
               const std::string& data_dir) {
   const auto tc = train::CoreTrainConfig::from(cfg);
   cfg.check_unknown_keys();
-  if (!resume) train::refuse_existing_run(run_dir);
+  if (!resume) refuse_existing_run(run_dir);
 
   install_interrupt_handler();
-  logging::info(version_string(), ": reading ", data_dir);
-  const auto split = train::load_split(data_dir, tc.val_fraction, tc.seed, !a.quiet, tc.samples);
+  logging::info(version_string(), ": reading ", data_dir,
+                dist::size() > 1 ? " (on each of " + std::to_string(dist::size()) +
+                                       " MPI ranks, each with its share of every batch)"
+                                 : std::string());
+  const bool progress = !a.quiet && dist::is_root();
+  const auto split = train::load_split(data_dir, tc.val_fraction, tc.seed, progress, tc.samples);
   logging::info(split.stats.problems, " problems (", split.stats.failed_problems,
                 " failed by the expert, not used), ", split.train.size(), " train / ",
                 split.val.size(), " validation samples, ", split.stats.unseen_moved,
@@ -40,20 +56,28 @@ void run_core(const TrainArgs& a, Config& cfg, bool resume, const std::string& r
                   "object unmatched), ", split.stats.mismatched_moved, " skipped (moved object ",
                   "mispaired), ", split.stats.mismatched_nodes, " mispaired nodes kept");
   const auto r =
-      train::train_core(tc, cfg.dump(), split.train, split.val, run_dir, resume, !a.quiet);
+      train::train_core(tc, cfg.dump(), split.train, split.val, run_dir, resume, progress);
+  if (!dist::is_root()) {  // rank 0 reports the run
+    if (r.interrupted) throw CLI::RuntimeError(130);
+    return;
+  }
   std::printf(
       "%s after %lld steps (%.0f s): val loss %.4f, selector top-1 %.3f, delta error goal %.4f m "
       "storage %.4f m, goal AUC %.3f\n",
       r.interrupted ? "interrupted (checkpoint saved; continue with --resume)" : "finished",
       static_cast<long long>(r.steps), r.seconds, r.val.loss, r.val.selector_top1,
       r.val.delta_error_goal, r.val.delta_error_storage, r.val.goal_auc);
-  if (r.interrupted) std::exit(130);
+  if (r.interrupted) throw CLI::RuntimeError(130);
 }
 
 void run_collision(const TrainArgs& a, Config& cfg, bool resume, const std::string& run_dir,
                    const std::string& data_dir) {
   const auto tc = train::CollisionTrainConfig::from(cfg);
   cfg.check_unknown_keys();
+  dist::check_all(dist::size() > 1 ? a.config +
+                                         ": task: collision trains on one process (under "
+                                         "mpirun only the core nets' trainer shares its batches)"
+                                   : "");
   if (!resume) train::refuse_existing_run(run_dir);
   install_interrupt_handler();
   train::CollisionData data;
