@@ -482,7 +482,7 @@ class EvalWorkers {
     // configure_runtime set in the main thread: this thread's OpenMP regions (autograd's segment
     // max, PCL) take the GEMMs' count. With one worker they had run on all cores, and beside a
     // busy core spun in barriers for most of the episode.
-    omp_set_num_threads(jobs_ > 1 ? 1 : runtime_threads());
+    omp_set_num_threads(jobs_ > 1 || dist::size() > 1 ? 1 : runtime_threads());
 #endif
     try {
       while (const std::optional<std::size_t> t = queue_.next()) {
@@ -614,13 +614,15 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
     check_model_folders(c);
     // One worker: the planner's own GEMM threads (planner.threads, 1 by default: its GEMMs have
     // tens of rows, and a two-thread GEMM beside a busy core waits in OpenMP barriers; it was
-    // 0 = all cores here, README "Performance"). Several workers: one thread each.
+    // 0 = all cores here, README "Performance"). Several workers, or several MPI ranks (which
+    // may share a node): one thread each. The thread count changes the last digits of a
+    // record (OpenMP regions split their sums by thread), not its actions.
     // The most any NeRP method asks for; planner.threads = 0 (all cores) stays 0.
     int threads = 1;
     for (const MethodSpec& m : c.methods)
       if (m.kind == PolicyKind::kNerp && threads != 0)
         threads = m.planner.threads == 0 ? 0 : std::max(threads, m.planner.threads);
-    configure_runtime(jobs > 1 ? 1 : threads);
+    configure_runtime(jobs > 1 || dist::size() > 1 ? 1 : threads);
     for (auto& w : workers)
       for (const MethodSpec& m : c.methods) w.push_back(instantiate(m));
     now.nerp_version = version_string();

@@ -61,10 +61,10 @@ rc=$?
 out=$(timeout 120 "${mpi[@]}" -np 2 "$nerp" export --help 2>&1)
 [[ $? -ne 0 && "$out" == *"only datagen, eval and train share their work"* ]] || fail "export under mpirun: $out"
 
-# nerp eval on 2 ranks: the episodes of a one-process run, record for record (their wall-clock
-# times aside), in one episodes.jsonl written by rank 0; one summary. (The reference has one
-# worker, as each rank here: with --jobs 2 the final errors differ in their last digits,
-# README "Running on a cluster".)
+# nerp eval on 2 ranks: the episodes of a one-process --jobs 2 run, record for record (their
+# wall-clock times aside), in one episodes.jsonl written by rank 0; one summary. (Every worker
+# runs on one thread here, as with --jobs 2; one worker with planner.threads: 0 would differ in
+# the last digits of its final errors, README "Running on a cluster".)
 "$nerp" datagen --config "$root/configs/datagen-eval.yaml" --out "$tmp/eval/objects-5" -q \
   --problems 3 scene.num_objects=2 datagen.points_per_object=64 >"$tmp/log" 2>&1 ||
   fail "datagen for eval: $(cat "$tmp/log")"
@@ -83,7 +83,7 @@ for line in open(sys.argv[1]):
 print("\n".join(sorted(rows)))
 PY
 }
-"$nerp" eval "${eargs[@]}" --out "$tmp/e1" --jobs 1 >"$tmp/log" 2>&1 || fail "eval: $(cat "$tmp/log")"
+"$nerp" eval "${eargs[@]}" --out "$tmp/e1" --jobs 2 >"$tmp/log" 2>&1 || fail "eval: $(cat "$tmp/log")"
 timeout 600 "${mpi[@]}" -np 2 "$nerp" eval "${eargs[@]}" --out "$tmp/e2" --jobs 1 >"$tmp/log" 2>&1 ||
   fail "mpirun -np 2 eval: $(cat "$tmp/log")"
 [[ $(wc -l <"$tmp/e2/episodes.jsonl") -eq 18 ]] || fail "2 ranks: expected 18 episodes: $(cat "$tmp/e2/episodes.jsonl")"
@@ -95,7 +95,7 @@ grep -q '"ranks": 2' "$tmp/e2/results.json" || fail "results.json does not recor
 timeout 600 "${mpi[@]}" -np 3 "$nerp" eval "${eargs[@]}" --out "$tmp/e2" --jobs 1 --resume seeds=[1,2,3] \
   >"$tmp/log" 2>&1 || fail "mpirun -np 3 eval --resume: $(cat "$tmp/log")"
 grep -q "(9 run now, 18 reused" "$tmp/log" || fail "3 ranks resuming: $(cat "$tmp/log")"
-"$nerp" eval "${eargs[@]}" --out "$tmp/e1" --jobs 1 --resume seeds=[1,2,3] >"$tmp/log" 2>&1 ||
+"$nerp" eval "${eargs[@]}" --out "$tmp/e1" --jobs 2 --resume seeds=[1,2,3] >"$tmp/log" 2>&1 ||
   fail "eval --resume: $(cat "$tmp/log")"
 [[ "$(records "$tmp/e2")" == "$(records "$tmp/e1")" ]] || fail "3 ranks resuming recorded other episodes"
 # A setup error (here: rerun without --resume) ends every rank with rank 0's message, no hang.
@@ -105,13 +105,15 @@ rc=$?
 [[ "$out" == *"pass --resume to continue it"* ]] || fail "unclear error under mpirun: $out"
 # Stopped part way (SIGTERM to mpirun): every recorded episode whole; one process resumes it to
 # the same records.
-stopped 4.0 "$tmp/e3" "${mpi[@]}" -np 2 "$nerp" eval "${eargs[@]}" --jobs 1 seeds=[1,2,3]
+eight=seeds=[1,2,3,4,5,6,7,8]
+stopped 2.0 "$tmp/e3" "${mpi[@]}" -np 2 "$nerp" eval "${eargs[@]}" --jobs 1 $eight
 n=$(cat "$tmp/e3/episodes.jsonl" 2>/dev/null | wc -l)
-[[ $n -lt 27 ]] || fail "the 2-rank eval was not stopped part way (too fast here)"
-timeout 600 "$nerp" eval "${eargs[@]}" --out "$tmp/e3" --jobs 1 --resume seeds=[1,2,3] >"$tmp/log" 2>&1 ||
+[[ $n -lt 72 ]] || fail "the 2-rank eval was not stopped part way (too fast here)"
+timeout 600 "$nerp" eval "${eargs[@]}" --out "$tmp/e3" --jobs 2 --resume $eight >"$tmp/log" 2>&1 ||
   fail "resuming a stopped 2-rank eval: $(cat "$tmp/log")"
+"$nerp" eval "${eargs[@]}" --out "$tmp/e1" --jobs 2 --resume $eight >"$tmp/log" 2>&1 ||
+  fail "eval --resume: $(cat "$tmp/log")"
 [[ "$(records "$tmp/e3")" == "$(records "$tmp/e1")" ]] || fail "a stopped 2-rank eval resumed to other episodes"
-
 # nerp train on 2 ranks (synchronous data parallelism; docs/design.md §16), with eq. 6's storage
 # weights, goal negatives and dropout (configs/train/nerp-occupancy.yaml): the weights of one
 # process within float round-off, the same bytes on a second 2-rank run, one metrics.csv; a run
