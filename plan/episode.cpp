@@ -202,6 +202,8 @@ class EpisodeRun {
     ctx.horizon_left = h_;
     ctx.step = res_.actions;
     ctx.failed_moves = &failed_moves_;
+    // What the executor's robot can do (null for teleport), judged in the planner's frame.
+    ctx.feasibility = executor_.feasibility();
     Decision d = policy_.decide(ctx, rng_);
     d.timing.perception = perception_s;
     d.timing.total += perception_s;

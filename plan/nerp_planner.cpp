@@ -43,7 +43,7 @@ std::vector<int> report_proposals(const Attempt& first, Decision& d) {
   for (int b = 0; b < B; ++b) {
     const auto k = static_cast<std::size_t>(b);
     const bool rejected = first.off_table[k] || first.collides[k];
-    d.rejected[k] = rejected ? 1 : 0;
+    d.rejected[k] = !first.infeasible.empty() && first.infeasible[k] ? 2 : rejected ? 1 : 0;
     if (rejected) continue;
     d.proposal_scores(b) = first.scores(b);
     accepted.push_back(b);
@@ -159,7 +159,15 @@ NerpPlanner::Outcome NerpPlanner::plan(const DecisionContext& ctx, Rng& rng, Dec
   // Line 8: the observed clouds are the backup copy every rollout is displaced from.
   checker_.set_scene(per.clouds, *ctx.table, coll, obstacles_of(per));
   const FailedMoves failed(per.graph.nodes, ctx.failed_moves, config_.failed_move_radius);
-  detail::RolloutSearch search(config_, model_, checker_, stats_, per, *ctx.table, failed,
+  // robot_aware: what the executor's robot can do, judged once per decision from this view.
+  MoveFeasibility* feasibility = config_.robot_aware ? ctx.feasibility : nullptr;
+  if (feasibility) {
+    feasibility->prepare(per, *ctx.table);
+    for (int i = 0; i < per.num_nodes(); ++i)
+      if (!feasibility->graspable(i)) d.ungraspable.push_back(i);
+  }
+  const detail::RobotMoves robot(feasibility);
+  detail::RolloutSearch search(config_, model_, checker_, stats_, per, *ctx.table, failed, robot,
                                std::max(1, ctx.horizon_left), r, coll, d.timing);
   search.run();                    // lines 9-31
   const int best = search.best();  // line 32
@@ -168,7 +176,7 @@ NerpPlanner::Outcome NerpPlanner::plan(const DecisionContext& ctx, Rng& rng, Dec
   Attempt first = chosen.first;  // copy: its checks are completed here
   check_in_full(first, coll, d.timing);
   const std::vector<int> accepted = report_proposals(first, d);
-  if (best < 0) return no_rollout_move(per, *ctx.table, r, failed, d);
+  if (best < 0) return no_rollout_move(per, *ctx.table, r, failed, robot, d);
   take_first_step(first, chosen, config_.goal == GoalMode::kModel, d);
   place(config_, per, first, accepted, d);
   return first.storage ? Outcome::kRolloutStorage : Outcome::kMove;
@@ -207,11 +215,12 @@ void NerpPlanner::check_in_full(Attempt& first, Rng& coll, DecisionTiming& tm) {
 }
 
 NerpPlanner::Outcome NerpPlanner::no_rollout_move(const Perceived& per, const sim::TableSpec& table,
-                                                  Rng& r, const FailedMoves& failed, Decision& d) {
+                                                  Rng& r, const FailedMoves& failed,
+                                                  const detail::RobotMoves& robot, Decision& d) {
   d.node = -1;
   if (!config_.storage_fallback) return Outcome::kNoMove;
   const Stamp t0 = stamp();
-  const std::optional<std::pair<int, Vec3>> f = storage_fallback(per, table, r, failed);
+  const std::optional<std::pair<int, Vec3>> f = storage_fallback(per, table, r, failed, robot);
   add_since(t0, d.timing.collision, d.timing.collision_gflop);
   if (!f) return Outcome::kNoMove;
   d.node = f->first;
@@ -225,7 +234,8 @@ NerpPlanner::Outcome NerpPlanner::no_rollout_move(const Perceived& per, const si
 std::optional<std::pair<int, Vec3>> NerpPlanner::storage_fallback(const Perceived& per,
                                                                   const sim::TableSpec& table,
                                                                   Rng& rng,
-                                                                  const FailedMoves& failed) {
+                                                                  const FailedMoves& failed,
+                                                                  const detail::RobotMoves& robot) {
   const Mat& nodes = per.graph.nodes;  // (n, 6)
   std::vector<int> pending =
       detail::nodes_not_at_goal(detail::node_errors(nodes), config_.stop_tolerance);
@@ -240,9 +250,10 @@ std::optional<std::pair<int, Vec3>> NerpPlanner::storage_fallback(const Perceive
   const Mat now = Mat::Zero(nodes.rows(), 3);
   const StorageSearch search{config_.storage_candidates, config_.storage_rounds};
   for (const int i : pending) {
-    const std::optional<Vec3> d =
-        detail::storage_move(checker_, stats_, nodes, nodes, now, i, pending, table, search, rng,
-                             [&](const Vec3& v) { return failed.refuses(i, v); });
+    if (!robot.graspable(i)) continue;
+    const std::optional<Vec3> d = detail::storage_move(
+        checker_, stats_, nodes, nodes, now, i, pending, table, search, rng,
+        [&](const Vec3& v) { return failed.refuses(i, v) || !robot.can(i, v, now); });
     if (d) return std::make_pair(i, *d);
   }
   return std::nullopt;

@@ -33,6 +33,7 @@ namespace nerp::plan {
 namespace detail {  // plan/nerp_rollouts.h
 struct Attempt;
 class FailedMoves;
+class RobotMoves;
 }  // namespace detail
 
 class NerpPlanner : public Policy {
@@ -87,14 +88,17 @@ class NerpPlanner : public Policy {
   // paper) the storage_fallback move (kStorageFallback: d.node, d.delta, d.fallback, and the
   // one placement point p_t + δ at cost 0).
   Outcome no_rollout_move(const Perceived& per, const sim::TableSpec& table, Rng& r,
-                          const detail::FailedMoves& failed, Decision& d);
+                          const detail::FailedMoves& failed, const detail::RobotMoves& robot,
+                          Decision& d);
   // storage_fallback: (node, δ) for the first node not at its goal, in the selector's order
   // (its scores of the observed graph; selector: random, a shuffle from rng), with a
   // detail::storage_move in the observed scene (storage_rounds rounds) that `failed` does not
-  // refuse; nullopt when there is none. requires: checker_.set_scene() for this decision.
+  // refuse and the robot can make (robot_aware: graspable nodes, reachable spots); nullopt when
+  // there is none. requires: checker_.set_scene() for this decision.
   std::optional<std::pair<int, Vec3>> storage_fallback(const Perceived& per,
                                                        const sim::TableSpec& table, Rng& rng,
-                                                       const detail::FailedMoves& failed);
+                                                       const detail::FailedMoves& failed,
+                                                       const detail::RobotMoves& robot);
 
   PlannerConfig config_;
   const PlannerModel& model_;

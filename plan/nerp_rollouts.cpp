@@ -79,8 +79,8 @@ std::optional<Vec3> storage_move(const CollisionChecker& checker, CollisionStats
 RolloutSearch::RolloutSearch(const PlannerConfig& config, const PlannerModel& model,
                              const CollisionChecker& checker, CollisionStats& stats,
                              const Perceived& per, const sim::TableSpec& table,
-                             const FailedMoves& failed, int horizon, Rng& r, Rng& coll,
-                             DecisionTiming& timing)
+                             const FailedMoves& failed, const RobotMoves& robot, int horizon,
+                             Rng& r, Rng& coll, DecisionTiming& timing)
     : config_(config),
       model_(model),
       checker_(checker),
@@ -88,6 +88,7 @@ RolloutSearch::RolloutSearch(const PlannerConfig& config, const PlannerModel& mo
       per_(per),
       table_(table),
       failed_(failed),
+      robot_(robot),
       horizon_(horizon),
       n_(per.num_nodes()),
       B_(config.num_proposals),
@@ -175,9 +176,13 @@ std::vector<Attempt> RolloutSearch::draw_nodes(const Encoded& enc, const std::ve
     const Index a = pending[k];
     Attempt& x = at[k];
     x.rollout = active[static_cast<std::size_t>(a)];
-    x.node = sample_node(enc.selector(), a * n_,
-                         node_errors(ro_[static_cast<std::size_t>(x.rollout)].nodes),
-                         config_.stop_tolerance, config_.skip_nodes_at_goal, r_);
+    std::vector<double> errors = node_errors(ro_[static_cast<std::size_t>(x.rollout)].nodes);
+    // robot_aware: a node no grasp can take is passed over as if it were at its goal.
+    if (robot_.on())
+      for (int i = 0; i < n_; ++i)
+        if (!robot_.graspable(i)) errors[static_cast<std::size_t>(i)] = 0;
+    x.node = sample_node(enc.selector(), a * n_, errors, config_.stop_tolerance,
+                         config_.skip_nodes_at_goal, r_);
   }
   return at;
 }
@@ -238,13 +243,17 @@ void RolloutSearch::score(Attempt& x, Index k, const Mat& deltas, const Mat& log
 void RolloutSearch::screen_table(Attempt& x, int s) const {
   const Rollout& rr = ro_[static_cast<std::size_t>(x.rollout)];
   x.off_table.assign(static_cast<std::size_t>(B_), 0);
+  x.infeasible.assign(static_cast<std::size_t>(B_), 0);
   x.collides.assign(static_cast<std::size_t>(B_), -1);
+  const Vec3 from = rr.offsets.row(x.node).transpose();
   for (int b = 0; b < B_; ++b) {
-    const Vec3 shift = rr.offsets.row(x.node).transpose() + x.deltas.row(b).transpose();
+    const Vec3 shift = from + x.deltas.row(b).transpose();
     const bool free =
         checker_.on_table(x.node, shift) && !(s == 0 && failed_.refuses(x.node, shift));
-    x.off_table[static_cast<std::size_t>(b)] = free ? 0 : 1;
-    if (free) x.order.push_back(b);
+    const bool can = free && robot_.can(x.node, shift, rr.offsets);
+    x.off_table[static_cast<std::size_t>(b)] = can ? 0 : 1;
+    x.infeasible[static_cast<std::size_t>(b)] = free && !can ? 1 : 0;
+    if (can) x.order.push_back(b);
   }
 }
 
@@ -340,10 +349,12 @@ void RolloutSearch::store_node(const Encoded& enc, Index a, Rollout& rr, int s) 
   const double tol = config_.stop_tolerance;
   const std::vector<double> e0 = node_errors(rr.nodes);
   const int node = sample_node(enc.selector(), a * n_, e0, tol, true, r_);
-  const std::optional<Vec3> found =
-      storage_move(checker_, stats_, per_.graph.nodes, rr.nodes, rr.offsets, node,
-                   nodes_not_at_goal(e0, tol), table_, StorageSearch{config_.storage_candidates, 1},
-                   r_, [&](const Vec3& delta) { return s == 0 && failed_.refuses(node, delta); });
+  const std::optional<Vec3> found = storage_move(
+      checker_, stats_, per_.graph.nodes, rr.nodes, rr.offsets, node, nodes_not_at_goal(e0, tol),
+      table_, StorageSearch{config_.storage_candidates, 1}, r_, [&](const Vec3& delta) {
+        const Vec3 to = rr.offsets.row(node).transpose() + delta;
+        return (s == 0 && failed_.refuses(node, delta)) || !robot_.can(node, to, rr.offsets);
+      });
   add_since(t0, tm_.collision, tm_.collision_gflop);
   if (!found) return;
   if (s == 0) {  // the executed step, if this rollout wins: one checked, free proposal
@@ -352,6 +363,7 @@ void RolloutSearch::store_node(const Encoded& enc, Index a, Rollout& rr, int s) 
     x.deltas = found->transpose();
     x.scores = x.logits = RowVec::Constant(1, -1.0f);
     x.off_table.assign(1, 0);
+    x.infeasible.assign(1, 0);
     x.collides.assign(1, 0);
     x.order.assign(1, 0);
     x.cursor = 1;

@@ -91,12 +91,13 @@ struct Attempt {
   // (B) goal logits: the ranking (argmax v is the same, but sigmoid rounds every logit above
   // ~17 to exactly 1.0f, and a well-trained r_Ψ gives many such proposals)
   RowVec logits;
-  std::vector<std::uint8_t> off_table;  // (B)
-  std::vector<std::int8_t> collides;    // (B) -1 not checked, 0 free, 1 collides
-  std::vector<int> order;               // on-table candidates in checking order
-  std::size_t cursor = 0;               // best_first: next candidate to check
-  int pick = -1;                        // the chosen proposal, -1 while none is known free
-  bool storage = false;                 // rollout_storage: deltas is the one storage move found
+  std::vector<std::uint8_t> off_table;   // (B) rejected before the collision test (any reason)
+  std::vector<std::uint8_t> infeasible;  // (B) of those, by the robot (robot_aware)
+  std::vector<std::int8_t> collides;     // (B) -1 not checked, 0 free, 1 collides
+  std::vector<int> order;                // on-table candidates in checking order
+  std::size_t cursor = 0;                // best_first: next candidate to check
+  int pick = -1;                         // the chosen proposal, -1 while none is known free
+  bool storage = false;                  // rollout_storage: deltas is the one storage move found
 };
 
 struct Step {
@@ -135,6 +136,22 @@ class FailedMoves {
   double radius_;
 };
 
+// robot_aware (not in the paper, issue 19): the executor's judgement of the robot's moves;
+// without one (teleport, or robot_aware off) every move is possible.
+class RobotMoves {
+ public:
+  explicit RobotMoves(MoveFeasibility* f) : f_(f) {}
+  bool on() const { return f_ != nullptr; }
+  bool graspable(int node) const { return !f_ || f_->graspable(node); }
+  // Node `node` moved to displacement `to` in the scene displaced by offsets (n, 3).
+  bool can(int node, const Vec3& to, const Mat& offsets) const {
+    return !f_ || f_->feasible(node, to, offsets);
+  }
+
+ private:
+  MoveFeasibility* f_;
+};
+
 // A storage translation for node i of the scene whose node clouds are displaced by `offsets`
 // (n, 3) from the observation `observed` (n, 6), `nodes` (n, 6) being that scene's graph: a
 // spot free where everything stands and clear of every other node of `pending` (i itself is
@@ -155,8 +172,8 @@ class RolloutSearch {
   //           search; horizon >= 1; r and coll the decision's streams (see the top).
   RolloutSearch(const PlannerConfig& config, const PlannerModel& model,
                 const CollisionChecker& checker, CollisionStats& stats, const Perceived& per,
-                const sim::TableSpec& table, const FailedMoves& failed, int horizon, Rng& r,
-                Rng& coll, DecisionTiming& timing);
+                const sim::TableSpec& table, const FailedMoves& failed, const RobotMoves& robot,
+                int horizon, Rng& r, Rng& coll, DecisionTiming& timing);
 
   // Lines 9-31: every rollout until it ends (every node within stop_tolerance, the horizon,
   // or stuck).
@@ -209,8 +226,9 @@ class RolloutSearch {
   // x.deltas, x.logits, x.scores from row block k of deltas and logits (empty: goal: random,
   // logits 0 and scores -1).
   void score(Attempt& x, Index k, const Mat& deltas, const Mat& logits) const;
-  // Line 22, the table part: off_table(b) = the moved footprint leaves the table or (step 0)
-  // FailedMoves refuses it; order = the others.
+  // Line 22, the table part: off_table(b) = the moved footprint leaves the table, (step 0)
+  // FailedMoves refuses it, or (robot_aware) the robot cannot make the move (infeasible(b));
+  // order = the others.
   void screen_table(Attempt& x, int s) const;
   // The checking order: by goal logit (stable), or a random one (goal: random, one shuffle
   // from r) so that the first collision-free proposal is a random one.
@@ -248,6 +266,7 @@ class RolloutSearch {
   const Perceived& per_;
   const sim::TableSpec& table_;
   const FailedMoves& failed_;
+  const RobotMoves& robot_;
   const int horizon_, n_, B_;
   Rng& r_;
   Rng& coll_;

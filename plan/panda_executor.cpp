@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "plan/panda_clouds.h"
+#include "plan/panda_feasibility.h"
 #include "plan/panda_plans.h"
 #include "plan/panda_tuning.h"
 #include "plan/placement_check.h"
@@ -176,6 +177,7 @@ struct PandaExecutor::Impl {
   PandaStats stats;
   Rng own_rng{0x9a9da};
   double finger_reach = 0;  // finger_reach(): how deep the fingers may go into an object
+  std::unique_ptr<PandaFeasibility> feasibility;
 };
 
 PandaExecutor::PandaExecutor(const PandaExecutorParams& params, const PairCollisionModel* collision)
@@ -185,6 +187,7 @@ PandaExecutor::PandaExecutor(const PandaExecutorParams& params, const PairCollis
   impl_->collision = collision;
   impl_->robot = params.robot;
   impl_->finger_reach = finger_reach();
+  impl_->feasibility = std::make_unique<PandaFeasibility>(impl_->params, impl_->finger_reach);
 }
 
 PandaExecutor::~PandaExecutor() = default;
@@ -235,6 +238,10 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
                         motion.kinematics().tcp(plan.grasp->down.back()));
   if (std::optional<ExecutionResult> bad = run.carry(held, other_clouds)) return *bad;
   return run.release();
+}
+
+MoveFeasibility* PandaExecutor::feasibility() {
+  return impl_->feasibility.get();
 }
 
 const sim::PandaJoints& PandaExecutor::joints() const {

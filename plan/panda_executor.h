@@ -44,6 +44,8 @@ class PandaExecutor : public Executor {
   std::string name() const override { return "panda"; }
   // requires: request.perceived and request.node (the grasp needs the observed cloud).
   ExecutionResult execute(sim::World& world, const ExecutionRequest& request) override;
+  // The arm's reach and grasps for robot-aware planning (plan/panda_feasibility.h).
+  MoveFeasibility* feasibility() override;
 
   const sim::PandaJoints& joints() const;         // current arm state (home at construction)
   const sim::PandaConfig& robot() const;          // the base pose of the last execute

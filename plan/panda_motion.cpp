@@ -23,11 +23,6 @@ JointLimits panda_limits() {
   return l;
 }
 
-sim::IkOptions seed_only(sim::IkOptions o) {
-  o.max_restarts = 0;
-  return o;
-}
-
 std::string mm(double metres) {
   std::ostringstream s;
   s.precision(1);
@@ -52,7 +47,7 @@ PandaMotion::PandaMotion(const PandaExecutorParams& p, const PairCollisionModel*
       world_(world),
       kin_(robot),
       ik_(kin_, p.ik),
-      ik_seed_only_(kin_, seed_only(p.ik)),
+      ik_seed_only_(kin_, without_restarts(p.ik)),
       q_(q),
       frames_(frames),
       stats_(stats),
@@ -80,30 +75,61 @@ std::optional<sim::PandaDistance> PandaMotion::contact(const PandaJoints& q, dou
   return rest;
 }
 
-bool PandaMotion::within_reach(const Eigen::Isometry3d& tcp) const {
+namespace {
+
+bool within_reach(const sim::PandaKinematics& kin, const Eigen::Isometry3d& tcp) {
   const Eigen::Vector3d shoulder =
-      kin_.config().base * Eigen::Vector3d(0, 0, sim::kPandaShoulderHeight);
+      kin.config().base * Eigen::Vector3d(0, 0, sim::kPandaShoulderHeight);
   return (tcp.translation() - shoulder).norm() <= kReach;
 }
 
-double PandaMotion::limit_margin(const PandaJoints& q) {
+double limit_margin(const PandaJoints& q) {  // radians to the nearest limit
   return std::min((q - sim::PandaKinematics::lower_limits()).minCoeff(),
                   (sim::PandaKinematics::upper_limits() - q).minCoeff());
 }
 
-std::optional<PandaJoints> PandaMotion::solve(const Eigen::Isometry3d& tcp,
-                                              const PandaJoints& seed) {
-  if (!within_reach(tcp)) return std::nullopt;
-  const Eigen::Vector3d local = kin_.config().base.inverse() * tcp.translation();
+}  // namespace
+
+sim::IkOptions without_restarts(sim::IkOptions o) {
+  o.max_restarts = 0;
+  return o;
+}
+
+namespace {
+
+PandaJoints aimed_at(const sim::PandaKinematics& kin, const Eigen::Isometry3d& tcp) {
+  const Eigen::Vector3d local = kin.config().base.inverse() * tcp.translation();
   PandaJoints aimed = home_joints();
   aimed(0) = std::atan2(local.y(), local.x());
-  for (const PandaJoints& start : {aimed, seed}) {
-    const sim::IkResult r = ik_seed_only_.solve(tcp, start, rng_);
+  return aimed;
+}
+
+}  // namespace
+
+bool reachable_directly(const sim::PandaKinematics& kin, const sim::PandaIk& seed_only,
+                        const Eigen::Isometry3d& tcp, Rng& rng) {
+  if (!within_reach(kin, tcp)) return false;
+  const sim::IkResult r = seed_only.solve(tcp, aimed_at(kin, tcp), rng);
+  return r.success && limit_margin(r.q) >= kGoodLimitMargin;
+}
+
+std::optional<PandaJoints> solve_waypoint(const sim::PandaKinematics& kin, const sim::PandaIk& ik,
+                                          const sim::PandaIk& seed_only,
+                                          const Eigen::Isometry3d& tcp, const PandaJoints& seed,
+                                          Rng& rng) {
+  if (!within_reach(kin, tcp)) return std::nullopt;
+  for (const PandaJoints& start : {aimed_at(kin, tcp), seed}) {
+    const sim::IkResult r = seed_only.solve(tcp, start, rng);
     if (r.success && limit_margin(r.q) >= kGoodLimitMargin) return r.q;
   }
-  const sim::IkResult r = ik_.solve(tcp, seed, rng_);
+  const sim::IkResult r = ik.solve(tcp, seed, rng);
   if (!r.success || limit_margin(r.q) < kMinLimitMargin) return std::nullopt;
   return r.q;
+}
+
+std::optional<PandaJoints> PandaMotion::solve(const Eigen::Isometry3d& tcp,
+                                              const PandaJoints& seed) {
+  return solve_waypoint(kin_, ik_, ik_seed_only_, tcp, seed, rng_);
 }
 
 std::vector<PandaJoints> PandaMotion::line(const PandaJoints& start, const Eigen::Isometry3d& from,

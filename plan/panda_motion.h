@@ -44,6 +44,26 @@ namespace panda {
 // (7) the rest posture: elbow up, the hand pointing down over the base's +x.
 sim::PandaJoints home_joints();
 
+// PandaMotion::solve's IK without a world (also the reach test of robot-aware planning,
+// plan/panda_feasibility.h): nullopt beyond the arm's reach from the shoulder (not tried), else
+// the first solution that keeps kGoodLimitMargin from every joint limit from the home posture
+// turned towards the target or from `seed` (no restarts), else `ik`'s solution with restarts
+// when it keeps kMinLimitMargin. Restarts draw from rng.
+//   requires: ik and seed_only built on kin (seed_only without restarts).
+std::optional<sim::PandaJoints> solve_waypoint(const sim::PandaKinematics& kin,
+                                               const sim::PandaIk& ik,
+                                               const sim::PandaIk& seed_only,
+                                               const Eigen::Isometry3d& tcp,
+                                               const sim::PandaJoints& seed, Rng& rng);
+// solve_waypoint's first try alone: whether IK from the home posture turned towards the target
+// (a start that depends on the target only) reaches it keeping kGoodLimitMargin. Where this
+// holds, solve_waypoint succeeds from any seed; where it does not, it depends on the seed and
+// the random restarts.
+bool reachable_directly(const sim::PandaKinematics& kin, const sim::PandaIk& seed_only,
+                        const Eigen::Isometry3d& tcp, Rng& rng);
+// IkOptions without restarts (the seed-only solver of solve_waypoint).
+sim::IkOptions without_restarts(sim::IkOptions options);
+
 class PandaMotion {
  public:
   // requires: every reference outlives the motion. q is the arm's state (updated by apply),
@@ -99,9 +119,6 @@ class PandaMotion {
                       const std::vector<OtherCloud>* others, bool& timeout);
 
  private:
-  bool within_reach(const Eigen::Isometry3d& tcp) const;
-  static double limit_margin(const sim::PandaJoints& q);  // radians to the nearest limit
-
   const PandaExecutorParams& p_;
   const PairCollisionModel* model_;
   sim::World& world_;

@@ -49,7 +49,8 @@ nlohmann::json decision_to_json(const Decision& d) {
                              {"goal_score", st.goal_score},
                              {"error_after", st.error}});
   j["proposals"] = rows(d.proposals);
-  j["rejected"] = d.rejected;
+  j["rejected"] = d.rejected;  // 0 accepted, 1 rejected, 2 beyond the robot (robot_aware)
+  j["ungraspable"] = d.ungraspable;
   j["proposal_scores"] = list(d.proposal_scores);
   j["placement_points"] = rows(d.placement_points);
   j["placement_cost"] = list(d.placement_cost);

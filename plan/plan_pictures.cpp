@@ -17,7 +17,7 @@ namespace nerp::plan {
 namespace {
 
 const cv::Scalar kGoal(40, 160, 40), kStorage(0, 140, 255), kReject(40, 40, 220),
-    kAccept(60, 180, 60), kInk(20, 20, 20);
+    kAccept(60, 180, 60), kInk(20, 20, 20), kInfeasible(130, 130, 130);
 
 void save(const std::string& path, const cv::Mat& img) {
   write_png(path, img.data, img.rows, img.cols, img.channels(), img.step);
@@ -134,12 +134,19 @@ void draw_nodes(cv::Mat& img, const TopDown& td, const Perceived& per) {
   }
 }
 
-// The decision for node d.node at p: its proposals (circles accepted, crosses rejected), the
-// cost map of its placement points, and the chosen move as an arrow.
+// The decision for node d.node at p: its proposals (circles accepted, red crosses rejected,
+// grey squares out of the robot's reach or grasp), the cost map of its placement points, and the
+// chosen move as an arrow.
 void draw_decision(cv::Mat& img, const TopDown& td, const Decision& d, const Vec3& p) {
   for (Index b = 0; b < d.proposals.rows(); ++b) {
     const Vec3 q = p + d.proposals.row(b).transpose();
-    if (static_cast<std::size_t>(b) < d.rejected.size() && d.rejected[static_cast<std::size_t>(b)])
+    const std::uint8_t why = static_cast<std::size_t>(b) < d.rejected.size()
+                                 ? d.rejected[static_cast<std::size_t>(b)]
+                                 : 0;
+    if (why == 2)
+      cv::rectangle(img, td.px(q) - cv::Point(3, 3), td.px(q) + cv::Point(3, 3), kInfeasible, 1,
+                    cv::LINE_AA);
+    else if (why)
       cross(img, td.px(q), 3, kReject);
     else
       cv::circle(img, td.px(q), 4, kAccept, 1, cv::LINE_AA);

@@ -78,6 +78,12 @@ struct PlannerConfig {
   // only rollouts that survived were small nudges of one node toward its blocked goal, chosen
   // again and again until the budget ran out. false = the rollout ends there (the paper).
   bool rollout_storage = false;
+  // Not in the paper (issue 19): plan for the robot that executes. With an executor that judges
+  // its moves (Executor::feasibility: the Panda), a rollout step's proposal the robot cannot
+  // make (no grasp of the node's observed cloud, the pick or the place out of the arm's reach)
+  // is rejected like a colliding one, nodes without a grasp are not selected, and storage
+  // spots are searched where the arm can place. No effect with the teleport executor.
+  bool robot_aware = false;
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
   // (docs/design.md §13).

@@ -39,6 +39,24 @@ inline bool repeats_failed_move(const std::vector<FailedMove>* failed, const Vec
   return false;
 }
 
+// What the robot that carries the moves out can do (issue 19; docs/design.md §17), as its
+// executor judges it from the view the planner plans in. The planner rejects a move the robot
+// cannot make as it rejects a colliding one (planner.robot_aware). The teleport executor can
+// make every move and supplies none.
+class MoveFeasibility {
+ public:
+  virtual ~MoveFeasibility() = default;
+  // Once per decision, before any other call: the view the moves are planned in and the table.
+  virtual void prepare(const Perceived& perceived, const sim::TableSpec& table) = 0;
+  // Whether some grasp of node `node`'s observed cloud exists (the executor's own grasp search).
+  virtual bool graspable(int node) const = 0;
+  // Whether node `node` can be picked and put down displaced by `to` from where it was observed,
+  // in the scene where every node's cloud is displaced by `offsets` (n, 3) from where it was
+  // observed (a rollout's imagined scene; all zero for the observed one): node `node` is picked
+  // at its row, the hand comes down among the others at theirs. Table frame, metres; z ignored.
+  virtual bool feasible(int node, const Vec3& to, const Mat& offsets) = 0;
+};
+
 // What a policy may look at for one decision.
 struct DecisionContext {
   const Perceived* perceived = nullptr;   // this view's graph and clouds (perception policies)
@@ -51,6 +69,8 @@ struct DecisionContext {
   // Moves that failed in execution since the last one that succeeded (the world is unchanged
   // since), oldest first; null or empty: none.
   const std::vector<FailedMove>* failed_moves = nullptr;
+  // The executor's judgement of the robot's moves (Executor::feasibility); null: any move.
+  MoveFeasibility* feasibility = nullptr;
 };
 
 // Seconds spent in each part of one decision (zero where a policy has no such part). `total` is
@@ -73,10 +93,12 @@ struct Decision {
   Mat placement_points;   // (M, 3) X_B^i: placement centroids near p_best, table frame
   RowVec placement_cost;  // (M) their cost (distance to p_best, metres)
   // The chosen step's proposals, for pictures and tests:
-  Mat proposals;                       // (B, 3) δ proposals of the executed rollout's first step
-  std::vector<std::uint8_t> rejected;  // (B) 1 = rejected (collision or off the table)
-  RowVec proposal_scores;              // (B) goal-net probability, -1 where rejected
-  double rollout_error = -1;           // e at the end of the chosen rollout, -1 when not planned
+  Mat proposals;  // (B, 3) δ proposals of the executed rollout's first step
+  // (B) 0 accepted, 1 rejected (collision, off the table, failed before), 2 rejected because
+  // the robot cannot make the move (robot_aware)
+  std::vector<std::uint8_t> rejected;
+  RowVec proposal_scores;     // (B) goal-net probability, -1 where rejected
+  double rollout_error = -1;  // e at the end of the chosen rollout, -1 when not planned
   int rollouts = 0;
   int rollout_steps = 0;  // length of the chosen rollout (imagined steps)
   // The chosen rollout's steps after the first (the planner's imagined rest of the plan); empty
@@ -93,6 +115,9 @@ struct Decision {
   // rollouts found none (planner.storage_fallback), or the winning rollout's first step
   // (planner.rollout_storage; proposals is then that one move); `reason` then says which.
   bool fallback = false;
+  // Robot-aware planning (planner.robot_aware with an executor that judges its moves): the
+  // perceived nodes that no grasp can take; the planner plans around them.
+  std::vector<int> ungraspable;
   DecisionTiming timing;
 };
 
@@ -137,6 +162,8 @@ class Executor {
   // the world is left in a valid state: as before the call, or with the object dropped where
   // the failure left it (a robot's drop), never interpenetrating.
   virtual ExecutionResult execute(sim::World& world, const ExecutionRequest& request) = 0;
+  // What this executor can do, for robot-aware planning; null: every move (teleport).
+  virtual MoveFeasibility* feasibility() { return nullptr; }
 };
 
 }  // namespace nerp::plan

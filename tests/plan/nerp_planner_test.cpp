@@ -565,6 +565,67 @@ TEST(NerpPlanner, DoesNotRepeatAMoveThatFailedInExecution) {
   EXPECT_LT((d.delta - first.delta).norm(), 1e-6f);
 }
 
+// robot_aware (issue 19): a robot that cannot take node 1 at all and cannot put node 0 down at
+// x > 0. The planner moves node 0 only, never to x > 0, marks those proposals 2 (beyond the
+// robot) and reports node 1 as ungraspable; with robot_aware off the robot is not asked.
+class ScriptedRobot : public MoveFeasibility {
+ public:
+  void prepare(const Perceived& per, const sim::TableSpec&) override {
+    observed = per.graph.nodes;
+    ++prepared;
+  }
+  bool graspable(int node) const override { return node != 1; }
+  bool feasible(int node, const Vec3& to, const Mat& offsets) override {
+    ++asked;
+    EXPECT_EQ(offsets.rows(), observed.rows());
+    return node == 0 && observed(0, 0) + to.x() <= 0.0f;
+  }
+  Mat observed;
+  int prepared = 0, asked = 0;
+};
+
+TEST(NerpPlanner, RobotAwarePlanningRejectsWhatTheRobotCannotDo) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  // Node 0 belongs at x = +0.1 (beyond the robot), node 1 at x = -0.2.
+  const Perceived p =
+      hand_made({{-0.2f, 0.1f, 0}, {0.2f, -0.1f, 0}}, {{0.1f, 0.1f, 0}, {-0.2f, -0.15f, 0}});
+  ScriptedModel model;
+  PlannerConfig cfg = swap_config();
+  cfg.collision = CollisionMode::kNone;
+  for (const bool aware : {false, true}) {
+    cfg.robot_aware = aware;
+    ScriptedRobot robot;
+    DecisionContext ctx = context(p, table, 4);
+    ctx.feasibility = &robot;
+    Rng rng(7);
+    const Decision d = NerpPlanner(cfg, model, nullptr).decide(ctx, rng);
+    if (!aware) {
+      EXPECT_EQ(robot.prepared + robot.asked, 0);
+      EXPECT_TRUE(d.ungraspable.empty());
+      continue;
+    }
+    EXPECT_EQ(robot.prepared, 1);
+    EXPECT_GT(robot.asked, 0);
+    EXPECT_EQ(d.ungraspable, std::vector<int>{1});
+    ASSERT_EQ(d.node, 0) << d.reason;
+    EXPECT_LE(p.graph.nodes(0, 0) + d.delta.x(), 0.0f);
+    int beyond = 0;
+    for (Index b = 0; b < d.proposals.rows(); ++b) {
+      const bool past = p.graph.nodes(0, 0) + d.proposals(b, 0) > 0.0f;
+      const std::uint8_t why = d.rejected[static_cast<std::size_t>(b)];
+      if (why == 2) {
+        EXPECT_TRUE(past) << "proposal " << b;
+      }
+      if (past) {
+        EXPECT_NE(why, 0) << "proposal " << b;  // 2, or 1 when also off the table
+      }
+      beyond += why == 2 ? 1 : 0;
+    }
+    EXPECT_GT(beyond, 0);  // the scripted proposals do aim at the goal beyond the robot
+    for (const Decision::ImaginedStep& st : d.imagined) EXPECT_NE(st.node, 1);
+  }
+}
+
 // The snap happens before the checks: a snapped δ that lands the object on another one is
 // rejected by the collision model like any proposal (it used to be swapped in after them).
 TEST(NerpPlanner, SnappedProposalsAreCollisionChecked) {

@@ -1,4 +1,5 @@
 #include "plan/panda_executor.h"
+#include "plan/panda_feasibility.h"
 
 #include <gtest/gtest.h>
 
@@ -431,6 +432,65 @@ TEST(PandaExecutor, UnreachablePlacementIsNoIkAndChangesNothing) {
     EXPECT_TRUE(same_pose(s.world.pose(s.world.ids()[i]), before[i])) << "object " << i;
   EXPECT_TRUE(ex.joints().isApprox(q0));
   EXPECT_LT(ex.robot().base.translation().y(), -table.half_y());
+}
+
+// Robot-aware planning's view of the same cases (plan/panda_feasibility.h): it agrees with what
+// the executor then does. The box the executor grasps and places is graspable and its planned
+// move feasible (not with the neighbour imagined at the goal); the 12 cm box it cannot grasp is
+// not graspable; the placement 1.3 m away that it finds without IK is infeasible, and so is a
+// pick from there.
+TEST(PandaFeasibility, AgreesWithTheExecutorOnGraspsAndReach) {
+  {
+    Staged s(box_and_neighbour());
+    ASSERT_GE(s.node, 0);
+    PandaExecutor ex(PandaExecutorParams{}, nullptr);
+    MoveFeasibility* f = ex.feasibility();
+    ASSERT_NE(f, nullptr);
+    f->prepare(s.per, s.world.table());
+    EXPECT_TRUE(f->graspable(s.node));
+    const Vec3 delta = s.decision().delta;
+    const Mat still = Mat::Zero(s.per.num_nodes(), 3);
+    EXPECT_TRUE(f->feasible(s.node, delta, still));
+    // The neighbour imagined where the box goes: the hand cannot come down there.
+    const int other = 1 - s.node;
+    Mat crowded = still;
+    crowded.row(other) = (s.per.graph.nodes.block<1, 3>(s.node, 0) + delta.transpose() -
+                          s.per.graph.nodes.block<1, 3>(other, 0));
+    crowded(other, 2) = 0;
+    EXPECT_FALSE(f->feasible(s.node, delta, crowded));
+    Rng rng(5);
+    const Decision d = s.decision();
+    EXPECT_TRUE(ex.execute(s.world, request_for(s, d, rng)).ok);
+  }
+  {
+    Staged s(box_and_neighbour({}, 0.15, 0.12));
+    PandaExecutor ex(PandaExecutorParams{}, nullptr);
+    ex.feasibility()->prepare(s.per, s.world.table());
+    EXPECT_FALSE(ex.feasibility()->graspable(s.node));
+    EXPECT_FALSE(
+        ex.feasibility()->feasible(s.node, s.decision().delta, Mat::Zero(s.per.num_nodes(), 3)));
+  }
+  {
+    const sim::TableSpec table{3.0, 0.6, 0.04};
+    Staged s(box_and_neighbour(table));
+    PandaExecutor ex(PandaExecutorParams{}, nullptr);
+    auto* f = dynamic_cast<PandaFeasibility*>(ex.feasibility());
+    ASSERT_NE(f, nullptr);
+    f->prepare(s.per, table);
+    Vec3 far = s.decision().delta;
+    far.x() += 1.15f;
+    EXPECT_TRUE(f->graspable(s.node));
+    const Mat still = Mat::Zero(s.per.num_nodes(), 3);
+    Mat moved = still;  // the node itself imagined far away: picked there
+    moved.row(s.node) = far.transpose();
+    EXPECT_TRUE(f->feasible(s.node, s.decision().delta, still));
+    EXPECT_FALSE(f->feasible(s.node, far, still));
+    EXPECT_FALSE(f->feasible(s.node, s.decision().delta, moved));
+    // Asked again, the answers come from the cache: no new IK solves.
+    const std::int64_t solves = f->ik_solves();
+    EXPECT_FALSE(f->feasible(s.node, far, still));
+    EXPECT_EQ(f->ik_solves(), solves);
+  }
 }
 
 TEST(PandaExecutor, BaseStandsBesideTheLongEdge) {
