@@ -91,14 +91,9 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
   if (parallel && (cfg.batch < dist::size() ||
                    (last_batch != 0 && last_batch < static_cast<std::size_t>(dist::size()))))
     error = "train.batch: " + std::to_string(cfg.batch) +
-            " samples per batch (the last of an "
-            "epoch: " +
-            std::to_string(last_batch == 0 ? cfg.batch : last_batch) +
-            ") cannot "
-            "be shared among " +
-            std::to_string(dist::size()) +
-            " MPI ranks (every rank needs "
-            "at least one sample of every batch)";
+            " samples per batch (the last of an epoch: " +
+            std::to_string(last_batch == 0 ? cfg.batch : last_batch) + ") cannot be shared among " +
+            std::to_string(dist::size()) + " MPI ranks (every rank needs a sample of every batch)";
   std::string ckpt;  // rank 0's newest checkpoint of a resumed run
   if (rank0 && error.empty()) {
     try {
