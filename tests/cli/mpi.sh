@@ -3,7 +3,7 @@
 # 2 and 3 ranks write the same bytes as one process; a job stopped part way resumes with another
 # number of ranks (or none) to the same bytes; ranks started with different configs are refused
 # at the start (no hang). eval: 2 ranks record the episodes of a one-process run, 3 ranks resume
-# it, a setup error ends the job, a stopped job resumes. train: 2 ranks reach one process's
+# it, a setup error ends the job, a stopped job and one with a killed rank resume. train: 2 ranks reach one process's
 # weights within round-off, deterministically, and a 2-rank run resumes on 1 and 3 ranks.
 # Commands that do not share their work refuse to run under mpirun.
 source "$(dirname "$0")/../support/cli.bash" "$@"
@@ -114,6 +114,26 @@ timeout 600 "$nerp" eval "${eargs[@]}" --out "$tmp/e3" --jobs 2 --resume $eight 
 "$nerp" eval "${eargs[@]}" --out "$tmp/e1" --jobs 2 --resume $eight >"$tmp/log" 2>&1 ||
   fail "eval --resume: $(cat "$tmp/log")"
 [[ "$(records "$tmp/e3")" == "$(records "$tmp/e1")" ]] || fail "a stopped 2-rank eval resumed to other episodes"
+# A rank killed (SIGKILL, as a node failure would) ends the job: mpirun exits non-zero, no
+# hang; every recorded episode is whole, and one process resumes the folder to the same records.
+"${mpi[@]}" -np 2 "$nerp" eval "${eargs[@]}" --jobs 1 $eight --out "$tmp/e4" >"$tmp/log4" 2>&1 &
+job=$!
+victim=""
+for _ in $(seq 100); do
+  sleep 0.1
+  for pid in $(pgrep -f -- "--out $tmp/e4"); do
+    tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=1" && victim=$pid
+  done
+  [[ -n "$victim" && -s "$tmp/e4/episodes.jsonl" ]] && break
+done
+[[ -n "$victim" ]] || fail "no rank 1 found to kill: $(cat "$tmp/log4")"
+kill -KILL "$victim"
+timeout 120 tail --pid=$job -f /dev/null || fail "the job hung after rank 1 was killed"
+wait $job && fail "the job with a killed rank exited 0"
+timeout 600 "$nerp" eval "${eargs[@]}" --out "$tmp/e4" --jobs 2 --resume $eight >"$tmp/log" 2>&1 ||
+  fail "resuming after a killed rank: $(cat "$tmp/log")"
+[[ "$(records "$tmp/e4")" == "$(records "$tmp/e1")" ]] || fail "a job with a killed rank resumed to other episodes"
+
 # nerp train on 2 ranks (synchronous data parallelism; docs/design.md §16), with eq. 6's storage
 # weights, goal negatives and dropout (configs/train/nerp-occupancy.yaml): the weights of one
 # process within float round-off, the same bytes on a second 2-rank run, one metrics.csv; a run
