@@ -36,6 +36,12 @@ void wait(MPI_Request& request) {
 }
 #endif
 
+// Rank 0's verdict, broadcast: every rank throws the same error (an agreed one) or none.
+void throw_if_any(const std::string& verdict) {
+  g_agreed = !verdict.empty();
+  NERP_CHECK(verdict.empty(), verdict);
+}
+
 }  // namespace
 
 bool built_with_mpi() {
@@ -182,9 +188,7 @@ void check_same(const std::string& what, const std::string& value) {
                 " (every rank must be started with the same command and files)";
       break;
     }
-  verdict = broadcast(verdict);
-  g_agreed = !verdict.empty();
-  NERP_CHECK(verdict.empty(), verdict);
+  throw_if_any(broadcast(verdict));
 }
 
 void allreduce_sum(float* values, std::size_t count) {
@@ -205,9 +209,7 @@ void check_all(const std::string& error) {
   std::string verdict;
   for (std::size_t r = 0; r < all.size() && verdict.empty(); ++r)
     if (!all[r].empty()) verdict = (r == 0 ? "" : "rank " + std::to_string(r) + ": ") + all[r];
-  verdict = broadcast(verdict);
-  g_agreed = !verdict.empty();
-  NERP_CHECK(verdict.empty(), verdict);
+  throw_if_any(broadcast(verdict));
 }
 
 void abort(const std::string& message, int code) {

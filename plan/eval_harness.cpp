@@ -660,15 +660,10 @@ EvalReport run_evaluation(const EvalConfig& c, const EvalOptions& o) {
                                  : std::string(),
                 " -> ", o.out_dir);
 
-  try {
-    EvalWorkers(c, problems, todo, now, log ? &*log : nullptr, rep, jobs)
-        .run(workers, o.progress_bar);
-  } catch (const std::exception& e) {
-    // Every episode finished so far is in rank 0's log; the job ends now rather than wait for
-    // this rank in a collective it will not reach.
-    if (dist::size() > 1) dist::abort(e.what(), 2);
-    throw;
-  }
+  // An error here is this rank's alone: the CLI ends the whole job on it (dist::abort), with
+  // every episode finished so far in rank 0's log.
+  EvalWorkers(c, problems, todo, now, log ? &*log : nullptr, rep, jobs)
+      .run(workers, o.progress_bar);
   if (dist::is_root()) {
     try {
       rep.interrupted = rep.episodes_reused + rep.episodes_run < rep.episodes_total;

@@ -47,11 +47,17 @@ std::vector<Mat> obstacle_clouds(const Perceived& per, int node) {
   std::vector<Mat> others;
   for (std::size_t j = 0; j < per.clouds.size(); ++j)
     if (static_cast<int>(j) != node && per.clouds[j].rows() > 0) others.push_back(per.clouds[j]);
+  for (Mat& c : unmatched_clouds(per)) others.push_back(std::move(c));
+  return others;
+}
+
+std::vector<Mat> unmatched_clouds(const Perceived& per) {
+  std::vector<Mat> out;
   for (const int c : per.alignment.unmatched_current)
     if (c >= 0 && c < static_cast<int>(per.current_segments.size()) &&
         per.current_segments[static_cast<std::size_t>(c)].size() > 0)
-      others.push_back(per.current_segments[static_cast<std::size_t>(c)].points);
-  return others;
+      out.push_back(per.current_segments[static_cast<std::size_t>(c)].points);
+  return out;
 }
 
 std::vector<OtherCloud> other_clouds(const std::vector<Mat>& clouds, int points, Rng& rng) {

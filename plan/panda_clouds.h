@@ -47,6 +47,8 @@ HeldCloud held_cloud(const Mat& cloud, const Mat& thin, const Eigen::Isometry3d&
 // Every cloud of `per` except node `node`'s: the other nodes' current clouds, then the current
 // segments without a match (obstacles too); empty clouds left out. Each (P_j, 3), table frame.
 std::vector<Mat> obstacle_clouds(const Perceived& per, int node);
+// The current segments of `per` without a match (obstacle_clouds' tail), empty ones left out.
+std::vector<Mat> unmatched_clouds(const Perceived& per);
 // Each cloud thinned to `points` (0: all; one draw of rng each, in order) with its sphere.
 std::vector<OtherCloud> other_clouds(const std::vector<Mat>& clouds, int points, Rng& rng);
 

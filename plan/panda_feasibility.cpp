@@ -1,6 +1,6 @@
 #include "plan/panda_feasibility.h"
 
-#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -48,11 +48,7 @@ void PandaFeasibility::prepare(const Perceived& per, const sim::TableSpec& table
   grasp_params_ = p_.grasp;
   grasp_params_.finger_length = std::min(grasp_params_.finger_length, finger_reach_);
   per_ = &per;
-  // obstacle_clouds of no node: every node cloud, then the unmatched segments.
-  unmatched_ = panda::obstacle_clouds(per, -1);
-  unmatched_.erase(unmatched_.begin(),
-                   unmatched_.begin() + std::count_if(per.clouds.begin(), per.clouds.end(),
-                                                      [](const Mat& c) { return c.rows() > 0; }));
+  unmatched_ = panda::unmatched_clouds(per);
   candidates_.assign(per.clouds.size(), {});
   grasps_.assign(per.clouds.size(), {});
   for (std::size_t i = 0; i < per.clouds.size(); ++i) {
@@ -89,9 +85,8 @@ bool PandaFeasibility::hand_clear(int node, const GraspCandidate& g, const Vec3&
   GraspCandidate at = g;
   at.tcp += Vec3d(to.x(), to.y(), 0);
   at.opening = at.object_width;  // closed on the object
-  std::vector<GripperBox> boxes;
-  for (const GripperBox& f : finger_boxes(at, grasp_params_)) boxes.push_back(f);
-  boxes.push_back(palm_box(at, grasp_params_));
+  const std::array<GripperBox, 2> fingers = finger_boxes(at, grasp_params_);
+  std::array<GripperBox, 3> boxes{fingers[0], fingers[1], palm_box(at, grasp_params_)};
   for (GripperBox& b : boxes) {  // swept from the pre-place pose down
     b.centre.z() += p_.approach_height / 2;
     b.half_extents.z() += p_.approach_height / 2;
