@@ -3,6 +3,7 @@
 // the centroids of that object's observed cloud now and in the target, in the table frame. The
 // graph is complete, so its edges and k-set structure depend only on the node count and live in
 // nn/graph_batch.h (GraphBatch::build({graph.num_nodes()})).
+#include <cmath>
 #include <vector>
 
 #include "core/tensor.h"
@@ -28,6 +29,23 @@ struct NodePosition {
     return kind == Kind::kTop ? s.top_centroid(top_band) : s.centroid();
   }
 };
+
+// How far node i's observed p_t is from its p_T in the table plane (metres), after moving it by
+// `offset` (a planar move, (3) with z ignored). Every move the planners make is planar (they drop
+// dz), so a height difference between the two views, e.g. a box segmented as top and side in one
+// view and as top alone in the other, is no error a move could remove: counted in 3-D it kept
+// a solved scene from ever passing the stop test (docs/design.md §5).
+//   requires: i in [0, nodes.rows()), nodes (n, 6).
+inline float planar_offset(const Mat& nodes, Index i, const Eigen::Ref<const RowVec>& offset) {
+  const float dx = nodes(i, 0) + offset(0) - nodes(i, 3);
+  const float dy = nodes(i, 1) + offset(1) - nodes(i, 4);
+  return std::sqrt(dx * dx + dy * dy);
+}
+inline float planar_offset(const Mat& nodes, Index i) {
+  const float dx = nodes(i, 0) - nodes(i, 3);
+  const float dy = nodes(i, 1) - nodes(i, 4);
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 // Nodes in the order of alignment.matches (ascending current segment); unmatched segments get
 // no node.

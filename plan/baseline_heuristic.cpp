@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "graph/scene_graph.h"
 #include "plan/storage_search.h"
 
 namespace nerp::plan {
@@ -63,8 +64,7 @@ MoveFilter failed_move_filter(const HeuristicParams& p, const DecisionContext& c
 
 double imagined_error(const Mat& nodes, const Mat& offsets) {
   double e = 0;
-  for (Index j = 0; j < nodes.rows(); ++j)
-    e += (nodes.row(j).head<3>() + offsets.row(j) - nodes.row(j).tail<3>()).norm();
+  for (Index j = 0; j < nodes.rows(); ++j) e += graph::planar_offset(nodes, j, offsets.row(j));
   return e;
 }
 
@@ -137,8 +137,7 @@ Decision HeuristicPolicy::decide(const DecisionContext& ctx, Rng& rng) {
   };
   std::vector<int> pending;
   for (int k = 0; k < n; ++k)
-    if ((nodes.row(k).head<3>() - nodes.row(k).tail<3>()).norm() > params_.goal_tolerance)
-      pending.push_back(k);
+    if (graph::planar_offset(nodes, k) > params_.goal_tolerance) pending.push_back(k);
   if (pending.empty()) {
     d.stop = true;
     d.reason = n == 0 ? "no object perceived" : "every object within goal_tolerance";

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/error.h"
+#include "graph/scene_graph.h"
 
 namespace nerp::plan {
 
@@ -46,9 +47,7 @@ Decision RandomRolloutPolicy::decide(const DecisionContext& ctx, Rng& rng) {
   auto pending_of = [&](const Mat& offsets) {  // offsets (n, 3)
     std::vector<int> p;
     for (int k = 0; k < n; ++k)
-      if ((nodes.row(k).head<3>() + offsets.row(k) - nodes.row(k).tail<3>()).norm() >
-          hp.goal_tolerance)
-        p.push_back(k);
+      if (graph::planar_offset(nodes, k, offsets.row(k)) > hp.goal_tolerance) p.push_back(k);
     return p;
   };
   if (pending_of(Mat::Zero(n, 3)).empty()) {

@@ -9,6 +9,7 @@
 #include "core/log.h"
 #include "core/runtime.h"
 #include "graph/ply_cloud.h"
+#include "graph/scene_graph.h"
 #include "plan/model_bundle.h"
 #include "plan/plan_log.h"
 #include "sim/sha256.h"
@@ -394,7 +395,7 @@ json action_to_json(const FrameAction& a, const FrameTarget& target, const json&
                      {"target_segment", per.graph.target_segment[static_cast<std::size_t>(i)]},
                      {"p_t", position(p_t, a)},
                      {"p_T", position(p_T, a)},
-                     {"error", (p_T - p_t).norm()}});
+                     {"error", graph::planar_offset(per.graph.nodes, i)}});
   }
   j["nodes"] = nodes;
   j["segments"] = {{"current", per.current_segments.size()},

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <numeric>
 
+#include "graph/scene_graph.h"
+
 namespace nerp::plan::detail {
 
 std::vector<double> node_errors(const Mat& nodes) {
   std::vector<double> e(static_cast<std::size_t>(nodes.rows()));
   for (Index i = 0; i < nodes.rows(); ++i)
-    e[static_cast<std::size_t>(i)] = (nodes.block<1, 3>(i, 0) - nodes.block<1, 3>(i, 3)).norm();
+    e[static_cast<std::size_t>(i)] = graph::planar_offset(nodes, i);
   return e;
 }
 

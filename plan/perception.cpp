@@ -84,8 +84,7 @@ PerceptionParams PerceptionParams::from_config(const Config& section) {
 
 double Perceived::error() const {
   double e = 0;
-  for (int i = 0; i < num_nodes(); ++i)
-    e += (graph.nodes.block<1, 3>(i, 0) - graph.nodes.block<1, 3>(i, 3)).norm();
+  for (int i = 0; i < num_nodes(); ++i) e += graph::planar_offset(graph.nodes, i);
   return e;
 }
 

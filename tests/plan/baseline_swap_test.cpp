@@ -8,6 +8,7 @@
 #include "plan/baseline_random.h"
 #include "plan/episode.h"
 #include "plan/teleport_executor.h"
+#include "plan_test_util.h"
 #include "sim/camera.h"
 
 namespace nerp::plan {
@@ -203,6 +204,25 @@ TEST(HeuristicStep, MovesTheOccupantToAFreeSpotThenTheObjectToItsTarget) {
   EXPECT_NEAR(second->delta.x(), 0.2f, 1e-6);
   offsets.row(0) = second->delta.transpose();
   EXPECT_NEAR(imagined_error(nodes, offsets), (spot - Vec3(-0.1f, 0, 0.03f)).norm(), 1e-5);
+}
+
+// A height difference between the two views (an object segmented differently in each) is no
+// error a planar move could remove: the baselines' goal tests and imagined errors are planar.
+TEST(BaselineHeuristic, AHeightDifferenceBetweenTheViewsIsAtTheGoal) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  Perceived higher = test::hand_made({{0, 0, 0}, {0.2f, 0, 0}}, {{0.001f, 0, 0}, {0.2f, 0, 0}});
+  higher.graph.nodes(0, 5) += 0.005f;
+  higher.graph.nodes(1, 5) -= 0.004f;
+  DecisionContext ctx;
+  ctx.perceived = &higher;
+  ctx.table = &table;
+  ctx.horizon_left = 4;
+  HeuristicPolicy heuristic(HeuristicParams{}, nullptr);
+  Rng rng(0);
+  EXPECT_TRUE(heuristic.decide(ctx, rng).stop);
+  RandomRolloutPolicy random(RandomRolloutParams{}, nullptr);
+  EXPECT_TRUE(random.decide(ctx, rng).stop);
+  EXPECT_NEAR(imagined_error(higher.graph.nodes, Mat::Zero(2, 3)), 0.001, 1e-6);
 }
 
 TEST(HeuristicStep, GivesUpWhenTheTableHasNoRoomForStorage) {

@@ -266,6 +266,13 @@ TEST(NerpPlanner, StopsWhenEveryNodeIsWithinTolerance) {
   EXPECT_FALSE(go.stop);
   EXPECT_EQ(go.node, 0);
   EXPECT_EQ(planner.decide(context(Perceived{}, table, 4), rng).stop, true);
+  // A height difference between the views (an object segmented differently in each) is no
+  // error a planar move could remove: 1 mm off in the plane and 5 mm in z is at the goal.
+  Perceived higher = hand_made({{0, 0, 0}, {0.2f, 0, 0}}, {{0.001f, 0, 0}, {0.2f, 0, 0}});
+  higher.graph.nodes(0, 5) += 0.005f;
+  higher.graph.nodes(1, 5) -= 0.004f;
+  EXPECT_TRUE(planner.decide(context(higher, table, 4), rng).stop);
+  EXPECT_EQ(model.encode_calls, 1);  // only the far scene above was planned
 }
 
 TEST(NerpPlanner, ReportsWhenEveryProposalIsRejected) {
