@@ -44,6 +44,11 @@ DatagenParams DatagenParams::from_config(const Config& root) {
   p.scene.placement_attempts = sc.get_int("placement_attempts", 200, 1, 1'000'000);
   p.scene.layout_attempts = sc.get_int("layout_attempts", 20, 1, 1'000'000);
   p.scene.target_attempts = sc.get_int("target_attempts", 50, 1, 1'000'000);
+  // Read only when given, so that datasets made before the key keep their recorded config
+  // (their --resume and the shards' bytes do not change).
+  if (sc.has("target_layout") &&
+      sc.get_string("target_layout", "derangement", {"derangement", "sort"}) == "sort")
+    p.scene.target_layout = TargetLayout::kSort;
 
   const Config ex = root.section("expert");
   p.expert.max_steps = ex.get_int("max_steps", 0, 0, 10'000);

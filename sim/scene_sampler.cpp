@@ -52,6 +52,12 @@ void SceneSamplerParams::validate() const {
              "scene.*_attempts: expected positive attempt limits, got placement " +
                  std::to_string(placement_attempts) + ", layout " +
                  std::to_string(layout_attempts) + ", target " + std::to_string(target_attempts));
+  if (target_layout == TargetLayout::kSort)
+    NERP_CHECK(families.size() >= 2 && static_cast<std::size_t>(num_objects) >= families.size(),
+               "scene.target_layout: sort needs at least two families and one object of each, "
+               "got " +
+                   std::to_string(families.size()) + " families for " +
+                   std::to_string(num_objects) + " objects");
   // Even the smallest objects, spaced by min_gap, must fit on the largest table.
   const double side = std::sqrt(kMinFootprintArea) * shapes.scale + min_gap;
   const double need = num_objects * side * side;
@@ -82,6 +88,34 @@ SceneSampler::SceneSampler(const SceneSamplerParams& params) : params_(params) {
   params_.validate();
 }
 
+bool SceneSampler::sort_targets(SceneSpec& scene, World& w, Rng& rng) const {
+  const SceneSamplerParams& p = params_;
+  const int n = p.num_objects;
+  const auto strips = static_cast<double>(p.families.size());
+  const double hx = scene.table.half_x() - p.edge_margin, hy = scene.table.half_y() - p.edge_margin;
+  const double width = 2 * hx / strips;
+  scene.target.clear();
+  for (int k = 0; k < n; ++k) {
+    const Shape& s = scene.shapes[static_cast<std::size_t>(k)];
+    const PlanarPose& from = scene.initial[static_cast<std::size_t>(k)];
+    const double x0 = -hx + width * static_cast<double>(k % p.families.size()) + s.radius;
+    const double x1 = x0 + width - 2 * s.radius, ry = std::max(0.0, hy - s.radius);
+    if (x1 < x0) return false;  // the strip is narrower than the object
+    bool placed = false;
+    for (int a = 0; a < p.placement_attempts && !placed; ++a) {
+      const double yaw = p.random_target_yaw ? rng.uniform(-M_PI, M_PI) : from.yaw;
+      const PlanarPose pose{rng.uniform(x0, x1), rng.uniform(-ry, ry), yaw};
+      if (std::hypot(pose.x - from.x, pose.y - from.y) < kSortMinMove) continue;
+      w.set_pose(k + 1, pose);
+      bool clear = w.on_table(k + 1, p.edge_margin);
+      for (int j = 1; j <= k && clear; ++j) clear = !w.collides(k + 1, j, p.min_gap);
+      if (clear) scene.target.push_back(pose), placed = true;
+    }
+    if (!placed) return false;
+  }
+  return true;
+}
+
 std::optional<SceneSpec> SceneSampler::sample(Rng& rng) {
   const SceneSamplerParams& p = params_;
   ++stats_.problems;
@@ -89,8 +123,10 @@ std::optional<SceneSpec> SceneSampler::sample(Rng& rng) {
   scene.table.size_x = rng.uniform(p.table_size_x.lo, p.table_size_x.hi);
   scene.table.size_y = rng.uniform(p.table_size_y.lo, p.table_size_y.hi);
   scene.table.thickness = p.table_thickness;
+  const bool sort = p.target_layout == TargetLayout::kSort;
   for (int k = 0; k < p.num_objects; ++k)
-    scene.shapes.push_back(sample_shape(p.families, rng, p.shapes));
+    scene.shapes.push_back(sort ? sample_shape(p.families[k % p.families.size()], rng, p.shapes)
+                                : sample_shape(p.families, rng, p.shapes));
   const int n = p.num_objects;
   const double hx = scene.table.half_x() - p.edge_margin, hy = scene.table.half_y() - p.edge_margin;
 
@@ -116,6 +152,12 @@ std::optional<SceneSpec> SceneSampler::sample(Rng& rng) {
     }
     if (!placed_all) continue;
 
+    if (sort) {
+      for (int t = 0; t < p.target_attempts; ++t)
+        if (sort_targets(scene, w, rng)) return scene;
+      ++stats_.target_retries;
+      continue;
+    }
     for (int t = 0; t < p.target_attempts; ++t) {
       const std::vector<int> sigma = random_derangement(n, rng);
       scene.target.clear();

@@ -14,6 +14,8 @@
 
 namespace nerp::sim {
 
+class World;
+
 struct Range {
   double lo, hi;
 };
@@ -22,6 +24,16 @@ struct Range {
 // Throws nerp::Error "<file>: <section>.<key>: ..." otherwise.
 Range read_range(const Config& c, const std::string& key, Range def, double lo_min,
                  double hi_max = std::numeric_limits<double>::infinity());
+
+// How the target arrangement is made (scene.target_layout).
+//  kDerangement: every object takes another's initial spot (paper IV-D; each goal is occupied
+//    at the start).
+//  kSort: the paper's real-robot sorting task (V-C): the table is cut along x into one strip
+//    per family, in the order of `families`, and each object's target is a random spot in its
+//    family's strip, min_gap from the other targets and kSortMinMove from its initial spot.
+//    Object k is of family families[k mod F], so every family is present.
+enum class TargetLayout { kDerangement, kSort };
+constexpr double kSortMinMove = 0.02;  // metres: no object of a sorting problem starts at its goal
 
 struct SceneSamplerParams {
   int num_objects = 5;  // 2..8
@@ -35,10 +47,12 @@ struct SceneSamplerParams {
   bool random_target_yaw = false;  // false: objects keep their yaw (moves are translations)
   int placement_attempts = 200;    // random poses tried per object
   int layout_attempts = 20;        // initial layouts tried per problem
-  int target_attempts = 50;        // derangements tried per layout
+  int target_attempts = 50;        // derangements (sorted arrangements) tried per layout
+  TargetLayout target_layout = TargetLayout::kDerangement;
 
   // Throws nerp::Error naming the field and value: num_objects outside 2..8, bad ranges,
-  // non-positive attempt limits, or more objects than can fit on the largest table.
+  // non-positive attempt limits, more objects than can fit on the largest table, or a sort
+  // with fewer than two families or fewer objects than families.
   void validate() const;
 };
 
@@ -61,6 +75,10 @@ class SceneSampler {
   const SceneSamplerParams& params() const { return params_; }
 
  private:
+  // kSort: scene.target for scene.initial, objects 1..n of w (posed anew); false when an
+  // object found no spot in placement_attempts draws.
+  bool sort_targets(SceneSpec& scene, World& w, Rng& rng) const;
+
   SceneSamplerParams params_;
   SamplerStats stats_;
 };

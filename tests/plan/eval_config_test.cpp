@@ -31,6 +31,24 @@ TEST(EvalConfig, EveryShippedConfigLoads) {
   }
 }
 
+// The paper's real-robot tasks (issue 19): teleport and Panda side by side, with the paper's
+// real-robot budget |K| + 1 and the simulation's 2|K|, on the three robot sets.
+TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
+  const EvalConfig c = EvalConfig::load(config_file("robot"), {});
+  EXPECT_GE(c.seeds.size(), 3u);
+  std::vector<std::string> sets;
+  for (const ProblemSetSpec& s : c.problem_sets) sets.push_back(s.name);
+  EXPECT_EQ(sets, (std::vector<std::string>{"workspace", "swap", "sort"}));
+  for (const char* name : {"teleport", "panda", "teleport_k1", "panda_k1"}) {
+    const MethodSpec& m = method(c, name);
+    const bool panda = std::string(name).starts_with("panda");
+    EXPECT_EQ(m.executor, panda ? "panda" : "teleport") << name;
+    EXPECT_EQ(m.episode.horizon, std::string(name).ends_with("_k1") ? HorizonMode::kObjectsPlusOne
+                                                                    : HorizonMode::kTwiceObjects)
+        << name;
+  }
+}
+
 // The eval configs inherit configs/plan/nerp.yaml (base:) instead of copying it; they must
 // resolve to what the copies did, or recorded evaluations would stop resuming.
 TEST(EvalConfig, InheritedConfigsResolveAsTheirCopiesDid) {

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,41 @@ TEST(EvalProtocol, TheValidationSetIsTheEvalGeneratorWithItsOwnSeed) {
   Config eight = Config::load(source("configs/datagen-val.yaml"));
   eight.apply_override("scene.num_objects=8");
   EXPECT_EQ(sim::DatagenParams::from_config(eight).scene.num_objects, 8);
+}
+
+// The robot task sets (issue 19): each validation file is its test file's generator with a seed
+// of its own, and the sets are what the configs say (a swap of two objects; bowls and mugs in
+// turn, sorted; the workspace table at 0.7 scale).
+TEST(EvalProtocol, TheRobotTaskSetsHaveValidationTwins) {
+  std::set<std::uint64_t> seeds = {0, 1000, 2000, 3000};
+  for (const char* task : {"workspace", "swap", "sort"}) {
+    const std::string name = task;
+    const Config val = Config::load(source("configs/datagen-val-" + name + ".yaml"));
+    const Config test = Config::load(source("configs/datagen-eval-" + name + ".yaml"));
+    const sim::DatagenParams v = sim::DatagenParams::from_config(val);
+    const sim::DatagenParams t = sim::DatagenParams::from_config(test);
+    val.check_unknown_keys();
+    test.check_unknown_keys();
+    EXPECT_EQ(v.split, "validation") << task;
+    EXPECT_NE(v.seed, t.seed) << task;
+    if (name != "workspace") {  // the workspace set is datagen-eval's problems (seed 1000) rescaled
+      EXPECT_TRUE(seeds.insert(v.seed).second) << task;
+      EXPECT_TRUE(seeds.insert(t.seed).second) << task;
+    }
+    EXPECT_EQ(v.scene.num_objects, t.scene.num_objects) << task;
+    EXPECT_EQ(v.scene.shapes.scale, 0.7) << task;
+    EXPECT_EQ(t.scene.table_size_x.hi, 0.6) << task;
+    EXPECT_EQ(v.scene.target_layout, t.scene.target_layout) << task;
+    EXPECT_EQ(v.scene.families, t.scene.families) << task;
+  }
+  const sim::DatagenParams swap =
+      sim::DatagenParams::from_config(Config::load(source("configs/datagen-eval-swap.yaml")));
+  EXPECT_EQ(swap.scene.num_objects, 2);
+  const sim::DatagenParams sort =
+      sim::DatagenParams::from_config(Config::load(source("configs/datagen-eval-sort.yaml")));
+  EXPECT_EQ(sort.scene.target_layout, sim::TargetLayout::kSort);
+  EXPECT_EQ(sort.scene.families,
+            (std::vector<sim::ShapeFamily>{sim::ShapeFamily::kBowl, sim::ShapeFamily::kMug}));
 }
 
 sim::DatasetManifest manifest(std::uint64_t seed, const std::string& split) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "core/error.h"
@@ -106,6 +107,46 @@ TEST(SceneSampler, DerangementHasNoFixedPoints) {
   }
 }
 
+// The paper's sorting task (V-C): families in turn, each object's goal in its family's strip of
+// the table (bowls in the left half, mugs in the right), never where it starts.
+TEST(SceneSampler, SortTargetsPutEachFamilyInItsStrip) {
+  SceneSamplerParams p;
+  p.families = {ShapeFamily::kBowl, ShapeFamily::kMug};
+  p.shapes.scale = 0.7;
+  p.table_size_x = {0.6, 0.6};
+  p.table_size_y = {0.45, 0.45};
+  p.target_layout = TargetLayout::kSort;
+  SceneSampler sampler(p);
+  Rng rng(7);
+  int made = 0, goals_on_starts = 0;
+  for (int k = 0; k < 20; ++k) {
+    const auto scene = sampler.sample(rng);
+    if (!scene) continue;
+    ++made;
+    expect_valid(*scene, scene->initial, p);
+    expect_valid(*scene, scene->target, p);
+    for (int i = 0; i < scene->size(); ++i) {
+      const Shape& s = scene->shapes[static_cast<std::size_t>(i)];
+      const PlanarPose& goal = scene->target[static_cast<std::size_t>(i)];
+      EXPECT_EQ(s.family, p.families[static_cast<std::size_t>(i % 2)]);
+      // Strip edges: the left half ends at x = 0; the footprint's radius bounds its extent.
+      if (i % 2 == 0)
+        EXPECT_LE(goal.x + s.radius, 1e-9) << "bowl " << i;
+      else
+        EXPECT_GE(goal.x - s.radius, -1e-9) << "mug " << i;
+      const PlanarPose& start = scene->initial[static_cast<std::size_t>(i)];
+      EXPECT_GE(std::hypot(goal.x - start.x, goal.y - start.y), kSortMinMove);
+      EXPECT_EQ(goal.yaw, start.yaw);
+      World w = build_world(*scene, scene->initial);
+      w.set_pose(i + 1, goal);
+      goals_on_starts += w.colliding_with(i + 1).empty() ? 0 : 1;
+    }
+  }
+  EXPECT_GE(made, 18);
+  // Goals are not other objects' spots, but on a crowded table many are occupied at the start.
+  EXPECT_GT(goals_on_starts, 0);
+}
+
 TEST(SceneSampler, BadParametersNameFieldAndValue) {
   auto message = [](const SceneSamplerParams& p) {
     try {
@@ -131,6 +172,12 @@ TEST(SceneSampler, BadParametersNameFieldAndValue) {
   p = {};
   p.min_gap = -0.01;
   EXPECT_EQ(message(p), "scene.min_gap: expected >= 0 metres, got -0.01");
+  p = {};
+  p.target_layout = TargetLayout::kSort;
+  p.families = {ShapeFamily::kMug};
+  EXPECT_EQ(message(p),
+            "scene.target_layout: sort needs at least two families and one object of each, got 1 "
+            "families for 5 objects");
 }
 
 }  // namespace

@@ -1,0 +1,58 @@
+# The paper's real-robot tasks (V-C) in simulation (issue 19): the shipped planner with every
+# move teleported and with every move carried out by the simulated Panda (grasp, MPPI, place),
+# side by side, on three sets of problems the arm can reach, with the paper's real-robot budget
+# |K| + 1 and the simulation budget 2|K|, 3 seeds. results.md adds the failed executions per
+# mode (no grasp, no ik, collision, drop, no action).
+#   nerp datagen --config configs/datagen-eval-workspace.yaml --out runs/eval/panda-5
+#   nerp datagen --config configs/datagen-eval-swap.yaml --out runs/eval/swap
+#   nerp datagen --config configs/datagen-eval-sort.yaml --out runs/eval/sort
+#   nerp eval --config configs/eval/robot.yaml --out runs/eval-robot --jobs 2
+# Tune on the validation sets (configs/datagen-val-{workspace,swap,sort}.yaml) with each
+# problem set pointed there: problem_sets.swap.data=runs/val/swap, and so on.
+base:
+  file: ../plan/nerp.yaml
+  sections: [planner, episode, teleport, panda]
+
+table: none
+runs: runs
+problems: 200
+seeds: [1, 2, 3]
+primary_threshold: 0.005
+only: []
+
+problem_sets:
+  workspace:
+    data: "{runs}/eval/panda-5"
+    datagen: "nerp datagen --config configs/datagen-eval-workspace.yaml --out {runs}/eval/panda-5"
+  swap:
+    data: "{runs}/eval/swap"
+    datagen: "nerp datagen --config configs/datagen-eval-swap.yaml --out {runs}/eval/swap"
+  sort:
+    data: "{runs}/eval/sort"
+    datagen: "nerp datagen --config configs/datagen-eval-sort.yaml --out {runs}/eval/sort"
+
+methods:
+  teleport:
+    label: NeRP (ours), teleport, budget 2|K|
+    policy: nerp
+    model: models/default/core
+    collision: models/default/collision
+  panda:
+    label: NeRP (ours), Panda, budget 2|K|
+    policy: nerp
+    executor: panda
+    model: models/default/core
+    collision: models/default/collision
+  teleport_k1:
+    label: NeRP (ours), teleport, budget |K| + 1
+    policy: nerp
+    model: models/default/core
+    collision: models/default/collision
+    episode_overrides: [horizon=k+1]
+  panda_k1:
+    label: NeRP (ours), Panda, budget |K| + 1
+    policy: nerp
+    executor: panda
+    model: models/default/core
+    collision: models/default/collision
+    episode_overrides: [horizon=k+1]
