@@ -153,9 +153,10 @@ std::optional<SceneSpec> SceneSampler::sample(Rng& rng) {
     if (!placed_all) continue;
 
     if (sort) {
-      for (int t = 0; t < p.target_attempts; ++t)
+      for (int t = 0; t < p.target_attempts; ++t) {
         if (sort_targets(scene, w, rng)) return scene;
-      ++stats_.target_retries;
+        ++stats_.target_retries;
+      }
       continue;
     }
     for (int t = 0; t < p.target_attempts; ++t) {

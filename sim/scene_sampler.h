@@ -1,8 +1,9 @@
 #pragma once
 // Random rearrangement problems (paper IV-D): N objects placed collision-free at random (x, y,
 // yaw) on a table of random size; the target gives every object the place of another one (a
-// derangement), so each goal is occupied at the start. A problem whose target arrangement
-// cannot be made collision-free within the attempt limits is reported as a failure, never a hang.
+// derangement), so each goal is occupied at the start, or sorts them by family (TargetLayout).
+// A problem whose target arrangement cannot be made collision-free within the attempt limits is
+// reported as a failure, never a hang.
 #include <limits>
 #include <optional>
 #include <string>
@@ -60,7 +61,7 @@ struct SamplerStats {
   int problems = 0;        // sample() calls
   int failures = 0;        // of those, problems that could not be made
   int layout_retries = 0;  // initial layouts abandoned
-  int target_retries = 0;  // derangements rejected (collision or off the table)
+  int target_retries = 0;  // target arrangements rejected (collision or off the table)
 };
 
 class SceneSampler {
