@@ -5,9 +5,10 @@
 // build without MPI runs everything on one process as before.
 //
 // Collective calls (barrier, broadcast, gather, check_same, check_all, allreduce_sum) must be
-// reached by every rank in the same order. Every wait (collective or point-to-point) sleeps between tests of its request
-// instead of spinning as Open MPI's blocking calls do: a rank that waits for another must not
-// take the core that the other's worker threads compute on (2 ranks on 2 cores, §16).
+// reached by every rank in the same order. Every wait (collective or point-to-point) sleeps between
+// tests of its request instead of spinning as Open MPI's blocking calls do: a rank that waits for
+// another must not take the core that the other's worker threads compute on (2 ranks on 2 cores,
+// §16).
 #include <cstddef>
 #include <optional>
 #include <string>

@@ -109,7 +109,10 @@ bool SceneSampler::sort_targets(SceneSpec& scene, World& w, Rng& rng) const {
       w.set_pose(k + 1, pose);
       bool clear = w.on_table(k + 1, p.edge_margin);
       for (int j = 1; j <= k && clear; ++j) clear = !w.collides(k + 1, j, p.min_gap);
-      if (clear) scene.target.push_back(pose), placed = true;
+      if (clear) {
+        scene.target.push_back(pose);
+        placed = true;
+      }
     }
     if (!placed) return false;
   }

@@ -3,8 +3,9 @@
 # 2 and 3 ranks write the same bytes as one process; a job stopped part way resumes with another
 # number of ranks (or none) to the same bytes; ranks started with different configs are refused
 # at the start (no hang). eval: 2 ranks record the episodes of a one-process run, 3 ranks resume
-# it, a setup error ends the job, a stopped job and one with a killed rank resume. train: 2 ranks reach one process's
-# weights within round-off, deterministically, and a 2-rank run resumes on 1 and 3 ranks.
+# it, a setup error ends the job, a stopped job and one with a killed rank resume. train: 2
+# ranks reach one process's weights within round-off, deterministically, and a 2-rank run
+# resumes on 1 and 3 ranks.
 # Commands that do not share their work refuse to run under mpirun.
 source "$(dirname "$0")/../support/cli.bash" "$@"
 command -v mpirun >/dev/null || fail "mpirun not found (tools/install-deps.sh installs openmpi-bin)"
