@@ -24,6 +24,7 @@ SceneGraph build_scene_graph(const std::vector<Segment>& current,
                what + ": expected non-empty segments");
     g.nodes.block<1, 3>(k, 0) = position.of(current[i]).transpose();
     g.nodes.block<1, 3>(k, 3) = position.of(target[j]).transpose();
+    g.radius.push_back(current[i].footprint_radius());
     g.current_segment.push_back(i);
     g.target_segment.push_back(j);
   }

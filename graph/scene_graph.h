@@ -16,6 +16,9 @@ struct SceneGraph {
   Mat nodes;                         // (n, 6) rows [p_t (3), p_T (3)], metres, table frame
   std::vector<int> current_segment;  // (n) node -> index into the current segments
   std::vector<int> target_segment;   // (n) node -> index into the target segments
+  // (n) each node's footprint radius in the current view (Segment::footprint_radius), metres:
+  // what a core model with model.size_features reads beside V (docs/design.md §6.7).
+  std::vector<float> radius;
 
   int num_nodes() const { return static_cast<int>(nodes.rows()); }
 };

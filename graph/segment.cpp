@@ -31,6 +31,13 @@ Vec3 Segment::top_centroid(double band) const {
   return c;
 }
 
+float Segment::footprint_radius() const {
+  NERP_CHECK(points.rows() > 0, "Segment::footprint_radius: expected a non-empty segment");
+  const auto xy = points.leftCols(2);
+  const RowVec centre = (xy.colwise().minCoeff() + xy.colwise().maxCoeff()) / 2;
+  return (xy.rowwise() - centre).rowwise().norm().maxCoeff();
+}
+
 Segment make_segment(const ObservedCloud& cloud, std::vector<std::int32_t> indices,
                      std::int32_t instance_id) {
   std::sort(indices.begin(), indices.end());

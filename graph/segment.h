@@ -21,6 +21,10 @@ struct Segment {
   // viewpoint than the centroid of a partial view does (whose visible sides change as the object
   // moves across the image). requires: size() > 0, band >= 0.
   Vec3 top_centroid(double band) const;
+  // The radius of the circle about the centre of the points' x, y bounding box that holds every
+  // point's x, y: the object's footprint as this view shows it (a view that sees the top of a
+  // box or a mug sees all of its footprint). requires: size() > 0.
+  float footprint_radius() const;
 };
 
 // Gathers the rows `indices` of `cloud` into a Segment.

@@ -61,15 +61,17 @@ MatT<T> occupancy(const Eigen::Ref<const MatT<T>>& v) {
 
 template <typename T>
 ag::Var<T> NerpModel<T>::encoder_input(const GraphBatch& batch, const ag::Var<T>& x) const {
-  if (!config_.reads_nodes() && !config_.occupancy_features) return x;
-  NERP_CHECK_SHAPE(x.cols() == 6 && x.rows() == batch.num_nodes(),
+  const int cols = config_.node_columns();
+  NERP_CHECK_SHAPE(x.cols() == cols && x.rows() == batch.num_nodes(),
                    "encode: x " + shape_str(x.value()) + " is not (" +
-                       std::to_string(batch.num_nodes()) + ", 6)");
+                       std::to_string(batch.num_nodes()) + ", " + std::to_string(cols) + ")" +
+                       (config_.size_features ? " (model.size_features: V and the radius)" : ""));
+  if (!config_.reads_nodes() && !config_.occupancy_features) return x;
   MatT<T> v(x.rows(), config_.encoder_features());
-  v.leftCols(6) = x.value();
+  v.leftCols(cols) = x.value();
   const T inv = T(1) / static_cast<T>(config_.delta_unit());
   for (std::int32_t g = 0; g < batch.num_graphs(); ++g) {
-    auto rows = v.middleRows(batch.node_offset[g], batch.graph_size(g));  // (n, 6 [+ 2])
+    auto rows = v.middleRows(batch.node_offset[g], batch.graph_size(g));  // (n, cols [+ 2])
     if (config_.occupancy_features) rows.rightCols(2) = occupancy<T>(rows.leftCols(6));
     if (config_.coordinate_scale <= 0) continue;
     for (int axis = 0; axis < 2; ++axis) {  // x and y of p_t and p_T share one centre
@@ -77,7 +79,7 @@ ag::Var<T> NerpModel<T>::encoder_input(const GraphBatch& batch, const ag::Var<T>
       rows.col(axis).array() -= c;
       rows.col(axis + 3).array() -= c;
     }
-    rows *= inv;
+    rows *= inv;  // positions, radii and occupancy distances alike: units of s
   }
   return ag::Var<T>(std::move(v));  // node features are data: no gradient flows into them
 }
@@ -187,7 +189,7 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   out.selector = ag::bce_with_logits(out.selector_logits, y, &w);
   const ag::Var<T> z_sel = ag::gather_rows(z, rows);  // (G, hidden): the mask operator M
   MatT<T> v_sel(g_count, 6);                          // (G, 6): V of the selected nodes
-  for (std::int32_t g = 0; g < g_count; ++g) v_sel.row(g) = x.value().row(rows[g]);
+  for (std::int32_t g = 0; g < g_count; ++g) v_sel.row(g) = x.value().row(rows[g]).head(6);
   const bool stochastic = this->is_training();
   const ag::RowShare rows_share =
       share ? ag::RowShare{share->graphs_before, g_total - share->graphs_before - g_count}

@@ -11,8 +11,7 @@
 namespace nerp::nn {
 
 struct NerpNetConfig {
-  int in_features = 6;  // V_i = [p_t, p_T]
-  int hidden = 512;     // k-GNN width and embedding size
+  int hidden = 512;  // k-GNN width and embedding size
   std::vector<int> selector_hidden{512, 256};
   std::vector<int> delta_hidden{512, 384, 256, 128};
   std::vector<int> goal_hidden{512, 256};
@@ -43,10 +42,18 @@ struct NerpNetConfig {
   //    if they were storage moves (p90 error 8.7 cm; README, "The networks, measured").
   bool occupancy_features = false;
   static constexpr double kOccupancyCap = 1.0;  // metres (more than any table's diagonal half)
+  //  size_features: each node carries a seventh column, its footprint radius r_i as the current
+  //    view shows it (graph::Segment::footprint_radius, in units of s). A storage spot is free
+  //    when it is r_i + r_j from every other object j, and V holds positions only: without the
+  //    radii the δ head cannot tell a free spot from one an object covers (its dropout-off
+  //    storage proposal was clear in 61% of storage moves; README, "The networks, measured").
+  bool size_features = false;
 
   double delta_unit() const { return coordinate_scale > 0 ? coordinate_scale : 1.0; }
   bool reads_nodes() const { return coordinate_scale > 0 || relative_delta; }
-  int encoder_features() const { return in_features + (occupancy_features ? 2 : 0); }
+  // Columns of the node features x the model reads: V = [p_t, p_T], then r with size_features.
+  int node_columns() const { return 6 + (size_features ? 1 : 0); }
+  int encoder_features() const { return node_columns() + (occupancy_features ? 2 : 0); }
 };
 
 // Supervision for one batch: one expert step per graph.
@@ -98,7 +105,7 @@ class NerpModel : public Module<T> {
  public:
   NerpModel(const NerpNetConfig& config, Rng& init_rng);
 
-  // x (num_nodes, in_features) -> z (num_nodes, hidden)
+  // x (num_nodes, node_columns()) -> z (num_nodes, hidden)
   ag::Var<T> encode(const GraphBatch& batch, const ag::Var<T>& x) const;
   // z (N, hidden) -> selection logits (N, 1)
   ag::Var<T> selector_logits(const ag::Var<T>& z) const;
@@ -111,8 +118,9 @@ class NerpModel : public Module<T> {
   // z_rows (B, hidden), v_rows (B, 6) as propose, delta (B, 3) metres -> goal logits (B, 1)
   ag::Var<T> goal_logits(const ag::Var<T>& z_rows, const MatT<T>& v_rows,
                          const ag::Var<T>& delta) const;
-  // x (num_nodes, 6) -> the encoder's input (num_nodes, encoder_features()): x itself, or
-  // scene-centred and scaled (coordinate_scale > 0), then the occupancy columns o, b if asked.
+  // x (num_nodes, node_columns()) -> the encoder's input (num_nodes, encoder_features()): x
+  // itself, or scene-centred and scaled (coordinate_scale > 0), then the occupancy columns o, b
+  // if asked.
   ag::Var<T> encoder_input(const GraphBatch& batch, const ag::Var<T>& x) const;
 
   // The joint objective (eq. 9) on a batch; dropout draws from `rng` when in train mode. With

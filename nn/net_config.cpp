@@ -17,6 +17,7 @@ NerpNetConfig read_nerp_net_config(const Config& m) {
   c.coordinate_scale = m.get_double("coordinate_scale", c.coordinate_scale, 0.0, 100.0);
   c.relative_delta = m.get_bool("relative_delta", c.relative_delta);
   c.occupancy_features = m.get_bool("occupancy_features", c.occupancy_features);
+  c.size_features = m.get_bool("size_features", c.size_features);
   c.storage_delta_weight = m.get_double("storage_delta_weight", c.storage_delta_weight, 1e-3, 1e3);
   NERP_CHECK(!c.delta_hidden.empty(),
              m.file() + ": model.delta_hidden: expected at least one hidden layer");

@@ -12,14 +12,21 @@
 namespace nerp::plan {
 namespace fs = std::filesystem;
 
-Mat NerpModelAdapter::encode(const Mat& nodes, int graphs) const {
+Mat NerpModelAdapter::encode(const Mat& nodes, int graphs, const std::vector<float>& radius) const {
   NERP_CHECK_SHAPE(graphs >= 1 && nodes.rows() % graphs == 0 && nodes.cols() == 6,
                    "encode: nodes " + shape_str(nodes) + " is not " + std::to_string(graphs) +
                        " graphs of (n, 6)");
   const int n = static_cast<int>(nodes.rows() / graphs);
   const nn::GraphBatch batch = nn::GraphBatch::build(std::vector<int>(graphs, n));
   const ag::NoGradGuard no_grad;
-  return model_.encode(batch, ag::Var<float>(nodes)).value();
+  if (!model_.config().size_features) return model_.encode(batch, ag::Var<float>(nodes)).value();
+  NERP_CHECK_SHAPE(static_cast<int>(radius.size()) == n,
+                   "encode: " + std::to_string(radius.size()) + " footprint radii for graphs of " +
+                       std::to_string(n) + " nodes (the model reads model.size_features)");
+  Mat x(nodes.rows(), 7);  // (G * n, 7) [V, r]
+  x.leftCols(6) = nodes;
+  for (Index k = 0; k < x.rows(); ++k) x(k, 6) = radius[static_cast<std::size_t>(k % n)];
+  return model_.encode(batch, ag::Var<float>(std::move(x))).value();
 }
 
 Mat NerpModelAdapter::selector_logits(const Mat& z) const {

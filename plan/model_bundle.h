@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/config.h"
 #include "core/rng.h"
@@ -24,8 +25,10 @@ namespace nerp::plan {
 class PlannerModel {
  public:
   virtual ~PlannerModel() = default;
-  // nodes (G * n, 6): G complete graphs of n nodes each, stacked -> z (G * n, hidden).
-  virtual Mat encode(const Mat& nodes, int graphs) const = 0;
+  // nodes (G * n, 6): G complete graphs of n nodes each, stacked; radius (n) the nodes'
+  // footprint radii (SceneGraph::radius), the same in every graph (the rollouts move objects,
+  // they do not change them) -> z (G * n, hidden).
+  virtual Mat encode(const Mat& nodes, int graphs, const std::vector<float>& radius) const = 0;
   // z (N, hidden) -> (N, 1) selection logits (sigmoid: the paper's ρ).
   virtual Mat selector_logits(const Mat& z) const = 0;
   // z_rows (B, hidden), v_rows (B, 6) the node features V of each row's node -> δ (B, 3).
@@ -40,7 +43,7 @@ class PlannerModel {
 class NerpModelAdapter : public PlannerModel {
  public:
   explicit NerpModelAdapter(const nn::NerpModel<float>& model) : model_(model) {}
-  Mat encode(const Mat& nodes, int graphs) const override;
+  Mat encode(const Mat& nodes, int graphs, const std::vector<float>& radius) const override;
   Mat selector_logits(const Mat& z) const override;
   Mat propose(const Mat& z_rows, const Mat& v_rows, bool stochastic, Rng& rng) const override;
   Mat goal_logits(const Mat& z_rows, const Mat& v_rows, const Mat& delta) const override;

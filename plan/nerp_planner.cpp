@@ -241,7 +241,7 @@ std::optional<std::pair<int, Vec3>> NerpPlanner::storage_fallback(const Perceive
       detail::nodes_not_at_goal(detail::node_errors(nodes), config_.stop_tolerance);
   // The selector's order (its scores of the observed graph), or a random one.
   if (config_.selector == SelectorMode::kModel) {
-    const Mat logits = model_.selector_logits(model_.encode(nodes, 1));  // (n, 1)
+    const Mat logits = model_.selector_logits(model_.encode(nodes, 1, per.graph.radius));  // (n, 1)
     std::stable_sort(pending.begin(), pending.end(),
                      [&](int a, int b) { return logits(a, 0) > logits(b, 0); });
   } else {

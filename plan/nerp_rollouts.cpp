@@ -137,14 +137,14 @@ RolloutSearch::Encoded RolloutSearch::encode(const std::vector<int>& active, int
   const bool selector = config_.selector == SelectorMode::kModel;
   Encoded enc;
   if (s == 0) {  // every rollout is still the observed graph
-    const Mat z0 = model_.encode(per_.graph.nodes, 1);
+    const Mat z0 = model_.encode(per_.graph.nodes, 1, per_.graph.radius);
     enc.z = z0.replicate(A, 1);
     if (selector) enc.logits = model_.selector_logits(z0).replicate(A, 1);
   } else {
     Mat stacked(A * n_, 6);
     for (Index a = 0; a < A; ++a)
       stacked.middleRows(a * n_, n_) = ro_[static_cast<std::size_t>(active[a])].nodes;
-    enc.z = model_.encode(stacked, static_cast<int>(A));
+    enc.z = model_.encode(stacked, static_cast<int>(A), per_.graph.radius);
     if (selector) enc.logits = model_.selector_logits(enc.z);
   }
   add_since(t0, tm_.encoder, tm_.encoder_gflop);

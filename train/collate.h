@@ -11,9 +11,16 @@ namespace nerp::train {
 
 struct CoreBatch {
   nn::GraphBatch graphs;
-  Mat x;                           // (num_nodes, 6)
+  Mat x;                           // (num_nodes, 6) V
+  Mat radius;                      // (num_nodes, 1) CoreSample::observed_radius (0 when absent)
+  bool sized = false;              // every sample had its observed radii
   nn::NerpTargets<float> targets;  // one expert step per graph
 };
+
+// The node features a model with `config` reads: x, or [x, radius] with model.size_features.
+//   returns (num_nodes, config.node_columns()); throws nerp::Error when size_features is on
+//   and a sample had no observed radii.
+Mat model_input(const CoreBatch& batch, const nn::NerpNetConfig& config);
 
 // Where eq. 6 puts a storage move's target (data.storage_target; docs/design.md §6.7). The
 // expert draws its storage spot uniformly from the free spots, so the label is one random draw

@@ -16,6 +16,10 @@ struct CoreSample {
   std::int32_t step = 0;      // the expert step this sample is
   std::vector<std::int32_t> objects;  // (n) scene object of each node's current segment
   std::vector<float> radius;          // (n) footprint radius of each node's object, metres
+  // (n) each node's footprint radius as its current segment shows it (graph::Segment::
+  // footprint_radius), metres: the column a model with model.size_features reads, computed as
+  // the planner's perception computes it (radius above is the shape's, for storage targets).
+  std::vector<float> observed_radius;
   Eigen::Vector2f table_half = Eigen::Vector2f::Zero();  // the table's half extents (x, y)
 };
 

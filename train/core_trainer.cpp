@@ -199,8 +199,8 @@ CoreRunResult train_core(const CoreTrainConfig& cfg, const std::string& config_y
       add_goal_negatives(b, cfg.goal_negatives, step_rng, before, after);
     }
     optim.zero_grad();
-    const auto loss =
-        model.loss(b.graphs, ag::Var<float>(b.x), b.targets, dropout, parallel ? &share : nullptr);
+    const auto loss = model.loss(b.graphs, ag::Var<float>(model_input(b, cfg.model)), b.targets,
+                                 dropout, parallel ? &share : nullptr);
     loss.total.backward();
     // The loss parts and the stop flag ride along with the gradients.
     std::vector<float> extra{loss.total.item(), loss.selector.item(), loss.delta.item(),

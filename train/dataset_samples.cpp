@@ -31,6 +31,14 @@ Vec3 position(const sim::Observation& obs, int j, const graph::NodePosition& at)
   return at.of(segment_of(obs, j));
 }
 
+// Instance id -> the footprint radius object j's stored cloud shows in one view.
+std::map<std::int32_t, float> footprints(const sim::Observation& obs) {
+  std::map<std::int32_t, float> out;
+  for (int j = 0; j < obs.num_objects(); ++j)
+    out[obs.instance_ids[j]] = segment_of(obs, j).footprint_radius();
+  return out;
+}
+
 // Instance id -> position of that object in one view.
 std::map<std::int32_t, Vec3> positions(const sim::Observation& obs, const graph::NodePosition& at) {
   std::map<std::int32_t, Vec3> out;
@@ -47,9 +55,10 @@ std::vector<graph::ObjectDescriptor> describe_all(const sim::Observation& obs,
 }
 
 CoreSample labelled(const sim::Problem& problem, std::size_t k, Mat nodes, std::int32_t selected,
-                    std::vector<std::int32_t> objects) {
+                    std::vector<std::int32_t> objects, std::vector<float> observed_radius) {
   CoreSample s;
   s.nodes = std::move(nodes);
+  s.observed_radius = std::move(observed_radius);
   s.selected = selected;
   s.step = static_cast<std::int32_t>(k);
   s.objects = std::move(objects);
@@ -115,14 +124,17 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
       for (const auto& [id, c] : now)
         if (target.count(id)) ids.push_back(id);
       Mat nodes(static_cast<Index>(ids.size()), 6);  // (n, 6)
+      const auto seen = footprints(view);
+      std::vector<float> radius;  // (n)
       for (std::size_t i = 0; i < ids.size(); ++i) {
         nodes.block<1, 3>(static_cast<Index>(i), 0) = now.at(ids[i]).transpose();
         nodes.block<1, 3>(static_cast<Index>(i), 3) = target.at(ids[i]).transpose();
+        radius.push_back(seen.at(ids[i]));
       }
       const auto sel = std::find(ids.begin(), ids.end(), moved) - ids.begin();
       for (std::int32_t& id : ids) id -= 1;  // instance id k + 1 is scene object k
-      out.push_back(
-          labelled(problem, k, std::move(nodes), static_cast<std::int32_t>(sel), std::move(ids)));
+      out.push_back(labelled(problem, k, std::move(nodes), static_cast<std::int32_t>(sel),
+                             std::move(ids), std::move(radius)));
       stats.samples += 1;
       continue;
     }
@@ -131,6 +143,7 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
     Mat nodes(static_cast<Index>(a.matches.size()), 6);  // (n, 6) in match order
     std::int32_t selected = -1;
     std::vector<std::int32_t> objects(a.matches.size());
+    std::vector<float> radius(a.matches.size());  // (n)
     bool moved_mismatched = false;
     std::int64_t mismatched = 0;
     for (std::size_t i = 0; i < a.matches.size(); ++i) {
@@ -141,6 +154,7 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
       nodes.block<1, 3>(static_cast<Index>(i), 3) =
           position(target_view, t, options.node_position).transpose();
       objects[i] = id_now - 1;
+      radius[i] = segment_of(view, c).footprint_radius();
       if (id_now != id_target) mismatched += 1;
       if (id_now == moved) {
         selected = static_cast<std::int32_t>(i);
@@ -152,7 +166,8 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
     } else if (moved_mismatched) {
       stats.mismatched_moved += 1;
     } else {
-      out.push_back(labelled(problem, k, std::move(nodes), selected, std::move(objects)));
+      out.push_back(
+          labelled(problem, k, std::move(nodes), selected, std::move(objects), std::move(radius)));
       stats.samples += 1;
       stats.mismatched_nodes += mismatched;
     }

@@ -52,7 +52,7 @@ CoreMetrics evaluate(nn::NerpModel<float>& model, const std::vector<CoreSample>&
     for (std::size_t i = start; i < std::min(samples.size(), start + batch); ++i)
       part.push_back(&samples[i]);
     const CoreBatch b = collate(part, storage);
-    const ag::Var<float> x(b.x);
+    const ag::Var<float> x(model_input(b, model.config()));
     const auto loss = model.loss(b.graphs, x, b.targets, unused);
     const double w = static_cast<double>(part.size());
     m.loss += w * loss.total.item();

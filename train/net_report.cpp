@@ -101,7 +101,8 @@ void add_problem(nn::NerpModel<float>& model, const sim::Problem& problem,
   for (const CoreSample& s : samples) part.push_back(&s);
   const CoreBatch b = collate(part);
   const auto G = static_cast<Index>(part.size());
-  const ag::Var<float> z = model.encode(b.graphs, ag::Var<float>(b.x));  // (nodes, hidden)
+  const ag::Var<float> z =
+      model.encode(b.graphs, ag::Var<float>(model_input(b, model.config())));  // (nodes, hidden)
   const std::vector<std::int32_t> rows = selected_rows(b);
   const ag::Var<float> z_sel = ag::gather_rows(z, rows);  // (G, hidden)
   Mat v_sel(G, 6);                                        // (G, 6)
@@ -145,10 +146,15 @@ void add_problem(nn::NerpModel<float>& model, const sim::Problem& problem,
       r.offset_error.push_back(xy_distance(offset, label));
     } else {
       r.storage_error.push_back(e);
+      r.storage_det_valid += storage_ok(problem, s, {det(g, 0), det(g, 1)});
+      bool any = false;
       for (Index k = g * B; k < (g + 1) * B; ++k) {
+        const bool ok = storage_ok(problem, s, {sto(k, 0), sto(k, 1)});
         r.storage_proposals += 1;
-        r.storage_valid += storage_ok(problem, s, {sto(k, 0), sto(k, 1)});
+        r.storage_valid += ok;
+        any = any || ok;
       }
+      r.storage_any_valid += any;
     }
   }
 
@@ -236,6 +242,12 @@ double NetReport::best_within(double radius) const {
 double NetReport::storage_valid_fraction() const {
   return storage_proposals ? static_cast<double>(storage_valid) / storage_proposals : 0;
 }
+double NetReport::storage_det_valid_fraction() const {
+  return storage_error.empty() ? 0 : static_cast<double>(storage_det_valid) / storage_error.size();
+}
+double NetReport::storage_any_valid_fraction() const {
+  return storage_error.empty() ? 0 : static_cast<double>(storage_any_valid) / storage_error.size();
+}
 
 NetReport report_nets(nn::NerpModel<float>& model, const std::string& dir,
                       const SampleOptions& sample_options, const NetReportOptions& options,
@@ -299,7 +311,8 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       "perception floor, goal moves: the observed p_T - p_t misses the expert's move by median %s,"
       " mean %s\n"
       "delta-proposal, storage moves: %s of %lld dropout proposals on the table and clear of the"
-      " other objects' current and target spots   (target >= 90%%)\n"
+      " other objects' current and target spots   (target >= 90%%); dropout off %s of storage"
+      " moves, at least one of the %d %s\n"
       "goal net: ROC AUC %.4f on hard negatives (%s <= |eps| <= %s)   (target >= 0.95);"
       " %.4f goal vs storage moves; ranking by the observed offset alone: %.4f\n"
       "selector: top-1 in the expert's valid moves %s   (target >= 95%%); top-1 = expert's pick"
@@ -311,9 +324,10 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       pct(r.best_within(o.best_radius)).c_str(), mm(median(r.goal_error_best)).c_str(),
       mm(median(r.offset_error)).c_str(), mm(mean(r.offset_error)).c_str(),
       pct(r.storage_valid_fraction()).c_str(), static_cast<long long>(r.storage_proposals),
-      r.auc_hard(), mm(o.hard_min).c_str(), mm(o.hard_max).c_str(), r.auc_storage(),
-      r.auc_hard_offset(), pct(top1_valid).c_str(), pct(frac(r.top1_label, r.samples)).c_str(),
-      pct(frac(r.label_valid, r.samples)).c_str());
+      pct(r.storage_det_valid_fraction()).c_str(), o.proposals,
+      pct(r.storage_any_valid_fraction()).c_str(), r.auc_hard(), mm(o.hard_min).c_str(),
+      mm(o.hard_max).c_str(), r.auc_storage(), r.auc_hard_offset(), pct(top1_valid).c_str(),
+      pct(frac(r.top1_label, r.samples)).c_str(), pct(frac(r.label_valid, r.samples)).c_str());
   return b;
 }
 
@@ -334,7 +348,9 @@ std::string report_json(const NetReport& r, const NetReportOptions& o) {
                      {"best_of_b_within_radius", r.best_within(o.best_radius)}};
   j["offset_floor"] = {{"median", median(r.offset_error)}, {"mean", mean(r.offset_error)}};
   j["delta_storage"] = {{"valid_fraction", r.storage_valid_fraction()},
-                        {"proposals", r.storage_proposals}};
+                        {"proposals", r.storage_proposals},
+                        {"dropout_off_valid_fraction", r.storage_det_valid_fraction()},
+                        {"any_of_b_valid_fraction", r.storage_any_valid_fraction()}};
   if (!r.storage_error.empty()) j["delta_storage"]["median_error"] = median(r.storage_error);
   j["goal_net"] = {{"auc_hard", r.auc_hard()},
                    {"auc_storage", r.auc_storage()},

@@ -46,6 +46,10 @@ struct NetReport {
   std::vector<double> offset_error;
   std::vector<double> storage_error;  // storage moves, dropout off (storage spots are random)
   std::int64_t storage_proposals = 0, storage_valid = 0;  // B per storage sample
+  // Per storage sample: the dropout-off proposal is valid; at least one of the B is (what the
+  // planner's rollouts can pick from). Together with storage_valid they tell a wrong mean (the
+  // net does not know where free space is) from a wide scatter (dropout throws it off).
+  std::int64_t storage_det_valid = 0, storage_any_valid = 0;
   // r_Ψ: sigmoid scores.
   std::vector<double> goal_scores;     // r_Ψ(z_i, δ̄) of goal moves
   std::vector<double> hard_scores;     // r_Ψ(z_i, δ̄ + ε)
@@ -61,6 +65,8 @@ struct NetReport {
   double auc_storage() const;
   double best_within(double radius) const;  // fraction of goal samples
   double storage_valid_fraction() const;
+  double storage_det_valid_fraction() const;  // of storage samples
+  double storage_any_valid_fraction() const;  // of storage samples
 };
 
 // The moves the expert could make before expert step `step` of `problem`, per scene object:

@@ -26,8 +26,11 @@ for k in ("median", "mean", "p90", "best_of_b_median"):
 assert j["delta_goal"]["best_of_b_median"] <= j["delta_goal"]["p90"]
 for v in (j["delta_goal"]["best_of_b_within_radius"], j["delta_storage"]["valid_fraction"],
           j["goal_net"]["auc_hard"], j["goal_net"]["auc_storage"],
-          j["goal_net"]["auc_hard_by_observed_offset"], j["selector"]["top1_valid"]):
+          j["goal_net"]["auc_hard_by_observed_offset"], j["selector"]["top1_valid"],
+          j["delta_storage"]["dropout_off_valid_fraction"], j["delta_storage"]["any_of_b_valid_fraction"]):
     assert 0 <= v <= 1
+# Every sample has B proposals: the share with a valid one is at least the share of valid ones.
+assert j["delta_storage"]["any_of_b_valid_fraction"] >= j["delta_storage"]["valid_fraction"], j["delta_storage"]
 # The expert's own picks are moves the expert could make: the valid set is not empty nonsense.
 assert j["selector"]["label_valid"] >= 0.9, j["selector"]
 PY
@@ -36,10 +39,11 @@ PY
   >/dev/null 2>&1 || fail "second eval-nets failed"
 cmp -s "$tmp/a/nets.json" "$tmp/b/nets.json" || fail "same seed, different nets.json"
 
-# A tiny model with the non-paper keys (nerp-occupancy.yaml: scene-centred inputs, relative
-# moves, free-region storage targets, occupancy columns) trains and is measured (its figures
-# are whatever they are).
-"$nerp" train --config "$root/configs/train/nerp-occupancy.yaml" --data "$tmp/data" \
+# A tiny model with the non-paper keys (nerp-sizes.yaml: scene-centred inputs, relative moves,
+# free-region storage targets, occupancy columns, footprint radii) trains and is measured (its
+# figures are whatever they are), and the planner runs on it (the radii reach it from
+# perception).
+"$nerp" train --config "$root/configs/train/nerp-sizes.yaml" --data "$tmp/data" \
   --out "$tmp/core" --quiet model.hidden=16 "model.selector_hidden=[16,8]" \
   "model.delta_hidden=[16,16,8,8]" "model.goal_hidden=[16,8]" data.node_position=top train.batch=4 train.threads=1 \
   train.epochs=1 data.val_fraction=0.25 \
@@ -47,6 +51,12 @@ cmp -s "$tmp/a/nets.json" "$tmp/b/nets.json" || fail "same seed, different nets.
 out=$("$nerp" eval-nets --model "$tmp/core" --data "$tmp/data" --quiet 2>&1) ||
   fail "eval-nets on the tiny model failed: $out"
 grep -q "top node positions" <<<"$out" || fail "samples not made as the model was trained: $out"
+grep -q "size_features: true" "$tmp/core/config.yaml" || fail "the run's config lacks size_features"
+"$nerp" plan --data "$tmp/data" --problem 0 --model "$tmp/core" \
+  --collision "$root/models/default/collision" --out "$tmp/plan" --quiet \
+  episode.horizon=k+1 planner.n_rollouts=2 >"$tmp/log" 2>&1 ||
+  fail "planning with the sized model failed: $(cat "$tmp/log")"
+[[ -s "$tmp/plan/plan.json" ]] || fail "no plan.json from the sized model"
 
 # Bad input.
 msg=$("$nerp" eval-nets --model "$tmp/nothing" --data "$tmp/data" 2>&1)

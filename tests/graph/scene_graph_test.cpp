@@ -39,6 +39,33 @@ TEST(SceneGraph, NodesAreCentroidPairsInMatchOrder) {
   EXPECT_EQ(build_scene_graph(now, goal, Alignment{}).num_nodes(), 0);
 }
 
+// The footprint radius: a ring of radius 4 cm is 4 cm whatever its height and wherever it sits;
+// a 6 x 4 cm rectangle of points is its half diagonal; the graph takes each node's from its
+// current segment (segment_at's two points 2 cm apart: 1 cm), not from its target's.
+TEST(SceneGraph, FootprintRadiusIsTheCircleAboutTheBoxCentreOfTheCurrentSegment) {
+  Segment ring;
+  ring.points.resize(36, 3);
+  for (int k = 0; k < 36; ++k) {
+    const float t = 6.2831853f * static_cast<float>(k) / 36;
+    ring.points.row(k) << 0.3f + 0.04f * std::cos(t), -0.2f + 0.04f * std::sin(t),
+        0.01f * static_cast<float>(k % 3);
+  }
+  EXPECT_NEAR(ring.footprint_radius(), 0.04f, 1e-6f);
+  Segment rect;
+  rect.points.resize(4, 3);
+  rect.points << 0, 0, 0, 0.06f, 0, 0, 0, 0.04f, 0.02f, 0.03f, 0.02f, 0.05f;
+  EXPECT_NEAR(rect.footprint_radius(), std::hypot(0.03f, 0.02f), 1e-6f);
+  EXPECT_THROW(Segment{}.footprint_radius(), Error);
+
+  Segment wide = segment_at(-1, -2, -3);
+  wide.points(1, 0) += 0.1f;  // the target segment is 12 cm wide
+  Alignment al;
+  al.matches = {{0, 0}};
+  const SceneGraph g = build_scene_graph({segment_at(1, 2, 3)}, {wide}, al);
+  ASSERT_EQ(g.radius.size(), 1u);
+  EXPECT_NEAR(g.radius[0], 0.01f, 1e-6f);
+}
+
 // A box 0.06 x 0.06 x 0.08 at (0.1, 0.2) seen from one side: its top face (fully visible) and
 // the +x side face only. The centroid leans towards the seen side; the top band does not.
 TEST(SceneGraph, TopPositionIgnoresWhichSidesAreSeen) {

@@ -10,8 +10,8 @@ namespace {
 
 using ag::Var;
 
-MatD random_features(Rng& rng, Index n) {
-  MatD x(n, 6);
+MatD random_features(Rng& rng, Index n, Index cols = 6) {
+  MatD x(n, cols);
   for (Index i = 0; i < x.size(); ++i) x.data()[i] = rng.uniform(-0.5, 0.5);
   return x;
 }
@@ -153,7 +153,7 @@ void expect_loss_gradients_match(const nn::NerpNetConfig& config, std::uint64_t 
   auto targets = random_targets(rng, counts);
   std::vector<Var<double>> inputs;
   for (const auto& p : model.named_parameters()) inputs.push_back(*p.var);
-  const Var<double> x(random_features(rng, batch.num_nodes()));
+  const Var<double> x(random_features(rng, batch.num_nodes(), config.node_columns()));
   auto f = [&](std::vector<Var<double>>&) {
     Rng mask(mask_seed);
     return model.loss(batch, x, targets, mask).total;
@@ -344,6 +344,49 @@ TEST(NerpModel, OccupancyColumnsAreDistancesToOtherNodesInUnitsOfS) {
 
 TEST(NerpModel, OccupancyLossGradientsMatchFiniteDifferences) {
   expect_loss_gradients_match(occupancy_config(), 14, 78);
+}
+
+nn::NerpNetConfig size_config() {
+  nn::NerpNetConfig c = occupancy_config();
+  c.size_features = true;
+  return c;
+}
+
+// The seventh column, each node's footprint radius, reaches the encoder in units of s beside the
+// scene-centred V and the occupancy columns (computed from V alone), and changes what the nets
+// output; x without it is refused with the key that asks for it.
+TEST(NerpModel, SizeColumnIsTheRadiusInUnitsOfSAndChangesTheOutput) {
+  Rng rng(15);
+  Rng init = rng.split("init"), init2 = rng.split("init");
+  nn::NerpModel<double> sized(size_config(), init);
+  nn::NerpModel<double> plain(occupancy_config(), init2);
+  const auto batch = nn::GraphBatch::build({3, 2});
+  const MatD v = random_features(rng, 5);
+  MatD x(5, 7);
+  x << v, MatD::Constant(5, 1, 0.03);
+  x(1, 6) = 0.05;
+  const MatD in = sized.encoder_input(batch, Var<double>(x)).value();
+  ASSERT_EQ(in.cols(), 9);
+  const MatD ref = plain.encoder_input(batch, Var<double>(v)).value();  // (5, 8)
+  EXPECT_TRUE(in.leftCols(6).isApprox(ref.leftCols(6), 1e-12));
+  EXPECT_TRUE(in.rightCols(2).isApprox(ref.rightCols(2), 1e-12));
+  EXPECT_NEAR(in(0, 6), 0.03 / 0.1, 1e-12);
+  EXPECT_NEAR(in(1, 6), 0.05 / 0.1, 1e-12);
+  MatD bigger = x;
+  bigger(0, 6) = 0.08;
+  EXPECT_FALSE(sized.encode(batch, Var<double>(bigger))
+                   .value()
+                   .isApprox(sized.encode(batch, Var<double>(x)).value(), 1e-6));
+  try {
+    sized.encode(batch, Var<double>(v));
+    ADD_FAILURE() << "a 6-column x was accepted";
+  } catch (const ShapeError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.size_features"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NerpModel, SizeLossGradientsMatchFiniteDifferences) {
+  expect_loss_gradients_match(size_config(), 16, 79);
 }
 
 }  // namespace

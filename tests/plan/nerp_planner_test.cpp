@@ -414,6 +414,37 @@ TEST(NerpPlanner, RealNetworksRunEndToEnd) {
   EXPECT_EQ(ablation.name(), "nerp[proposals=deterministic]");
 }
 
+// A model that reads footprint radii gets, in every stacked graph, the perceived graph's radii
+// as its seventh column; without them the adapter refuses with the key that asks for them.
+TEST(ModelBundle, TheAdapterGivesASizedModelTheRadiiOfEveryGraph) {
+  nn::NerpNetConfig nc;
+  nc.hidden = 16;
+  nc.selector_hidden = {16, 8};
+  nc.delta_hidden = {16, 16, 8, 8};
+  nc.goal_hidden = {16, 8};
+  nc.size_features = true;
+  Rng init(8);
+  nn::NerpModel<float> net(nc, init);
+  net.eval();
+  Mat nodes(4, 6);  // two graphs of two nodes
+  nodes << -0.1f, 0, 0.02f, 0.1f, 0, 0.02f, 0.1f, 0, 0.02f, -0.1f, 0, 0.02f,  //
+      0, 0.1f, 0.02f, 0.1f, 0, 0.02f, 0.1f, 0, 0.02f, -0.1f, 0, 0.02f;
+  Mat x(4, 7);
+  x << nodes, (Mat(4, 1) << 0.03f, 0.05f, 0.03f, 0.05f).finished();
+  const ag::NoGradGuard no_grad;
+  const Mat direct =
+      net.encode(nn::GraphBatch::build({2, 2}), ag::Var<float>(x)).value();  // (4, 16)
+  const NerpModelAdapter adapter(net);
+  EXPECT_TRUE(adapter.encode(nodes, 2, {0.03f, 0.05f}).isApprox(direct, 1e-6f));
+  EXPECT_FALSE(adapter.encode(nodes, 2, {0.05f, 0.03f}).isApprox(direct, 1e-4f));
+  try {
+    adapter.encode(nodes, 2, {});
+    FAIL() << "a sized model was encoded without radii";
+  } catch (const ShapeError& e) {
+    EXPECT_NE(std::string(e.what()).find("size_features"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelBundle, LoadsRunFoldersF16TooAndNamesBadTensors) {
   namespace fs = std::filesystem;
   const fs::path dir =
@@ -445,9 +476,9 @@ TEST(ModelBundle, LoadsRunFoldersF16TooAndNamesBadTensors) {
   EXPECT_FALSE(a.model->is_training());
   const Mat nodes =
       hand_made({{-0.1f, 0, 0}, {0.1f, 0, 0}}, {{0.1f, 0, 0}, {-0.1f, 0, 0}}).graph.nodes;
-  const Mat za = NerpModelAdapter(*a.model).encode(nodes, 1);
-  const Mat zb = NerpModelAdapter(*b.model).encode(nodes, 1);
-  EXPECT_TRUE(za.isApprox(NerpModelAdapter(net).encode(nodes, 1), 1e-6f));
+  const Mat za = NerpModelAdapter(*a.model).encode(nodes, 1, {});
+  const Mat zb = NerpModelAdapter(*b.model).encode(nodes, 1, {});
+  EXPECT_TRUE(za.isApprox(NerpModelAdapter(net).encode(nodes, 1, {}), 1e-6f));
   EXPECT_LT((za - zb).cwiseAbs().maxCoeff(), 1e-2f * std::max(1.0f, za.cwiseAbs().maxCoeff()));
   EXPECT_FALSE(za.isApprox(zb, 1e-7f));  // F16 really was narrower
   try {

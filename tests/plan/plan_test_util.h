@@ -89,7 +89,7 @@ inline Mat disc_cloud(float x, float y, float r = 0.03f, float h = 0.06f, int ri
 // yes exactly when p_t + δ reaches p_T.
 class ScriptedModel : public PlannerModel {
  public:
-  Mat encode(const Mat& nodes, int graphs) const override {
+  Mat encode(const Mat& nodes, int graphs, const std::vector<float>&) const override {
     encode_calls += 1;
     encoded_graphs += graphs;
     return nodes;
@@ -137,6 +137,7 @@ inline Perceived hand_made(const std::vector<Vec3>& now, const std::vector<Vec3>
     p.target_clouds.push_back(test::disc_cloud(goal[i].x(), goal[i].y()));
     p.graph.nodes.block<1, 3>(i, 0) = p.clouds.back().colwise().mean();
     p.graph.nodes.block<1, 3>(i, 3) = p.target_clouds.back().colwise().mean();
+    p.graph.radius.push_back(0.03f);  // disc_cloud's default radius
     p.node_object.push_back(static_cast<int>(i));
   }
   return p;

@@ -65,6 +65,13 @@ TEST(DatasetSamples, HandMadeThreeObjectSwap) {
   EXPECT_EQ(out[1].goal, 1.0f);
   EXPECT_TRUE((out[1].nodes.block<1, 3>(0, 0).isApprox(storage.transpose(), 1e-6f)));
   EXPECT_EQ(out[2].problem, 42);
+  // Each node's footprint as its current cloud shows it: the 4 points lie on a diagonal
+  // 2 cm either way of the centre in x and y, so the circle about their box's centre is
+  // 2√2 cm.
+  for (const auto& s : out) {
+    ASSERT_EQ(s.observed_radius.size(), 3u);
+    for (const float r : s.observed_radius) EXPECT_NEAR(r, 0.02f * std::sqrt(2.0f), 1e-6f);
+  }
 }
 
 TEST(DatasetSamples, SkipsUnseenMovedObjectsAndFailedProblems) {
