@@ -1,7 +1,9 @@
 # THE SWAP TEST SET (issue 19; the paper's real-robot task V-C: a mug and a bowl swap places).
-# Two objects of the kinds the paper's robot moved (mugs and bowls, and boxes), at 0.7 scale as
-# in the Panda workspace set, on a table inside the arm's reach (0.60 x 0.45 m; README "The
-# Panda executor, measured" says which grasps the executor has for each). With two objects the generator's
+# Two objects of the kinds the paper's robot moved, mugs and bowls, at 0.7 scale as in the Panda
+# workspace set, on a table inside the arm's reach (0.60 x 0.45 m). Boxes were dropped on
+# validation: at 0.7 scale a box is up to 8.4 cm on both sides, wider than the hand's 8 cm
+# stroke whichever way it is held (validation problems 2 and 17: every Panda failure "no
+# grasp"); a mug is held across its body, a bowl by its rim. With two objects the generator's
 # derangement is a swap: each goal is occupied by the other object at the start, so a solution
 # needs a storage move (3 moves; the paper's real-robot budget |K| + 1 = 3 leaves no slack).
 # Test problems: run only to report, after choices are frozen on configs/datagen-val-swap.yaml.
@@ -11,7 +13,7 @@ seed: 4000            # problem i's randomness is Rng(4000).split(i)
 problems: 200
 
 objects:
-  train_families: [mug, bowl, box]
+  train_families: [mug, bowl]
   scale: 0.7
 
 scene:
