@@ -90,6 +90,8 @@ const char* NerpPlanner::outcome_name(Outcome o) {
       return "no object perceived";
     case Outcome::kAtGoal:
       return "every node within the stop tolerance";
+    case Outcome::kBeyondRobot:
+      return "every node the robot can grasp within the stop tolerance; no grasp takes the others";
     case Outcome::kMove:
       return "";
     case Outcome::kRolloutStorage:
@@ -140,7 +142,7 @@ Decision NerpPlanner::decide(const DecisionContext& ctx, Rng& rng) {
   const auto t_start = Clock::now();
   Decision d;
   const Outcome o = plan(ctx, rng, d);
-  d.stop = o == Outcome::kNoNode || o == Outcome::kAtGoal;
+  d.stop = o == Outcome::kNoNode || o == Outcome::kAtGoal || o == Outcome::kBeyondRobot;
   d.reason = reason(o);
   d.timing.total = since(t_start);
   return d;
@@ -160,13 +162,20 @@ NerpPlanner::Outcome NerpPlanner::plan(const DecisionContext& ctx, Rng& rng, Dec
   checker_.set_scene(per.clouds, *ctx.table, coll, obstacles_of(per));
   const FailedMoves failed(per.graph.nodes, ctx.failed_moves, config_.failed_move_radius);
   // robot_aware: what the executor's robot can do, judged once per decision from this view.
-  MoveFeasibility* feasibility = config_.robot_aware ? ctx.feasibility : nullptr;
+  MoveFeasibility* feasibility =
+      config_.robot_aware != RobotAware::kOff ? ctx.feasibility : nullptr;
   if (feasibility) {
     feasibility->prepare(per, *ctx.table);
     for (int i = 0; i < per.num_nodes(); ++i)
       if (!feasibility->graspable(i)) d.ungraspable.push_back(i);
+    const std::vector<double> e = detail::node_errors(per.graph.nodes);
+    bool left = false;  // a node the robot can take is not at its goal
+    for (int i = 0; i < per.num_nodes(); ++i)
+      left = left || (feasibility->graspable(i) &&
+                      e[static_cast<std::size_t>(i)] >= config_.stop_tolerance);
+    if (!left) return Outcome::kBeyondRobot;
   }
-  const detail::RobotMoves robot(feasibility);
+  const detail::RobotMoves robot(feasibility, config_.robot_aware == RobotAware::kFull);
   detail::RolloutSearch search(config_, model_, checker_, stats_, per, *ctx.table, failed, robot,
                                std::max(1, ctx.horizon_left), r, coll, d.timing);
   search.run();                    // lines 9-31

@@ -62,6 +62,7 @@ class NerpPlanner : public Policy {
   enum class Outcome {
     kNoNode,           // stop: no node perceived
     kAtGoal,           // stop: every node's observed error below stop_tolerance
+    kBeyondRobot,      // stop (robot_aware): kAtGoal for every node the robot can grasp
     kMove,             // the first step of the best rollout (Algorithm 1)
     kRolloutStorage,   // the best rollout's first step is a storage move (rollout_storage)
     kNoMove,           // no rollout has a first step: node -1

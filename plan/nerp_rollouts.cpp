@@ -31,7 +31,7 @@ std::vector<int> nodes_not_at_goal(const std::vector<double>& errors, double tol
 }
 
 int sample_node(const Mat* logits, Index row0, const std::vector<double>& errors, double tol,
-                bool skip_at_goal, Rng& rng) {
+                bool skip_at_goal, Rng& rng, const std::vector<char>* takeable) {
   const auto n = static_cast<int>(errors.size());
   std::vector<double> w(errors.size());
   if (logits) {
@@ -43,10 +43,17 @@ int sample_node(const Mat* logits, Index row0, const std::vector<double>& errors
   } else {
     for (int i = 0; i < n; ++i) w[i] = errors[i] > tol ? 1.0 : 0.0;
   }
+  const auto can_take = [&](int i) { return !takeable || (*takeable)[i] != 0; };
+  for (int i = 0; i < n; ++i)
+    if (!can_take(i)) w[i] = 0;
   double total = std::accumulate(w.begin(), w.end(), 0.0);
   if (!(total > 0)) {  // every score underflowed, or every node is at its goal
-    std::fill(w.begin(), w.end(), 1.0);
-    total = n;
+    for (int i = 0; i < n; ++i) w[i] = can_take(i) ? 1.0 : 0.0;
+    total = std::accumulate(w.begin(), w.end(), 0.0);
+    if (!(total > 0)) {  // nothing can be taken: the caller stops before this (kBeyondRobot)
+      std::fill(w.begin(), w.end(), 1.0);
+      total = n;
+    }
   }
   double u = rng.uniform() * total;
   for (int i = 0; i < n; ++i) {
@@ -105,6 +112,7 @@ RolloutSearch::RolloutSearch(const PlannerConfig& config, const PlannerModel& mo
     x.offsets = Mat::Zero(n_, 3);
     x.error = e0;
   }
+  for (int i = 0; i < n_; ++i) takeable_.push_back(robot_.graspable(i) ? 1 : 0);
 }
 
 void RolloutSearch::run() {
@@ -178,13 +186,10 @@ std::vector<Attempt> RolloutSearch::draw_nodes(const Encoded& enc, const std::ve
     const Index a = pending[k];
     Attempt& x = at[k];
     x.rollout = active[static_cast<std::size_t>(a)];
-    std::vector<double> errors = node_errors(ro_[static_cast<std::size_t>(x.rollout)].nodes);
-    // robot_aware: a node no grasp can take is passed over as if it were at its goal.
-    if (robot_.on())
-      for (int i = 0; i < n_; ++i)
-        if (!robot_.graspable(i)) errors[static_cast<std::size_t>(i)] = 0;
+    const std::vector<double> errors = node_errors(ro_[static_cast<std::size_t>(x.rollout)].nodes);
+    // robot_aware: a node no grasp can take is never drawn.
     x.node = sample_node(enc.selector(), a * n_, errors, config_.stop_tolerance,
-                         config_.skip_nodes_at_goal, r_);
+                         config_.skip_nodes_at_goal, r_, takeable());
   }
   return at;
 }
@@ -334,7 +339,12 @@ void RolloutSearch::apply_move(Rollout& rr, int node, const Vec3& delta, double 
   const std::vector<double> e = node_errors(rr.nodes);
   rr.error = sum_of(e);
   rr.steps.push_back({node, delta, score, rr.error});
-  rr.done = max_of(e) < config_.stop_tolerance || s + 1 == horizon_;
+  // Done when every node the robot can take is within the tolerance (robot_aware: the others
+  // cannot be moved; without it every node counts).
+  double worst = 0;
+  for (int i = 0; i < n_; ++i)
+    if (robot_.graspable(i)) worst = std::max(worst, e[static_cast<std::size_t>(i)]);
+  rr.done = worst < config_.stop_tolerance || s + 1 == horizon_;
 }
 
 void RolloutSearch::end_stuck(const Encoded& enc, const std::vector<int>& active,
@@ -350,7 +360,7 @@ void RolloutSearch::store_node(const Encoded& enc, Index a, Rollout& rr, int s) 
   const Stamp t0 = stamp();
   const double tol = config_.stop_tolerance;
   const std::vector<double> e0 = node_errors(rr.nodes);
-  const int node = sample_node(enc.selector(), a * n_, e0, tol, true, r_);
+  const int node = sample_node(enc.selector(), a * n_, e0, tol, true, r_, takeable());
   const std::optional<Vec3> found = storage_move(
       checker_, stats_, per_.graph.nodes, rr.nodes, rr.offsets, node, nodes_not_at_goal(e0, tol),
       table_, StorageSearch{config_.storage_candidates, 1}, r_, [&](const Vec3& delta) {

@@ -76,10 +76,13 @@ std::vector<int> nodes_not_at_goal(const std::vector<double>& errors, double tol
 // null (selector: random): uniform among the nodes with errors > tol.
 // skip_at_goal (not in the paper: skip_nodes_at_goal, and always for rollout storage): ρ of
 // the nodes with errors <= tol is 0, unless every node is within tol.
+// takeable (robot_aware): null, or (n) 0 for the nodes no grasp can take: their ρ is 0, and the
+// fallback below is over the others.
 //   requires: logits (rows >= row0 + n, 1) when set; n >= 1.
-//   ensures:  0 <= i < n; uniform over all nodes when every weight is 0; one draw from rng.
+//   ensures:  0 <= i < n; uniform over all (takeable) nodes when every weight is 0; one draw
+//             from rng.
 int sample_node(const Mat* logits, Index row0, const std::vector<double>& errors, double tol,
-                bool skip_at_goal, Rng& rng);
+                bool skip_at_goal, Rng& rng, const std::vector<char>* takeable = nullptr);
 
 // One step's draw for one rollout: the node, B proposals, their goal scores, what the checks
 // found, and the order in which candidates are tried (best score first, or random).
@@ -137,19 +140,21 @@ class FailedMoves {
 };
 
 // robot_aware (not in the paper, issue 19): the executor's judgement of the robot's moves;
-// without one (teleport, or robot_aware off) every move is possible.
+// without one (teleport, or robot_aware off) every move is possible. `moves` false
+// (robot_aware: grasp): only graspability is asked, every move of a graspable node is possible.
 class RobotMoves {
  public:
-  explicit RobotMoves(MoveFeasibility* f) : f_(f) {}
+  RobotMoves(MoveFeasibility* f, bool moves) : f_(f), moves_(moves) {}
   bool on() const { return f_ != nullptr; }
   bool graspable(int node) const { return !f_ || f_->graspable(node); }
   // Node `node` moved to displacement `to` in the scene displaced by offsets (n, 3).
   bool can(int node, const Vec3& to, const Mat& offsets) const {
-    return !f_ || f_->feasible(node, to, offsets);
+    return !f_ || !moves_ || f_->feasible(node, to, offsets);
   }
 
  private:
   MoveFeasibility* f_;
+  bool moves_;
 };
 
 // A storage translation for node i of the scene whose node clouds are displaced by `offsets`
@@ -272,6 +277,8 @@ class RolloutSearch {
   Rng& coll_;
   DecisionTiming& tm_;
   std::vector<Rollout> ro_;
+  std::vector<char> takeable_;  // (n) robot_.graspable(i), when robot_.on()
+  const std::vector<char>* takeable() const { return robot_.on() ? &takeable_ : nullptr; }
 };
 
 }  // namespace nerp::plan::detail

@@ -35,7 +35,13 @@ PlannerConfig PlannerConfig::from_config(const Config& s) {
   c.skip_nodes_at_goal = s.get_bool("skip_nodes_at_goal", c.skip_nodes_at_goal);
   c.failed_move_radius = s.get_double("failed_move_radius", c.failed_move_radius, 0.0, 10.0);
   c.storage_fallback = s.get_bool("storage_fallback", c.storage_fallback);
-  c.robot_aware = s.get_bool("robot_aware", c.robot_aware);
+  // false / true: off / full, as configs recorded before the grasp level say (the absent key
+  // resolves to false, as it did, so their fingerprints hold).
+  const std::string aware =
+      s.get_string("robot_aware", "false", {"off", "grasp", "full", "false", "true"});
+  c.robot_aware = aware == "grasp"                     ? RobotAware::kGrasp
+                  : aware == "full" || aware == "true" ? RobotAware::kFull
+                                                       : RobotAware::kOff;
   c.storage_candidates = s.get_int("storage_candidates", c.storage_candidates, 1, 65536);
   c.storage_rounds = s.get_int("storage_rounds", c.storage_rounds, 1, 1000);
   // Read only when given, so that resolved eval configs (and their fingerprints) from before

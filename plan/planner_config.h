@@ -15,6 +15,7 @@ enum class SelectorMode { kModel, kRandom };              // h_Φ, or a random n
 enum class GoalMode { kModel, kRandom };                  // r_Ψ, or a random collision-free δ
 enum class ProposalMode { kStochastic, kDeterministic };  // dropout on at planning time, or off
 enum class CollisionMode { kNet, kNone };                 // u_ξ, or no collision check (tests)
+enum class RobotAware { kOff, kGrasp, kFull };            // planner.robot_aware: off | grasp | full
 // Which proposals go to the collision net: all of them (Algorithm 1 as written), or the best
 // by goal score first, in rounds of `collision_chunk`, until one is collision-free. Both pick
 // the same δ (the best collision-free one, up to the net's random input subsample of borderline
@@ -79,11 +80,13 @@ struct PlannerConfig {
   // again and again until the budget ran out. false = the rollout ends there (the paper).
   bool rollout_storage = false;
   // Not in the paper (issue 19): plan for the robot that executes. With an executor that judges
-  // its moves (Executor::feasibility: the Panda), a rollout step's proposal the robot cannot
-  // make (no grasp of the node's observed cloud, the pick or the place out of the arm's reach)
-  // is rejected like a colliding one, nodes without a grasp are not selected, and storage
-  // spots are searched where the arm can place. No effect with the teleport executor.
-  bool robot_aware = false;
+  // its moves (Executor::feasibility: the Panda): kGrasp: nodes no grasp of their observed
+  // cloud can take are reported and not selected (the planner plans around them instead of
+  // trying them until the failure budget ends the episode); kFull: also every rollout step's
+  // proposal the robot cannot make (the pick or the place out of the arm's reach, the hand's
+  // descent blocked) is rejected like a colliding one, and storage spots are searched where
+  // the arm can place. No effect with the teleport executor.
+  RobotAware robot_aware = RobotAware::kOff;
   // GEMM threads (0 = all cores). 1 by default: the planner's GEMMs have tens of rows, where
   // OpenMP's barriers cost more than a second core gains, and far more on a busy machine
   // (docs/design.md §13).

@@ -55,10 +55,12 @@ planner:
                              # order) at a free spot clear of the other targets instead of no action (false = paper)
   storage_candidates: 32     # storage_fallback: spots per batched collision query ...
   storage_rounds: 4          # ... and queries per node
-  robot_aware: false         # NOT in the paper: with the Panda executor, reject moves the arm cannot make (no grasp of
-                             # the observed cloud, pick or place out of reach, the hand's descent blocked) and skip
-                             # ungraspable objects (issue 19). Off: on 30 validation workspace problems it cut the
-                             # Panda's failed executions 55 -> 29 but solved 16, not 22 (README "The Panda executor")
+  robot_aware: false         # NOT in the paper (issue 19), with the Panda executor: off (false) | grasp: skip and
+                             # report objects no grasp of their observed cloud takes, stop when only they are left |
+                             # full: also reject moves the arm cannot make (pick or place out of reach, the hand's
+                             # descent blocked). full cut the Panda's failed executions 55 -> 29 on 30 validation
+                             # workspace problems but solved 16, not 22 (README "The Panda executor"); the robot
+                             # tasks (configs/eval/robot.yaml) use grasp
   threads: 1                 # GEMM threads (0 = all): the GEMMs are small, a 2nd core barely helps
 
 episode:

@@ -604,8 +604,9 @@ TEST(NerpPlanner, DoesNotRepeatAMoveThatFailedInExecution) {
 }
 
 // robot_aware (issue 19): a robot that cannot take node 1 at all and cannot put node 0 down at
-// x > 0. The planner moves node 0 only, never to x > 0, marks those proposals 2 (beyond the
-// robot) and reports node 1 as ungraspable; with robot_aware off the robot is not asked.
+// x > 0. With `full` the planner moves node 0 only, never to x > 0, marks those proposals 2
+// (beyond the robot) and reports node 1 as ungraspable; with `grasp` it reports node 1 and moves
+// node 0 without asking about moves; with `off` the robot is not asked.
 class ScriptedRobot : public MoveFeasibility {
  public:
   void prepare(const Perceived& per, const sim::TableSpec&) override {
@@ -630,16 +631,25 @@ TEST(NerpPlanner, RobotAwarePlanningRejectsWhatTheRobotCannotDo) {
   ScriptedModel model;
   PlannerConfig cfg = swap_config();
   cfg.collision = CollisionMode::kNone;
-  for (const bool aware : {false, true}) {
+  for (const RobotAware aware : {RobotAware::kOff, RobotAware::kGrasp, RobotAware::kFull}) {
     cfg.robot_aware = aware;
     ScriptedRobot robot;
     DecisionContext ctx = context(p, table, 4);
     ctx.feasibility = &robot;
     Rng rng(7);
     const Decision d = NerpPlanner(cfg, model, nullptr).decide(ctx, rng);
-    if (!aware) {
+    if (aware == RobotAware::kOff) {
       EXPECT_EQ(robot.prepared + robot.asked, 0);
       EXPECT_TRUE(d.ungraspable.empty());
+      continue;
+    }
+    if (aware == RobotAware::kGrasp) {
+      EXPECT_EQ(robot.prepared, 1);
+      EXPECT_EQ(robot.asked, 0);
+      EXPECT_EQ(d.ungraspable, std::vector<int>{1});
+      EXPECT_EQ(d.node, 0) << d.reason;
+      for (const std::uint8_t why : d.rejected) EXPECT_NE(why, 2);
+      for (const Decision::ImaginedStep& st : d.imagined) EXPECT_NE(st.node, 1);
       continue;
     }
     EXPECT_EQ(robot.prepared, 1);
@@ -661,6 +671,57 @@ TEST(NerpPlanner, RobotAwarePlanningRejectsWhatTheRobotCannotDo) {
     }
     EXPECT_GT(beyond, 0);  // the scripted proposals do aim at the goal beyond the robot
     for (const Decision::ImaginedStep& st : d.imagined) EXPECT_NE(st.node, 1);
+  }
+}
+
+// planner.robot_aware: the three levels by name, the booleans of configs recorded before the
+// grasp level (false = off, true = full), anything else refused with the file and the key.
+TEST(NerpPlanner, RobotAwareKeyReadsItsLevels) {
+  const auto read = [](const std::string& v) {
+    return PlannerConfig::from_config(Config::parse("robot_aware: " + v + "\n", "p.yaml"))
+        .robot_aware;
+  };
+  EXPECT_EQ(read("off"), RobotAware::kOff);
+  EXPECT_EQ(read("false"), RobotAware::kOff);
+  EXPECT_EQ(read("grasp"), RobotAware::kGrasp);
+  EXPECT_EQ(read("full"), RobotAware::kFull);
+  EXPECT_EQ(read("true"), RobotAware::kFull);
+  EXPECT_EQ(PlannerConfig::from_config(Config::parse("n_rollouts: 4\n", "p.yaml")).robot_aware,
+            RobotAware::kOff);
+  try {
+    read("sometimes");
+    FAIL() << "accepted robot_aware: sometimes";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("p.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("robot_aware"), std::string::npos) << m;
+  }
+}
+
+// When every node the robot can grasp is at its goal, the planner stops (robot_aware) instead of
+// trying the ungraspable one until the failure budget ends the episode.
+TEST(NerpPlanner, RobotAwarePlanningStopsWhenOnlyUngraspableNodesAreLeft) {
+  const sim::TableSpec table{0.8, 0.6, 0.04};
+  const Perceived p =
+      hand_made({{-0.2f, 0.1f, 0}, {0.2f, -0.1f, 0}}, {{-0.2f, 0.1f, 0}, {-0.2f, -0.15f, 0}});
+  ScriptedModel model;
+  PlannerConfig cfg = swap_config();
+  cfg.collision = CollisionMode::kNone;
+  for (const RobotAware aware : {RobotAware::kOff, RobotAware::kGrasp, RobotAware::kFull}) {
+    cfg.robot_aware = aware;
+    ScriptedRobot robot;
+    DecisionContext ctx = context(p, table, 4);
+    ctx.feasibility = &robot;
+    Rng rng(9);
+    const Decision d = NerpPlanner(cfg, model, nullptr).decide(ctx, rng);
+    if (aware == RobotAware::kOff) {
+      EXPECT_FALSE(d.stop);
+      EXPECT_EQ(d.node, 1);  // the only node off its goal
+      continue;
+    }
+    EXPECT_TRUE(d.stop) << d.reason;
+    EXPECT_EQ(d.ungraspable, std::vector<int>{1});
+    EXPECT_NE(d.reason.find("no grasp"), std::string::npos) << d.reason;
   }
 }
 
