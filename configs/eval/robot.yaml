@@ -56,3 +56,14 @@ methods:
     model: models/default/core
     collision: models/default/collision
     episode_overrides: [horizon=k+1]
+
+# --- what this evaluation changes in configs/plan/nerp.yaml (chosen on the validation sets,
+# 60 problems each, seed 1; README "The Panda executor, measured") -----------------------------
+planner:
+  robot_aware: grasp         # objects no grasp takes are skipped and reported, not tried until the
+                             # failure budget ends the episode: workspace failed executions 103 -> 66
+                             # (no grasp 44 -> 0), 45 -> 46 solved; teleport rows are unaffected
+panda:
+  robot:
+    base_offset: 0.30        # the 0.60 x 0.45 m table of these sets: 0.15 / 0.20 / 0.25 / 0.30 m
+                             # left 59 / 81 / 75 / 49 "no ik" on the workspace set (0.15: 20 problems)

@@ -39,8 +39,12 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
   std::vector<std::string> sets;
   for (const ProblemSetSpec& s : c.problem_sets) sets.push_back(s.name);
   EXPECT_EQ(sets, (std::vector<std::string>{"workspace", "swap", "sort"}));
+  // The choices made on the validation sets: the base where the arm reaches these tables, and
+  // objects no grasp takes skipped, for every row (no effect with teleport).
+  EXPECT_DOUBLE_EQ(c.panda.base_offset, 0.30);
   for (const char* name : {"teleport", "panda", "teleport_k1", "panda_k1"}) {
     const MethodSpec& m = method(c, name);
+    EXPECT_EQ(m.planner.robot_aware, RobotAware::kGrasp) << name;
     const bool panda = std::string(name).starts_with("panda");
     EXPECT_EQ(m.executor, panda ? "panda" : "teleport") << name;
     EXPECT_EQ(m.episode.horizon, std::string(name).ends_with("_k1") ? HorizonMode::kObjectsPlusOne
