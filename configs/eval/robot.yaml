@@ -66,4 +66,5 @@ planner:
 panda:
   robot:
     base_offset: 0.30        # the 0.60 x 0.45 m table of these sets: 0.15 / 0.20 / 0.25 / 0.30 m
-                             # left 59 / 81 / 75 / 49 "no ik" on the workspace set (0.15: 20 problems)
+                             # left 59 / 81 / 75 / 49 "no ik" on the workspace set (0.15: 20 problems);
+                             # sort set with grasp: 0.20 solved 55 (47 no ik), 0.30 57 (16)

@@ -623,21 +623,27 @@ class ScriptedRobot : public MoveFeasibility {
   int prepared = 0, asked = 0;
 };
 
-TEST(NerpPlanner, RobotAwarePlanningRejectsWhatTheRobotCannotDo) {
+// One decision of the scripted planner on `p` with the robot `robot` at level `aware`.
+Decision decide_for_robot(const Perceived& p, RobotAware aware, ScriptedRobot& robot,
+                          std::uint64_t seed) {
   const sim::TableSpec table{0.8, 0.6, 0.04};
-  // Node 0 belongs at x = +0.1 (beyond the robot), node 1 at x = -0.2.
-  const Perceived p =
-      hand_made({{-0.2f, 0.1f, 0}, {0.2f, -0.1f, 0}}, {{0.1f, 0.1f, 0}, {-0.2f, -0.15f, 0}});
   ScriptedModel model;
   PlannerConfig cfg = swap_config();
   cfg.collision = CollisionMode::kNone;
+  cfg.robot_aware = aware;
+  DecisionContext ctx = context(p, table, 4);
+  ctx.feasibility = &robot;
+  Rng rng(seed);
+  return NerpPlanner(cfg, model, nullptr).decide(ctx, rng);
+}
+
+TEST(NerpPlanner, RobotAwarePlanningRejectsWhatTheRobotCannotDo) {
+  // Node 0 belongs at x = +0.1 (beyond the robot), node 1 at x = -0.2.
+  const Perceived p =
+      hand_made({{-0.2f, 0.1f, 0}, {0.2f, -0.1f, 0}}, {{0.1f, 0.1f, 0}, {-0.2f, -0.15f, 0}});
   for (const RobotAware aware : {RobotAware::kOff, RobotAware::kGrasp, RobotAware::kFull}) {
-    cfg.robot_aware = aware;
     ScriptedRobot robot;
-    DecisionContext ctx = context(p, table, 4);
-    ctx.feasibility = &robot;
-    Rng rng(7);
-    const Decision d = NerpPlanner(cfg, model, nullptr).decide(ctx, rng);
+    const Decision d = decide_for_robot(p, aware, robot, 7);
     if (aware == RobotAware::kOff) {
       EXPECT_EQ(robot.prepared + robot.asked, 0);
       EXPECT_TRUE(d.ungraspable.empty());
@@ -701,19 +707,11 @@ TEST(NerpPlanner, RobotAwareKeyReadsItsLevels) {
 // When every node the robot can grasp is at its goal, the planner stops (robot_aware) instead of
 // trying the ungraspable one until the failure budget ends the episode.
 TEST(NerpPlanner, RobotAwarePlanningStopsWhenOnlyUngraspableNodesAreLeft) {
-  const sim::TableSpec table{0.8, 0.6, 0.04};
   const Perceived p =
       hand_made({{-0.2f, 0.1f, 0}, {0.2f, -0.1f, 0}}, {{-0.2f, 0.1f, 0}, {-0.2f, -0.15f, 0}});
-  ScriptedModel model;
-  PlannerConfig cfg = swap_config();
-  cfg.collision = CollisionMode::kNone;
   for (const RobotAware aware : {RobotAware::kOff, RobotAware::kGrasp, RobotAware::kFull}) {
-    cfg.robot_aware = aware;
     ScriptedRobot robot;
-    DecisionContext ctx = context(p, table, 4);
-    ctx.feasibility = &robot;
-    Rng rng(9);
-    const Decision d = NerpPlanner(cfg, model, nullptr).decide(ctx, rng);
+    const Decision d = decide_for_robot(p, aware, robot, 9);
     if (aware == RobotAware::kOff) {
       EXPECT_FALSE(d.stop);
       EXPECT_EQ(d.node, 1);  // the only node off its goal
