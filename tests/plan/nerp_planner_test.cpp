@@ -364,13 +364,19 @@ TEST(NerpPlanner, PlacementPointsAreTheNearestAcceptedPlacements) {
     EXPECT_NEAR(d.placement_cost(m2), (d.placement_points.row(m2).transpose() - best).norm(), 1e-6);
 }
 
-TEST(NerpPlanner, RealNetworksRunEndToEnd) {
-  // A tiny randomly initialised NeRP and collision net: shapes, timing and the contract.
+// A NeRP core model small enough for unit tests (hidden 16), the paper's structure otherwise.
+nn::NerpNetConfig tiny_net_config() {
   nn::NerpNetConfig nc;
   nc.hidden = 16;
   nc.selector_hidden = {16, 8};
   nc.delta_hidden = {16, 16, 8, 8};
   nc.goal_hidden = {16, 8};
+  return nc;
+}
+
+TEST(NerpPlanner, RealNetworksRunEndToEnd) {
+  // A tiny randomly initialised NeRP and collision net: shapes, timing and the contract.
+  nn::NerpNetConfig nc = tiny_net_config();
   Rng init(0);
   nn::NerpModel<float> net(nc, init);
   net.eval();
@@ -417,11 +423,7 @@ TEST(NerpPlanner, RealNetworksRunEndToEnd) {
 // A model that reads footprint radii gets, in every stacked graph, the perceived graph's radii
 // as its seventh column; without them the adapter refuses with the key that asks for them.
 TEST(ModelBundle, TheAdapterGivesASizedModelTheRadiiOfEveryGraph) {
-  nn::NerpNetConfig nc;
-  nc.hidden = 16;
-  nc.selector_hidden = {16, 8};
-  nc.delta_hidden = {16, 16, 8, 8};
-  nc.goal_hidden = {16, 8};
+  nn::NerpNetConfig nc = tiny_net_config();
   nc.size_features = true;
   Rng init(8);
   nn::NerpModel<float> net(nc, init);
@@ -456,11 +458,7 @@ TEST(ModelBundle, LoadsRunFoldersF16TooAndNamesBadTensors) {
   const std::string yaml =
       "model:\n  hidden: 16\n  selector_hidden: [16, 8]\n  delta_hidden: [16, 16, 8, 8]\n"
       "  goal_hidden: [16, 8]\n  delta_dropout: 0.5\ntrain: {seed: 0}\ndata: {path: x}\n";
-  nn::NerpNetConfig nc;
-  nc.hidden = 16;
-  nc.selector_hidden = {16, 8};
-  nc.delta_hidden = {16, 16, 8, 8};
-  nc.goal_hidden = {16, 8};
+  nn::NerpNetConfig nc = tiny_net_config();
   Rng init(7);
   nn::NerpModel<float> net(nc, init);
   for (const char* sub : {"f32", "f16", "wrong"})
