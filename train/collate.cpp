@@ -49,23 +49,21 @@ CoreBatch collate(const std::vector<const CoreSample*>& samples,
   }
   const Index g = static_cast<Index>(samples.size());
   b.x.resize(rows, 6);
-  b.radius = Mat::Zero(rows, 1);
-  b.sized = true;
+  b.radius.resize(rows, 1);
+  bool sized = true;
   b.targets.delta.resize(g, 3);
   b.targets.goal.resize(g, 1);
   for (Index i = 0; i < g; ++i) {
     const CoreSample& s = *samples[i];
     b.x.middleRows(b.graphs.node_offset[i], s.nodes.rows()) = s.nodes;
-    if (static_cast<Index>(s.observed_radius.size()) == s.nodes.rows()) {
-      for (Index j = 0; j < s.nodes.rows(); ++j)
-        b.radius(b.graphs.node_offset[i] + j, 0) = s.observed_radius[static_cast<std::size_t>(j)];
-    } else {
-      b.sized = false;
-    }
+    sized = sized && static_cast<Index>(s.observed_radius.size()) == s.nodes.rows();
+    for (Index j = 0; sized && j < s.nodes.rows(); ++j)
+      b.radius(b.graphs.node_offset[i] + j, 0) = s.observed_radius[static_cast<std::size_t>(j)];
     b.targets.selected.push_back(s.selected);
     b.targets.delta.row(i) = s.delta.transpose();
     b.targets.goal(i, 0) = s.goal;
   }
+  if (!sized) b.radius.resize(0, 1);
   if (options.target == StorageTarget::kNearestFree) {
     options.validate();
     for (const CoreSample* s : samples)
@@ -76,7 +74,7 @@ CoreBatch collate(const std::vector<const CoreSample*>& samples,
 
 Mat model_input(const CoreBatch& batch, const nn::NerpNetConfig& config) {
   if (!config.size_features) return batch.x;
-  NERP_CHECK(batch.sized,
+  NERP_CHECK(batch.radius.rows() == batch.x.rows(),
              "model.size_features: a sample of this batch has no observed footprint radii (a "
              "hand-made sample without them; data from a dataset has them)");
   Mat x(batch.x.rows(), 7);  // (num_nodes, 7) [V, r]

@@ -11,9 +11,8 @@ namespace nerp::train {
 
 struct CoreBatch {
   nn::GraphBatch graphs;
-  Mat x;                           // (num_nodes, 6) V
-  Mat radius;                      // (num_nodes, 1) CoreSample::observed_radius (0 when absent)
-  bool sized = false;              // every sample had its observed radii
+  Mat x;       // (num_nodes, 6) V
+  Mat radius;  // (num_nodes, 1) CoreSample::observed_radius; (0, 1) when a sample had none
   nn::NerpTargets<float> targets;  // one expert step per graph
 };
 

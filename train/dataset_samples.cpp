@@ -149,12 +149,12 @@ void append_samples(const sim::Problem& problem, std::vector<CoreSample>& out, S
     for (std::size_t i = 0; i < a.matches.size(); ++i) {
       const auto [c, t] = a.matches[i];
       const std::int32_t id_now = view.instance_ids[c], id_target = target_view.instance_ids[t];
-      nodes.block<1, 3>(static_cast<Index>(i), 0) =
-          position(view, c, options.node_position).transpose();
+      const graph::Segment now_seg = segment_of(view, c);
+      nodes.block<1, 3>(static_cast<Index>(i), 0) = options.node_position.of(now_seg).transpose();
       nodes.block<1, 3>(static_cast<Index>(i), 3) =
           position(target_view, t, options.node_position).transpose();
       objects[i] = id_now - 1;
-      radius[i] = segment_of(view, c).footprint_radius();
+      radius[i] = now_seg.footprint_radius();
       if (id_now != id_target) mismatched += 1;
       if (id_now == moved) {
         selected = static_cast<std::int32_t>(i);
