@@ -225,10 +225,11 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
   if (grasps.empty()) return failed(FailureMode::kNoGrasp, grasps.summary());
 
   // A grasp and a placement, both reachable without contact.
-  const std::vector<Eigen::Vector3d> shifts = panda::placement_shifts(request, p.max_placements);
-  panda::PlacementScreen screen(object_cloud, other_clouds, shifts, m.collision, p, points, net_rng,
+  const panda::Placements places =
+      panda::placements(request, p.max_placements, p.place_yaws, grasps.footprint_centre);
+  panda::PlacementScreen screen(object_cloud, other_clouds, places, m.collision, p, points, net_rng,
                                 m.stats.net_pairs);
-  const panda::MotionPlan plan = panda::plan_motion(motion, grasps, shifts, screen, p, id);
+  const panda::MotionPlan plan = panda::plan_motion(motion, grasps, places, screen, p, id);
   if (!plan.grasp) return failed(FailureMode::kNoIk, plan.failure);
 
   PickAndPlace run(motion, world, id, before, p, *plan.grasp, plan.place);

@@ -3,6 +3,7 @@
 #include <numbers>
 #include <variant>
 
+#include "core/error.h"
 #include "core/field_check.h"
 
 namespace nerp::plan {
@@ -57,6 +58,8 @@ const NumericField kFields[] = {
 constexpr double kMaxBaseOffset = 2.0;  // metres beside the table
 constexpr double kMaxBaseCoord = 10.0;  // metres from the table's centre
 constexpr double kMaxBaseYawDeg = 360.0;
+constexpr double kMaxPlaceYawDeg = 180.0;  // a turn either way; more repeats a smaller one
+constexpr double kDeg = std::numbers::pi / 180;
 
 double value_of(const P& p, const NumericField& f) {
   return std::visit([&](auto member) { return double(p.*member); }, f.member);
@@ -91,6 +94,14 @@ PandaExecutorParams PandaExecutorParams::from_config(const Config& s) {
   p.grasp = GraspParams::from_config(s.section("grasp"), p.grasp);
   p.mppi = MppiParams::from_config(s.section("mppi"), sim::kPandaDof);
   for (const NumericField& f : kFields) read_field(s, p, f);
+  std::vector<double> yaws_deg;
+  for (const double y : p.place_yaws) yaws_deg.push_back(y / kDeg);
+  yaws_deg = s.get_double_list("place_yaws_deg", yaws_deg, -kMaxPlaceYawDeg, kMaxPlaceYawDeg);
+  NERP_CHECK(!yaws_deg.empty(),
+             where(s.file(), s.path().empty() ? "place_yaws_deg" : s.path() + ".place_yaws_deg") +
+                 ": expected at least one yaw (degrees; [0] keeps the pick's)");
+  p.place_yaws.clear();
+  for (const double y : yaws_deg) p.place_yaws.push_back(y * kDeg);
   p.record_frames = s.get_bool("record_frames", p.record_frames);
   return p;
 }
@@ -107,6 +118,9 @@ void PandaExecutorParams::validate(const std::string& prefix) const {
   mppi.validate(sim::kPandaDof);
   for (const NumericField& f : kFields)
     require_in_range(prefix, f.key, value_of(*this, f), f.lo, f.hi);
+  NERP_CHECK(!place_yaws.empty(), prefix + "place_yaws_deg: expected at least one yaw");
+  for (const double y : place_yaws)
+    require_in_range(prefix, "place_yaws_deg", y / kDeg, -kMaxPlaceYawDeg, kMaxPlaceYawDeg);
 }
 
 }  // namespace nerp::plan

@@ -2,6 +2,8 @@
 // The settings of the `panda` executor (plan/panda_executor.h), read from a plan config's
 // `panda` section: the robot's base pose, the IK, grasp and MPPI settings (each read by its own
 // struct), and the motion's heights, tolerances and cost weights.
+#include <vector>
+
 #include "core/config.h"
 #include "plan/grasp.h"
 #include "plan/mppi.h"
@@ -36,7 +38,11 @@ struct PandaExecutorParams {
   double collision_threshold = 0.5;  // u_ξ probability above which the held object collides
   double collision_margin = 0.02;    // bounding spheres farther apart skip the net
   int max_placements = 8;            // placement points tried, lowest cost first
-  bool record_frames = false;        // keep the joint trajectory of every execute (pictures)
+  // Radians the held object may turn about the vertical at the place, tried in this order at
+  // each placement point (plan/panda_plans.h Placements); config key place_yaws_deg. {0}: the
+  // object keeps the pick's yaw.
+  std::vector<double> place_yaws{0.0};
+  bool record_frames = false;  // keep the joint trajectory of every execute (pictures)
   // MPPI task cost per rollout state (plan/panda_segment_cost.h): goal_weight * ||q - q*||^2,
   // clearance_weight * (arm_clearance - d)^2 while the arm is within arm_clearance of the scene,
   // contact_cost per state in contact (arm, or held object below the table top), net_cost per
@@ -58,7 +64,8 @@ struct PandaExecutorParams {
   // The base pose execute() uses on `table`: robot as given, or beside the table.
   sim::PandaConfig robot_for(const sim::TableSpec& table) const;
 
-  // Keys as the fields plus robot.{base_x, base_y, base_yaw_deg, base_offset}, and the sections
+  // Keys as the fields plus place_yaws_deg, robot.{base_x, base_y, base_yaw_deg, base_offset},
+  // and the sections
   // ik.* (sim::IkOptions::from_config), grasp.* (GraspParams::from_config), mppi.*
   // (MppiParams::from_config). Throws nerp::Error naming the file and key.
   // Ranges are those of from_config (one table in panda_params.cpp); the executor's

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "core/error.h"
 #include "plan/panda_tuning.h"
 #include "plan/perception.h"
 
@@ -41,21 +42,40 @@ std::optional<GraspPlan> try_grasp(PandaMotion& motion, const GraspCandidate& g,
   return gp;
 }
 
-// The placement of grasp gp's object shifted by `shift`: the hand keeps its grip, so the place
-// pose is the grasp's pose moved with the object.
+// The placement of grasp gp's object moved by places.motion(i, j): the hand keeps its grip, so
+// the place pose is the grasp's pose moved with the object, or that pose turned by pi about the
+// approach (the same fingers' footprint). Of the two, the one whose pre-place joints are nearer
+// the lift's is tried first: a turned object can ask the wrist for most of a turn one way and
+// little the other, and a long joint move sweeps the held object low across the table.
 std::optional<PlacePlan> try_place(PandaMotion& motion, const GraspPlan& gp,
-                                   const Eigen::Vector3d& shift, const PandaExecutorParams& p,
-                                   int id, Tally& tally) {
+                                   const Placements& places, std::size_t i, std::size_t j,
+                                   const PandaExecutorParams& p, int id, Tally& tally) {
   const double width = gp.grasp.object_width;
-  const Eigen::Isometry3d place_pose = Eigen::Translation3d(shift) * gp.tcp;
-  const Eigen::Isometry3d place_pre = raised(place_pose, p.approach_height);
-  const std::optional<PandaJoints> q_pre = motion.solve(place_pre, gp.up.back());
-  if (!tally.reachable(q_pre)) return std::nullopt;
-  if (!tally.clear(motion.arm_distance(*q_pre, width, id).distance > p.arm_clearance))
-    return std::nullopt;
-  std::vector<PandaJoints> down = motion.line(*q_pre, place_pre, place_pose, width, id);
-  if (!tally.straight(!down.empty())) return std::nullopt;
-  return PlacePlan{shift, *q_pre, std::move(down)};
+  const PandaJoints& lifted = gp.up.back();
+  struct Option {
+    Eigen::Isometry3d pose;
+    std::optional<PandaJoints> pre;
+    double distance = 0;
+  };
+  std::vector<Option> options;
+  for (const Eigen::Isometry3d& pose :
+       {places.motion(i, j) * gp.tcp, flipped(places.motion(i, j) * gp.tcp)}) {
+    Option o{pose, motion.solve(raised(pose, p.approach_height), lifted), 0};
+    if (!tally.reachable(o.pre)) continue;
+    o.distance = (*o.pre - lifted).norm();
+    options.push_back(std::move(o));
+  }
+  // A swap, not std::stable_sort: its scratch buffer ignores Eigen's over-alignment.
+  if (options.size() == 2 && options[1].distance < options[0].distance)
+    std::swap(options[0], options[1]);
+  for (const Option& o : options) {
+    if (!tally.clear(motion.arm_distance(*o.pre, width, id).distance > p.arm_clearance)) continue;
+    std::vector<PandaJoints> down =
+        motion.line(*o.pre, raised(o.pose, p.approach_height), o.pose, width, id);
+    if (!tally.straight(!down.empty())) continue;
+    return PlacePlan{places.shifts[i], places.yaws[j], *o.pre, std::move(down)};
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -65,52 +85,63 @@ std::string Tally::summary() const {
          " within arm_clearance, " + std::to_string(bent) + " without a straight segment";
 }
 
-std::vector<Eigen::Vector3d> placement_shifts(const ExecutionRequest& request, int max_placements) {
-  std::vector<Eigen::Vector3d> shifts;
+Eigen::Isometry3d Placements::motion(std::size_t i, std::size_t j) const {
+  return Eigen::Translation3d(shifts[i] + pivot) *
+         Eigen::AngleAxisd(yaws[j], Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
+}
+
+Placements placements(const ExecutionRequest& request, int max_placements,
+                      const std::vector<double>& yaws, const Eigen::Vector3d& pivot) {
+  NERP_CHECK(!yaws.empty(), "panda: no place yaw to try");
+  Placements places;
+  places.yaws = yaws;
+  places.pivot = Eigen::Vector3d(pivot.x(), pivot.y(), 0);
+  std::vector<Eigen::Vector3d>& shifts = places.shifts;
   if (!request.decision || request.decision->placement_points.rows() == 0) {
     shifts.push_back(Eigen::Vector3d(request.delta.x(), request.delta.y(), 0));
-    return shifts;
+    return places;
   }
   const Mat& pts = request.decision->placement_points;    // (M, 3)
   const RowVec& cost = request.decision->placement_cost;  // (M)
+  const Eigen::Vector3d position =
+      request.perceived->graph.nodes.block<1, 3>(request.node, 0).transpose().cast<double>();
   std::vector<Index> order(static_cast<std::size_t>(pts.rows()));
   std::iota(order.begin(), order.end(), Index{0});
   if (cost.size() == pts.rows())
     std::stable_sort(order.begin(), order.end(),
                      [&](Index a, Index b) { return cost(a) < cost(b); });
-  const Eigen::Vector3d centroid =
-      request.perceived->graph.nodes.block<1, 3>(request.node, 0).transpose().cast<double>();
   for (const Index i : order) {
     if (static_cast<int>(shifts.size()) >= max_placements) break;
-    Eigen::Vector3d s = pts.row(i).transpose().cast<double>() - centroid;
+    Eigen::Vector3d s = pts.row(i).transpose().cast<double>() - position;
     s.z() = 0;
     shifts.push_back(s);
   }
-  return shifts;
+  return places;
 }
 
 PlacementScreen::PlacementScreen(const Mat& object_cloud, const std::vector<OtherCloud>& others,
-                                 const std::vector<Eigen::Vector3d>& shifts,
-                                 const PairCollisionModel* model, const PandaExecutorParams& params,
-                                 int points, Rng& rng, std::int64_t& net_pairs)
+                                 const Placements& placements, const PairCollisionModel* model,
+                                 const PandaExecutorParams& params, int points, Rng& rng,
+                                 std::int64_t& net_pairs)
     : object_cloud_(object_cloud),
       others_(others),
-      shifts_(shifts),
+      placements_(placements),
       model_(model),
       p_(params),
       points_(points),
       rng_(rng),
       net_pairs_(net_pairs),
-      free_at_(shifts.size(), -1) {}
+      free_at_(placements.shifts.size() * placements.yaws.size(), -1) {}
 
-bool PlacementScreen::free(std::size_t i) {
-  if (free_at_[i] >= 0) return free_at_[i] == 1;
-  free_at_[i] = 1;
+bool PlacementScreen::free(std::size_t shift, std::size_t yaw) {
+  int& at = free_at_[shift * placements_.yaws.size() + yaw];
+  if (at >= 0) return at == 1;
+  at = 1;
   if (!model_) return true;
-  Eigen::Matrix3Xd moved = to_columns(thinned(object_cloud_, points_, rng_));
-  moved.colwise() += shifts_[i];
+  const Eigen::Isometry3d motion = placements_.motion(shift, yaw);
+  const Eigen::Matrix3Xd moved = motion * to_columns(thinned(object_cloud_, points_, rng_));
   Sphere ms = bounding_sphere(to_columns(object_cloud_));
-  ms.centre += shifts_[i];
+  ms.centre = motion * ms.centre;
   std::vector<CloudPair> pairs;
   for (const OtherCloud& o : others_)
     if ((ms.centre - o.sphere.centre).norm() <= ms.radius + o.sphere.radius + p_.collision_margin)
@@ -119,17 +150,16 @@ bool PlacementScreen::free(std::size_t i) {
   const std::vector<float> prob = model_->probabilities(pairs, rng_);
   net_pairs_ += static_cast<std::int64_t>(pairs.size());
   if (std::any_of(prob.begin(), prob.end(), [&](float x) { return x > p_.collision_threshold; }))
-    free_at_[i] = 0;
-  return free_at_[i] == 1;
+    at = 0;
+  return at == 1;
 }
 
 int PlacementScreen::blocked() const {
   return static_cast<int>(std::count(free_at_.begin(), free_at_.end(), 0));
 }
 
-MotionPlan plan_motion(PandaMotion& motion, const GraspResult& grasps,
-                       const std::vector<Eigen::Vector3d>& shifts, PlacementScreen& screen,
-                       const PandaExecutorParams& p, int id) {
+MotionPlan plan_motion(PandaMotion& motion, const GraspResult& grasps, const Placements& places,
+                       PlacementScreen& screen, const PandaExecutorParams& p, int id) {
   MotionPlan plan;
   int reachable_grasps = 0;
   Tally grasp_tally, place_tally;
@@ -139,25 +169,27 @@ MotionPlan plan_motion(PandaMotion& motion, const GraspResult& grasps,
       std::optional<GraspPlan> gp = try_grasp(motion, g, tcp, p, motion.q(), id, grasp_tally);
       if (!gp) continue;
       ++reachable_grasps;
-      for (std::size_t i = 0; i < shifts.size(); ++i) {
-        if (!screen.free(i)) continue;
-        if (std::optional<PlacePlan> place =
-                try_place(motion, *gp, shifts[i], p, id, place_tally)) {
-          plan.grasp = std::move(gp);
-          plan.place = std::move(*place);
-          return plan;
+      for (std::size_t i = 0; i < places.shifts.size(); ++i)
+        for (std::size_t j = 0; j < places.yaws.size(); ++j) {
+          if (!screen.free(i, j)) continue;
+          if (std::optional<PlacePlan> place =
+                  try_place(motion, *gp, places, i, j, p, id, place_tally)) {
+            plan.grasp = std::move(gp);
+            plan.place = std::move(*place);
+            return plan;
+          }
         }
-      }
     }
   if (reachable_grasps == 0)
     plan.failure = "none of " + std::to_string(grasps.candidates.size()) +
                    " grasp(s) has a reachable, collision-free approach (" + grasp_tally.summary() +
                    ")";
   else
-    plan.failure = "none of " + std::to_string(shifts.size()) + " placement(s) is free " +
-                   "and reachable for " + std::to_string(reachable_grasps) +
-                   " reachable grasp(s) (" + std::to_string(screen.blocked()) +
-                   " blocked by u_xi; " + place_tally.summary() + ")";
+    plan.failure = "none of " + std::to_string(places.shifts.size()) + " placement(s) x " +
+                   std::to_string(places.yaws.size()) + " yaw(s) is free and reachable for " +
+                   std::to_string(reachable_grasps) + " reachable grasp(s) (" +
+                   std::to_string(screen.blocked()) + " blocked by u_xi; " + place_tally.summary() +
+                   ")";
   return plan;
 }
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "core/error.h"
 #include "core/runtime.h"
@@ -434,6 +435,61 @@ TEST(PandaExecutor, UnreachablePlacementIsNoIkAndChangesNothing) {
   EXPECT_LT(ex.robot().base.translation().y(), -table.half_y());
 }
 
+// A 4 x 6 cm box, taken across its 4 cm (the 6 cm with the fingers is wider than the stroke), to
+// go between two posts 7 cm apart along x: at the pick's yaw the 2 cm fingers would come down
+// onto the posts, turned by a quarter turn they stand clear in y and the box's 6 cm fits
+// between them. Kept at the pick's yaw the move has no placement (no ik); allowed to turn, the
+// box goes down turned, at its goal.
+sim::SceneSpec box_between_posts() {
+  sim::SceneSpec s;
+  s.shapes.push_back(sim::make_shape(sim::ShapeFamily::kBox, {0.035, 0.05, 0.08},
+                                     Eigen::Vector3f(0.85f, 0.15f, 0.1f)));
+  for (int k = 0; k < 2; ++k)
+    s.shapes.push_back(sim::make_shape(sim::ShapeFamily::kBox, {0.03, 0.03, 0.075},
+                                       Eigen::Vector3f(0.1f, 0.3f, 0.85f)));
+  const double post = 0.04 + 0.015;  // the posts' near faces 3.5 cm from the goal
+  s.initial = {{-0.15, 0.05, 0.0}, {0.15 - post, -0.05, 0.0}, {0.15 + post, -0.05, 0.0}};
+  s.target = s.initial;
+  s.target[0] = {0.15, -0.05, 0.0};
+  return s;
+}
+
+TEST(PandaExecutor, TurnsTheHeldObjectWhereItsFingersWouldLandOnANeighbour) {
+  for (const bool turn : {false, true}) {
+    SCOPED_TRACE(turn ? "place_yaws_deg [0, 90]" : "place_yaws_deg [0]");
+    Staged s(box_between_posts());
+    ASSERT_GE(s.node, 0);
+    PandaExecutorParams p;
+    if (turn) p.place_yaws = {0.0, std::numbers::pi / 2};
+    test::GeometricCollision net(0.005f);
+    PandaExecutor ex(p, &net);
+    Rng rng(5);
+    const Decision d = s.decision();
+    const Eigen::Isometry3d before = s.world.pose(1);
+    const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+    if (!turn) {
+      EXPECT_EQ(r.mode, FailureMode::kNoIk) << r.failure;
+      EXPECT_NE(r.failure.find("without a straight segment"), std::string::npos) << r.failure;
+      EXPECT_TRUE(same_pose(s.world.pose(1), before));
+      continue;
+    }
+    ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+    const Eigen::Vector3d at = s.world.pose(1).translation();
+    const sim::PlanarPose& goal = s.scene.target[0];
+    EXPECT_LT(std::hypot(at.x() - goal.x, at.y() - goal.y), 0.01) << at.transpose();
+    // A quarter turn (a box's quarter turn looks the same, so only its frame tells).
+    const Eigen::Vector3d x_axis = s.world.pose(1).linear().col(0);
+    EXPECT_LT(std::abs(x_axis.x()), 0.1) << x_axis.transpose();
+    EXPECT_TRUE(s.world.colliding_with(1).empty());
+    for (int id = 2; id <= 3; ++id)
+      EXPECT_LT((s.world.pose(id).translation() -
+                 s.scene.initial[static_cast<std::size_t>(id - 1)].isometry().translation())
+                    .norm(),
+                1e-9)
+          << "post " << id;
+  }
+}
+
 // Robot-aware planning's view of the same cases (plan/panda_feasibility.h): it agrees with what
 // the executor then does. The box the executor grasps and places is graspable and its planned
 // move feasible (not with the neighbour imagined at the goal); the 12 cm box it cannot grasp is
@@ -602,6 +658,27 @@ TEST(PandaExecutor, ConfigKeys) {
   }
   EXPECT_THROW(PandaExecutorParams::from_config(Config::parse("lift_height: -1\n", "p.yaml")),
                Error);
+}
+
+TEST(PandaExecutor, PlaceYawsAreDegreesInOrder) {
+  EXPECT_EQ(PandaExecutorParams::from_config(Config()).place_yaws, std::vector<double>{0.0});
+  const PandaExecutorParams p =
+      PandaExecutorParams::from_config(Config::parse("place_yaws_deg: [0, 45, -90]\n", "p.yaml"));
+  ASSERT_EQ(p.place_yaws.size(), 3u);
+  EXPECT_DOUBLE_EQ(p.place_yaws[1], std::numbers::pi / 4);
+  EXPECT_DOUBLE_EQ(p.place_yaws[2], -std::numbers::pi / 2);
+  for (const std::string yaml : {"place_yaws_deg: []\n", "place_yaws_deg: [0, 200]\n"}) {
+    try {
+      PandaExecutorParams::from_config(Config::parse(yaml, "p.yaml"));
+      ADD_FAILURE() << "no error for " << yaml;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("p.yaml: place_yaws_deg"), std::string::npos)
+          << e.what();
+    }
+  }
+  PandaExecutorParams q;
+  q.place_yaws.clear();
+  EXPECT_THROW(q.validate(), Error);
 }
 
 // The ik and grasp subsections are read by their structs' own readers, whose ranges are their
