@@ -5,12 +5,15 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <string>
 
 #include "core/error.h"
+#include "core/field_check.h"
 #include "sim/bullet_util.h"
 
 namespace nerp::sim {
@@ -369,82 +372,235 @@ bool World::on_table(int id, double inset) const {
   return true;
 }
 
+namespace {
+
+// A Bullet dynamics world of a World's table and objects, every object fixed but `moving`,
+// which is dynamic (mass kg, its parts shifted so that the body's origin is an approximate
+// centre of mass: bound-volume weighted part centres; Bullet takes the origin as that). The
+// compounds borrow the World's part shapes. Used for a settle and for a physical grip.
+class DynamicScene {
+ public:
+  DynamicScene(const TableSpec& t, std::map<int, Object>& objects, int moving, double mass)
+      : dispatcher_(&config_), dyn_(&dispatcher_, &broadphase_, &solver_, &config_) {
+    dyn_.setGravity(btVector3(0, 0, -9.81));
+    table_shape_ = std::make_unique<btBoxShape>(
+        btVector3(btScalar(t.half_x()), btScalar(t.half_y()), btScalar(t.thickness / 2)));
+    table_shape_->setMargin(kMargin);
+    add_static(table_shape_.get(), btTransform(btQuaternion::getIdentity(),
+                                               btVector3(0, 0, btScalar(-t.thickness / 2))));
+    for (auto& [other, ob] : objects) {
+      if (other == moving) continue;
+      auto c = std::make_unique<btCompoundShape>();
+      for (std::size_t i = 0; i < ob.parts.size(); ++i)
+        c->addChildShape(bt(ob.shape.parts[i].pose), ob.parts[i].get());
+      add_static(c.get(), bt(ob.pose));
+      shapes_.push_back(std::move(c));
+    }
+    const Object& o = objects.at(moving);
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (const ConvexPart& p : o.shape.parts) {
+      const auto [lo, hi] = p.local_bounds();
+      const double v = (hi - lo).prod();
+      com += v * (p.pose * ((lo + hi) / 2));
+      total += v;
+    }
+    shift_ = Eigen::Translation3d(com / total);
+    for (std::size_t i = 0; i < o.parts.size(); ++i)
+      moving_shape_.addChildShape(bt(shift_.inverse() * o.shape.parts[i].pose), o.parts[i].get());
+    btVector3 inertia;
+    moving_shape_.calculateLocalInertia(btScalar(mass), inertia);
+    body_ = std::make_unique<btRigidBody>(btScalar(mass), nullptr, &moving_shape_, inertia);
+    body_->setWorldTransform(bt(o.pose * shift_));
+    body_->setFriction(0.8f);
+    body_->setRollingFriction(0.01f);
+    body_->setDamping(0.05f, 0.2f);
+    dyn_.addRigidBody(body_.get());
+  }
+  ~DynamicScene() {
+    for (int i = dyn_.getNumConstraints() - 1; i >= 0; --i)
+      dyn_.removeConstraint(dyn_.getConstraint(i));
+    for (int i = dyn_.getNumCollisionObjects() - 1; i >= 0; --i)
+      dyn_.removeCollisionObject(dyn_.getCollisionObjectArray()[i]);
+  }
+  DynamicScene(const DynamicScene&) = delete;
+  DynamicScene& operator=(const DynamicScene&) = delete;
+
+  btDiscreteDynamicsWorld& dynamics() { return dyn_; }
+  btRigidBody& body() { return *body_; }
+  // The moving object's pose (its World frame, not the centre of mass's).
+  Eigen::Isometry3d pose() const { return eig(body_->getWorldTransform()) * shift_.inverse(); }
+  void set_pose(const Eigen::Isometry3d& pose) { body_->setWorldTransform(bt(pose * shift_)); }
+  void step(double dt) { dyn_.stepSimulation(btScalar(dt), 1, btScalar(dt)); }
+  bool at_rest() const {
+    return body_->getLinearVelocity().length() < 2e-3f &&
+           body_->getAngularVelocity().length() < 2e-2f;
+  }
+
+ private:
+  void add_static(btCollisionShape* shape, const btTransform& pose) {
+    auto body = std::make_unique<btRigidBody>(0, nullptr, shape);
+    body->setWorldTransform(pose);
+    body->setFriction(0.8f);
+    dyn_.addRigidBody(body.get());
+    statics_.push_back(std::move(body));
+  }
+
+  btDefaultCollisionConfiguration config_;
+  btCollisionDispatcher dispatcher_;
+  btDbvtBroadphase broadphase_;
+  btSequentialImpulseConstraintSolver solver_;
+  btDiscreteDynamicsWorld dyn_;
+  std::unique_ptr<btBoxShape> table_shape_;
+  std::vector<std::unique_ptr<btCompoundShape>> shapes_;
+  std::vector<std::unique_ptr<btRigidBody>> statics_;
+  btCompoundShape moving_shape_;
+  Eigen::Isometry3d shift_ = Eigen::Isometry3d::Identity();
+  std::unique_ptr<btRigidBody> body_;
+};
+
+}  // namespace
+
+void GripParams::validate(const std::string& prefix) const {
+  require_in_range(prefix, "force", force, 0.0, 1e4);
+  require_in_range(prefix, "friction", friction, 0.0, 10.0);
+  require_in_range(prefix, "mass", mass, 1e-3, 100.0);
+  require_in_range(prefix, "close_seconds", close_seconds, 0.0, 10.0);
+  require_in_range(prefix, "time_step", time_step, 1e-4, 0.1);
+}
+
+// The grip's bodies are declared before the scene so that they outlive it: the scene's
+// destructor takes them out of its dynamics world.
+struct Grip::Impl {
+  GripParams p;
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+  btSphereShape palm_shape{btScalar(1e-3)};
+  btBoxShape finger_shape{btVector3(0, 0, 0)};
+  std::unique_ptr<btRigidBody> palm;
+  std::array<std::unique_ptr<btRigidBody>, 2> fingers;
+  std::array<std::unique_ptr<btSliderConstraint>, 2> sliders;
+  std::unique_ptr<DynamicScene> scene;
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+
+  Impl(const TableSpec& table, std::map<int, Object>& objects, int id, const Eigen::Isometry3d& at,
+       double opening, const Eigen::Vector3d& finger_half, const GripParams& params)
+      : p(params), half(finger_half), finger_shape(bt(finger_half)), tcp(at) {
+    scene = std::make_unique<DynamicScene>(table, objects, id, p.mass);
+    btDiscreteDynamicsWorld& dyn = scene->dynamics();
+    dyn.getSolverInfo().m_numIterations = 50;  // a squeezed object between two motors is stiff
+    scene->body().setActivationState(DISABLE_DEACTIVATION);
+    // The palm: a kinematic body without contacts that carries the sliders.
+    palm = std::make_unique<btRigidBody>(0, nullptr, &palm_shape);
+    palm->setCollisionFlags(palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT |
+                            btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    palm->setActivationState(DISABLE_DEACTIVATION);
+    // Set as the interpolation pose too: a kinematic body's velocity is the step's change of it.
+    palm->setWorldTransform(bt(tcp));
+    palm->setInterpolationWorldTransform(bt(tcp));
+    dyn.addRigidBody(palm.get());
+    // Each finger slides along the TCP's y (a slider's axis is its frames' x: turn z by 90 deg;
+    // its position the finger centre's y, half a finger above the tip), and its motor closes it
+    // with at most `force`.
+    const btScalar finger_mass = 0.05f;
+    btVector3 inertia;
+    finger_shape.setMargin(kMargin);
+    finger_shape.calculateLocalInertia(finger_mass, inertia);
+    const Eigen::Isometry3d axis_y{
+        Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())};
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? -1 : 1;
+      const double y = sign * (opening / 2 + half.y());
+      const Eigen::Isometry3d in_tcp{Eigen::Translation3d(0, y, -half.z())};
+      btRigidBody::btRigidBodyConstructionInfo info(finger_mass, nullptr, &finger_shape, inertia);
+      info.m_friction = btScalar(p.friction / kObjectFriction);  // Bullet multiplies frictions
+      fingers[side] = std::make_unique<btRigidBody>(info);
+      btRigidBody& f = *fingers[side];
+      f.setFlags(f.getFlags() | BT_DISABLE_WORLD_GRAVITY);
+      f.setActivationState(DISABLE_DEACTIVATION);
+      f.setWorldTransform(bt(tcp * in_tcp));
+      f.setInterpolationWorldTransform(bt(tcp * in_tcp));
+      dyn.addRigidBody(&f);
+      sliders[side] = std::make_unique<btSliderConstraint>(
+          *palm, f, bt(Eigen::Translation3d(0, 0, -half.z()) * axis_y), bt(axis_y), true);
+      btSliderConstraint& s = *sliders[side];
+      s.setLowerLinLimit(btScalar(std::min(y, sign * half.y())));
+      s.setUpperLinLimit(btScalar(std::max(y, sign * half.y())));
+      s.setLowerAngLimit(0);
+      s.setUpperAngLimit(0);
+      s.setPoweredLinMotor(true);
+      s.setTargetLinMotorVelocity(btScalar(-sign * kCloseSpeed));
+      s.setMaxLinMotorForce(btScalar(p.force));
+      dyn.addConstraint(&s, true);
+    }
+    const int steps = static_cast<int>(std::ceil(p.close_seconds / p.time_step));
+    for (int i = 0; i < steps; ++i) scene->step(p.time_step);
+  }
+  ~Impl() { scene.reset(); }
+
+  // The slider offset of finger `side` along the TCP's y.
+  double finger_y(int side) const {
+    return (bt(tcp).inverse() * fingers[side]->getWorldTransform().getOrigin()).y();
+  }
+
+  static constexpr double kObjectFriction = 0.8;  // DynamicScene's moving body
+  static constexpr double kCloseSpeed = 0.1;      // m/s, each finger's motor
+};
+
+Grip::Grip(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Grip::~Grip() = default;
+
+Eigen::Isometry3d Grip::move(const Eigen::Isometry3d& to, double seconds) {
+  Impl& m = *impl_;
+  NERP_CHECK(seconds >= 0, "Grip::move: expected seconds >= 0");
+  const Eigen::Isometry3d from = m.tcp;
+  const Eigen::Quaterniond q0(from.linear()), q1(to.linear());
+  const int steps = std::max(1, static_cast<int>(std::ceil(seconds / m.p.time_step)));
+  for (int i = 1; i <= steps; ++i) {
+    const double a = static_cast<double>(i) / steps;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = q0.slerp(a, q1).toRotationMatrix();
+    t.translation() = (1 - a) * from.translation() + a * to.translation();
+    m.palm->setWorldTransform(bt(t));
+    m.scene->step(seconds / steps);
+  }
+  m.tcp = to;
+  return object_pose();
+}
+
+Eigen::Isometry3d Grip::object_pose() const {
+  return impl_->scene->pose();
+}
+
+double Grip::gap() const {
+  return impl_->finger_y(1) - impl_->finger_y(0) - 2 * impl_->half.y();
+}
+
+std::unique_ptr<Grip> World::grip(int id, const Eigen::Isometry3d& tcp, double opening,
+                                  const Eigen::Vector3d& finger_half,
+                                  const GripParams& params) const {
+  impl_->get(id);
+  params.validate();
+  NERP_CHECK(opening > 0 && (finger_half.array() > 0).all(),
+             "World::grip: expected opening > 0 and positive finger half extents");
+  return std::unique_ptr<Grip>(new Grip(std::make_unique<Grip::Impl>(
+      impl_->table, impl_->objects, id, tcp, opening, finger_half, params)));
+}
+
 Eigen::Isometry3d World::settle(int id, const SettleParams& sp) {
   Object& o = impl_->get(id);
   NERP_CHECK(sp.time_step > 0 && sp.max_time > 0 && sp.drop_height >= 0,
              "World::settle: expected time_step > 0, max_time > 0, drop_height >= 0");
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld dyn(&dispatcher, &broadphase, &solver, &config);
-  dyn.setGravity(btVector3(0, 0, -9.81));
-
-  const TableSpec& t = impl_->table;
-  btBoxShape table_shape(
-      btVector3(btScalar(t.half_x()), btScalar(t.half_y()), btScalar(t.thickness / 2)));
-  table_shape.setMargin(kMargin);
-  btRigidBody table_body(0, nullptr, &table_shape);
-  table_body.setWorldTransform(
-      btTransform(btQuaternion::getIdentity(), btVector3(0, 0, btScalar(-t.thickness / 2))));
-  table_body.setFriction(0.8f);
-  dyn.addRigidBody(&table_body);
-
-  // The other objects, fixed. Compounds borrow the world's part shapes.
-  std::vector<std::unique_ptr<btCompoundShape>> compounds;
-  std::vector<std::unique_ptr<btRigidBody>> statics;
-  for (auto& [other, ob] : impl_->objects) {
-    if (other == id) continue;
-    auto c = std::make_unique<btCompoundShape>();
-    for (std::size_t i = 0; i < ob.parts.size(); ++i)
-      c->addChildShape(bt(ob.shape.parts[i].pose), ob.parts[i].get());
-    auto body = std::make_unique<btRigidBody>(0, nullptr, c.get());
-    body->setWorldTransform(bt(ob.pose));
-    body->setFriction(0.8f);
-    dyn.addRigidBody(body.get());
-    compounds.push_back(std::move(c));
-    statics.push_back(std::move(body));
-  }
-
-  // Bullet takes a body's origin as its centre of mass: shift the parts by an approximate one
-  // (bound-volume weighted part centres), and undo the shift when reading the pose back.
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  double total = 0;
-  for (const ConvexPart& p : o.shape.parts) {
-    const auto [lo, hi] = p.local_bounds();
-    const double v = (hi - lo).prod();
-    com += v * (p.pose * ((lo + hi) / 2));
-    total += v;
-  }
-  com /= total;
-  const Eigen::Isometry3d shift{Eigen::Translation3d(com)};
-  btCompoundShape moving;
-  for (std::size_t i = 0; i < o.parts.size(); ++i)
-    moving.addChildShape(bt(shift.inverse() * o.shape.parts[i].pose), o.parts[i].get());
-  const btScalar mass = 0.2f;
-  btVector3 inertia;
-  moving.calculateLocalInertia(mass, inertia);
-  btRigidBody body(mass, nullptr, &moving, inertia);
+  DynamicScene scene(impl_->table, impl_->objects, id, 0.2);
   Eigen::Isometry3d start = o.pose;
   start.translation().z() += sp.drop_height;
-  body.setWorldTransform(bt(start * shift));
-  body.setFriction(0.8f);
-  body.setRollingFriction(0.01f);
-  body.setDamping(0.05f, 0.2f);
-  dyn.addRigidBody(&body);
-
+  scene.set_pose(start);
   const int steps = static_cast<int>(std::ceil(sp.max_time / sp.time_step));
   int still = 0;
   for (int s = 0; s < steps && still < 30; ++s) {
-    dyn.stepSimulation(btScalar(sp.time_step), 1, btScalar(sp.time_step));
-    const bool at_rest =
-        body.getLinearVelocity().length() < 2e-3f && body.getAngularVelocity().length() < 2e-2f;
-    still = at_rest ? still + 1 : 0;
+    scene.step(sp.time_step);
+    still = scene.at_rest() ? still + 1 : 0;
   }
-  const Eigen::Isometry3d final_pose = eig(body.getWorldTransform()) * shift.inverse();
-  dyn.removeRigidBody(&body);
-  for (auto& b : statics) dyn.removeRigidBody(b.get());
-  dyn.removeRigidBody(&table_body);
+  const Eigen::Isometry3d final_pose = scene.pose();
   set_pose(id, final_pose);
   return final_pose;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -23,6 +24,41 @@ struct SettleParams {
   double drop_height = 0.03;  // metres above the resting height the object is released from
   double max_time = 2.0;      // simulated seconds before giving up on coming to rest
   double time_step = 1.0 / 240;
+};
+
+// A physical grasp's settings (World::grip). The rigid alternative, moving the object with the
+// hand, needs none.
+struct GripParams {
+  double force = 70;      // N, each finger's largest closing force (the Franka Hand's, continuous)
+  double friction = 0.8;  // finger-object friction coefficient
+  double mass = 0.2;      // kg, the held object's (as settle's)
+  double close_seconds = 0.25;  // the fingers close this long before the hand moves
+  double time_step = 1.0 / 240;
+  // Throws nerp::Error naming prefix + the field out of its range.
+  void validate(const std::string& prefix = "grip.") const;
+};
+
+// One object held physically (World::grip): two finger boxes that slide along the TCP's y axis,
+// each pushed towards the other by a motor of at most GripParams::force, hold it by friction
+// while the hand moves; the object is dynamic (gravity, the fingers, the table), every other
+// object fixed where it stood when the grip began. The object can slip and fall out.
+class Grip {
+ public:
+  ~Grip();
+  Grip(const Grip&) = delete;
+  Grip& operator=(const Grip&) = delete;
+  // Moves the TCP (table frame; z along the approach, y the fingers' axis) from its last pose to
+  // `tcp` in `seconds` (the pose interpolated at every time step) and returns the object's pose.
+  // The World is not changed: the caller sets the object's pose.
+  Eigen::Isometry3d move(const Eigen::Isometry3d& tcp, double seconds);
+  Eigen::Isometry3d object_pose() const;
+  double gap() const;  // metres between the fingers' inner faces
+
+ private:
+  friend class World;
+  struct Impl;
+  explicit Grip(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
 };
 
 class World {
@@ -75,6 +111,14 @@ class World {
   // fixed), simulates until it rests or max_time passes, then freezes it at the final pose.
   // Returns that pose; the object may have tipped over.
   Eigen::Isometry3d settle(int id, const SettleParams& params = {});
+
+  // Begins a physical grasp of object `id`: two fingers (boxes of half extents finger_half,
+  // their tips at the TCP, inner faces `opening` apart across the TCP's y axis) close on it for
+  // params.close_seconds with the hand at `tcp`.
+  //   requires: the World outlives the grip, and no object is added or removed meanwhile.
+  // Throws nerp::Error for an unknown id or invalid params.
+  std::unique_ptr<Grip> grip(int id, const Eigen::Isometry3d& tcp, double opening,
+                             const Eigen::Vector3d& finger_half, const GripParams& params) const;
 
  private:
   struct Impl;

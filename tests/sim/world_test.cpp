@@ -3,11 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include "core/error.h"
 
 namespace nerp::sim {
 namespace {
+
+bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.matrix() - b.matrix()).norm() < 1e-12;
+}
 
 Shape cube(double side) {
   return make_shape(ShapeFamily::kBox, {side, side, side});
@@ -136,6 +142,74 @@ TEST(World, SettleOnAnotherObject) {
   const int b = w.add(cube(0.04), above);
   const Eigen::Isometry3d p = w.settle(b);
   EXPECT_NEAR(p.translation().z(), 0.1, 3e-3);  // on top of the big cube
+}
+
+// A top-down hand pose over (x, y) at height z, closing across the table's x (as
+// plan::GraspCandidate::tcp_pose: z down, y the fingers' axis).
+Eigen::Isometry3d tcp_across_x(double x, double y, double z) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear().col(0) = Eigen::Vector3d(0, 1, 0);
+  t.linear().col(1) = Eigen::Vector3d(1, 0, 0);
+  t.linear().col(2) = Eigen::Vector3d(0, 0, -1);
+  t.translation() = Eigen::Vector3d(x, y, z);
+  return t;
+}
+
+// A 4 x 6 x 8 cm box gripped across its 4 cm with a 5 cm opening, lifted 15 cm in 1 s in 20
+// moves; returns the box's offset from where it would be had it moved with the hand.
+double lift_slip(const GripParams& p, double* gap = nullptr, Eigen::Isometry3d* end = nullptr) {
+  World w(TableSpec{});
+  const int a = w.add(make_shape(ShapeFamily::kBox, {0.04, 0.06, 0.08}), PlanarPose{0.1, 0, 0});
+  const Eigen::Isometry3d start = w.pose(a);
+  Eigen::Isometry3d tcp = tcp_across_x(0.1, 0, 0.04);
+  const std::unique_ptr<Grip> g = w.grip(a, tcp, 0.05, Eigen::Vector3d(0.01, 0.01, 0.025), p);
+  if (gap) *gap = g->gap();
+  for (int i = 0; i < 20; ++i) {
+    tcp.translation().z() += 0.15 / 20;
+    g->move(tcp, 0.05);
+  }
+  if (end) *end = g->object_pose();
+  EXPECT_TRUE(same_pose(w.pose(a), start)) << "the grip changed the World";
+  return (g->object_pose().translation() - (start.translation() + Eigen::Vector3d(0, 0, 0.15)))
+      .norm();
+}
+
+TEST(World, GripClosesOnTheObjectAndLiftsItByFriction) {
+  double gap = 0;
+  Eigen::Isometry3d end;
+  const double slip = lift_slip(GripParams{}, &gap, &end);
+  EXPECT_NEAR(gap, 0.04, 2e-3);  // the fingers stopped at the box's faces
+  EXPECT_LT(slip, 5e-3);
+  EXPECT_GT(end.linear()(2, 2), 0.99);  // still upright
+  // The same grip again, the same bytes.
+  Eigen::Isometry3d again;
+  lift_slip(GripParams{}, nullptr, &again);
+  EXPECT_EQ(end.matrix(), again.matrix());
+}
+
+TEST(World, AWeakGripLetsTheObjectFall) {
+  GripParams weak;
+  weak.force = 0.5;  // 2 x 0.5 N x 0.8 = 0.8 N of friction against 0.2 kg x 9.81 = 1.96 N
+  EXPECT_GT(lift_slip(weak), 0.1);
+  GripParams slippery;
+  slippery.friction = 0.001;
+  EXPECT_GT(lift_slip(slippery), 0.1);
+}
+
+TEST(World, GripParamsAreChecked) {
+  World w(TableSpec{});
+  const int a = w.add(cube(0.04), PlanarPose{});
+  GripParams p;
+  p.force = -1;
+  try {
+    w.grip(a, tcp_across_x(0, 0, 0.02), 0.05, Eigen::Vector3d(0.01, 0.01, 0.025), p);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("grip.force"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(w.grip(a + 1, tcp_across_x(0, 0, 0.02), 0.05, Eigen::Vector3d(0.01, 0.01, 0.025),
+                      GripParams{}),
+               Error);
 }
 
 TEST(World, BadTableIsRejected) {
