@@ -8,13 +8,14 @@ namespace nerp::plan {
 namespace {
 
 // The one table of each enum's names (plan/outcome.h: a file format, never renamed).
-constexpr std::array<std::pair<FailureMode, std::string_view>, 9> kFailureModes{{
+constexpr std::array<std::pair<FailureMode, std::string_view>, 10> kFailureModes{{
     {FailureMode::kNone, ""},
     {FailureMode::kNoGrasp, "no grasp"},
     {FailureMode::kNoIk, "no ik"},
     {FailureMode::kCollision, "collision"},
     {FailureMode::kTimeout, "timeout"},
     {FailureMode::kPlacement, "placement"},
+    {FailureMode::kDrop, "drop"},
     {FailureMode::kNoAction, "no action"},
     {FailureMode::kNoObject, "no object"},
     {FailureMode::kOther, "other"},

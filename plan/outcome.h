@@ -19,6 +19,7 @@ enum class FailureMode {
   kCollision,  // "collision": the arm touched the scene or the held object hit another (Panda)
   kTimeout,    // "timeout": MPPI did not reach a waypoint in max_control_steps (Panda)
   kPlacement,  // "placement": came to rest interpenetrating, on another object or off the table
+  kDrop,       // "drop": the held object slipped from the fingers (Panda, physical grasp)
   kNoAction,   // "no action": the policy found no move (the episode runner)
   kNoObject,   // "no object": no scene object under the chosen node (the episode runner)
   kOther,      // "other": a failed execution whose executor gave no mode (the runner's count)

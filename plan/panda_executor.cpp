@@ -95,7 +95,15 @@ class PickAndPlace {
       return failed(FailureMode::kCollision, why);
     motion_.opening = std::max(0.0, std::min(grasp_.grasp.object_width, sim::kPandaMaxOpening));
     motion_.held = id_;
-    motion_.held_in_tcp = motion_.kinematics().tcp(motion_.q()).inverse() * world_.pose(id_);
+    const Eigen::Isometry3d tcp = motion_.kinematics().tcp(motion_.q());
+    if (p_.physical_grasp) {
+      // The fingers close from the grasp's opening; the object settles between them.
+      motion_.grip =
+          world_.grip(id_, tcp, grasp_.grasp.opening, sim::kPandaFingerSize / 2, p_.grip);
+      world_.set_pose(id_, motion_.grip->object_pose());
+      motion_.opening = std::clamp(motion_.grip->gap(), 0.0, sim::kPandaMaxOpening);
+    }
+    motion_.held_in_tcp = tcp.inverse() * world_.pose(id_);
     motion_.last_free_held = world_.pose(id_);
     motion_.held_rest_low = world_.bounds(id_).first.z();
     motion_.record();
@@ -119,6 +127,7 @@ class PickAndPlace {
   // the object came to rest.
   ExecutionResult release() {
     motion_.held = 0;
+    motion_.grip.reset();
     motion_.opening = grasp_.grasp.opening;
     world_.settle(id_,
                   sim::SettleParams{p_.settle_drop, panda::kSettleSeconds, panda::kSettleStep});
@@ -147,6 +156,8 @@ class PickAndPlace {
   // A failure while holding: the object drops from its last contact-free pose.
   ExecutionResult drop(FailureMode mode, const std::string& why) {
     if (!motion_.held) return failed(mode, why);
+    motion_.grip.reset();
+    if (motion_.slipped) mode = FailureMode::kDrop;
     world_.set_pose(id_, motion_.last_free_held);
     motion_.held = 0;
     motion_.opening = grasp_.grasp.opening;

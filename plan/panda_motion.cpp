@@ -155,8 +155,15 @@ std::string PandaMotion::apply(const PandaJoints& q) {
   q_ = q;
   Eigen::Isometry3d held_pose = Eigen::Isometry3d::Identity();
   if (held) {
-    held_pose = kin_.tcp(q) * held_in_tcp;
+    const Eigen::Isometry3d in_hand = kin_.tcp(q) * held_in_tcp;
+    held_pose = grip ? grip->move(kin_.tcp(q), p_.mppi.dt) : in_hand;
     world_.set_pose(held, held_pose);
+    const double slip = (held_pose.translation() - in_hand.translation()).norm();
+    if (grip && slip > p_.max_slip) {
+      record();
+      slipped = true;
+      return "the object slipped from the fingers (" + mm(slip) + " in the hand)";
+    }
   }
   record();
   if (const std::optional<sim::PandaDistance> d = contact(q, opening, held))

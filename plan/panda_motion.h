@@ -7,6 +7,7 @@
 // Random streams: IK restarts and MPPI noise draw from the execute's stream, u_ξ's input
 // subsamples from the stream handed to mppi_to's cost.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,11 @@ class PandaMotion {
   // The held object's lowest bound where it rested when grasped: World::bounds of a compound or
   // curved shape reach a little below its true lowest point, so lower than this is the table.
   double held_rest_low = 0;
+  // The physical grasp while one holds the object (PandaExecutorParams::physical_grasp): apply
+  // then moves the object by the simulated fingers instead of rigidly with the hand, and sets
+  // slipped when it moved more than max_slip in the hand.
+  std::unique_ptr<sim::Grip> grip;
+  bool slipped = false;
 
   // Signed distance of the arm at q to the world (exclude_id left out, the table included).
   sim::PandaDistance arm_distance(const sim::PandaJoints& q, double open, int exclude_id,
@@ -104,8 +110,9 @@ class PandaMotion {
   std::vector<sim::PandaJoints> line(const sim::PandaJoints& start, const Eigen::Isometry3d& from,
                                      const Eigen::Isometry3d& to, double open, int exclude_id);
 
-  // Applies a new joint state: moves the held object with the hand, records a frame, and checks
-  // the true world. Returns a failure message ("" when nothing touched).
+  // Applies a new joint state: moves the held object with the hand (or by the grip, over one
+  // control step of mppi.dt seconds), records a frame, and checks the true world. Returns a
+  // failure message ("" when nothing touched or slipped).
   std::string apply(const sim::PandaJoints& q);
   void record();  // a frame of the current state, when record_frames
   // Joint interpolation from the current state to target at the velocity limits, every step

@@ -54,6 +54,7 @@ const NumericField kFields[] = {
     {"line_step", &P::line_step, 1e-4, 0.1},
     {"settle_drop", &P::settle_drop, 0.0, 0.5},
     {"max_rest_height", &P::max_rest_height, 0.0, 1.0},
+    {"max_slip", &P::max_slip, 1e-4, 1.0},
 };
 constexpr double kMaxBaseOffset = 2.0;  // metres beside the table
 constexpr double kMaxBaseCoord = 10.0;  // metres from the table's centre
@@ -103,6 +104,8 @@ PandaExecutorParams PandaExecutorParams::from_config(const Config& s) {
   p.place_yaws.clear();
   for (const double y : yaws_deg) p.place_yaws.push_back(y * kDeg);
   p.record_frames = s.get_bool("record_frames", p.record_frames);
+  p.physical_grasp = s.get_bool("physical_grasp", p.physical_grasp);
+  p.grip = sim::GripParams::from_config(s.section("grip"), p.grip);
   return p;
 }
 
@@ -118,6 +121,7 @@ void PandaExecutorParams::validate(const std::string& prefix) const {
   mppi.validate(sim::kPandaDof);
   for (const NumericField& f : kFields)
     require_in_range(prefix, f.key, value_of(*this, f), f.lo, f.hi);
+  grip.validate(prefix + "grip.");
   NERP_CHECK(!place_yaws.empty(), prefix + "place_yaws_deg: expected at least one yaw");
   for (const double y : place_yaws)
     require_in_range(prefix, "place_yaws_deg", y / kDeg, -kMaxPlaceYawDeg, kMaxPlaceYawDeg);

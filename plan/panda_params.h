@@ -10,6 +10,7 @@
 #include "sim/panda_ik.h"
 #include "sim/panda_kinematics.h"
 #include "sim/table.h"
+#include "sim/world.h"
 
 namespace nerp::plan {
 
@@ -43,6 +44,12 @@ struct PandaExecutorParams {
   // object keeps the pick's yaw.
   std::vector<double> place_yaws{0.0};
   bool record_frames = false;  // keep the joint trajectory of every execute (pictures)
+  // The grasp: rigid (false; the held object moves with the hand) or physical (sim::World::grip:
+  // force-limited fingers, friction, the object dynamic; it can slip, "drop"). Config keys
+  // physical_grasp and grip.* (sim::GripParams::from_config).
+  bool physical_grasp = false;
+  sim::GripParams grip;
+  double max_slip = 0.02;  // metres the held object may move in the hand before it is dropped
   // MPPI task cost per rollout state (plan/panda_segment_cost.h): goal_weight * ||q - q*||^2,
   // clearance_weight * (arm_clearance - d)^2 while the arm is within arm_clearance of the scene,
   // contact_cost per state in contact (arm, or held object below the table top), net_cost per
@@ -64,8 +71,8 @@ struct PandaExecutorParams {
   // The base pose execute() uses on `table`: robot as given, or beside the table.
   sim::PandaConfig robot_for(const sim::TableSpec& table) const;
 
-  // Keys as the fields plus place_yaws_deg, robot.{base_x, base_y, base_yaw_deg, base_offset},
-  // and the sections
+  // Keys as the fields plus place_yaws_deg, physical_grasp, grip.*, robot.{base_x, base_y,
+  // base_yaw_deg, base_offset}, and the sections
   // ik.* (sim::IkOptions::from_config), grasp.* (GraspParams::from_config), mppi.*
   // (MppiParams::from_config). Throws nerp::Error naming the file and key.
   // Ranges are those of from_config (one table in panda_params.cpp); the executor's

@@ -461,6 +461,17 @@ class DynamicScene {
 
 }  // namespace
 
+GripParams GripParams::from_config(const Config& s, const GripParams& defaults) {
+  GripParams p = defaults;
+  p.force = s.get_double("force", p.force);
+  p.friction = s.get_double("friction", p.friction);
+  p.mass = s.get_double("mass", p.mass);
+  p.close_seconds = s.get_double("close_seconds", p.close_seconds);
+  p.time_step = s.get_double("time_step", p.time_step);
+  p.validate(s.file() + ": " + (s.path().empty() ? "" : s.path() + "."));
+  return p;
+}
+
 void GripParams::validate(const std::string& prefix) const {
   require_in_range(prefix, "force", force, 0.0, 1e4);
   require_in_range(prefix, "friction", friction, 0.0, 10.0);

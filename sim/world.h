@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/config.h"
 #include "sim/shape.h"
 #include "sim/table.h"
 
@@ -34,6 +35,8 @@ struct GripParams {
   double mass = 0.2;      // kg, the held object's (as settle's)
   double close_seconds = 0.25;  // the fingers close this long before the hand moves
   double time_step = 1.0 / 240;
+  // Keys as the fields; an absent key keeps its value in `defaults`. The ranges are validate()'s.
+  static GripParams from_config(const Config& section, const GripParams& defaults);
   // Throws nerp::Error naming prefix + the field out of its range.
   void validate(const std::string& prefix = "grip.") const;
 };

@@ -18,6 +18,7 @@ TEST(Outcome, FailureModesHaveTheirFileNamesAndReadBack) {
       {FailureMode::kCollision, "collision"},
       {FailureMode::kTimeout, "timeout"},
       {FailureMode::kPlacement, "placement"},
+      {FailureMode::kDrop, "drop"},
       {FailureMode::kNoAction, "no action"},
       {FailureMode::kNoObject, "no object"},
       {FailureMode::kOther, "other"},
@@ -29,7 +30,7 @@ TEST(Outcome, FailureModesHaveTheirFileNamesAndReadBack) {
     seen.insert(name);
   }
   EXPECT_EQ(seen.size(), std::size(names));
-  EXPECT_EQ(failure_mode_from("drop"), std::nullopt);  // documented once, never produced
+  EXPECT_EQ(failure_mode_from("slip"), std::nullopt);
   EXPECT_EQ(failure_mode_from("No grasp"), std::nullopt);
 }
 

@@ -148,6 +148,40 @@ TEST(PandaExecutor, GraspsAndPlacesABoxAtTheGoal) {
   expect_no_contact(ex, s.scene, s.world.pose(1));
 }
 
+// The physical grasp (sim::World::grip): the box of the test above goes to its goal held by
+// friction; with a grip too weak to hold its weight it slips out on the lift, a "drop", and the
+// world is left valid (the box on the table, clear of the others).
+TEST(PandaExecutor, PhysicalGraspCarriesTheBoxAndAWeakGripDropsIt) {
+  for (const double force : {70.0, 0.5}) {
+    SCOPED_TRACE("grip.force " + std::to_string(force));
+    Staged s(box_and_neighbour());
+    ASSERT_GE(s.node, 0);
+    test::GeometricCollision net(0.01f);
+    PandaExecutorParams p;
+    p.physical_grasp = true;
+    p.grip.force = force;
+    p.record_frames = true;
+    PandaExecutor ex(p, &net);
+    Rng rng(3);
+    const Decision d = s.decision();
+    const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+    if (force < 1) {
+      EXPECT_FALSE(r.ok);
+      EXPECT_EQ(r.mode, FailureMode::kDrop) << r.failure;
+      EXPECT_NE(r.failure.find("slipped"), std::string::npos) << r.failure;
+    } else {
+      ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+      // Closing fingers centre the box on the TCP, so the grasp's centring error (the partial
+      // cloud's extent midpoint) adds to the planned move's: 1.5 cm, not the rigid hand's 1 cm.
+      const Eigen::Vector3d at = s.world.pose(1).translation();
+      const sim::PlanarPose& goal = s.scene.target[0];
+      EXPECT_LT(std::hypot(at.x() - goal.x, at.y() - goal.y), 0.015) << at.transpose();
+    }
+    EXPECT_TRUE(s.world.colliding_with(1).empty());
+    EXPECT_TRUE(s.world.on_table(1));
+  }
+}
+
 TEST(PandaExecutor, GraspsABowlWiderThanTheGripperByItsRim) {
   // 10 cm across: no grasp across it fits the 8 cm stroke, one across its 5 mm wall does.
   sim::SceneSpec scene = box_and_neighbour();
@@ -662,6 +696,17 @@ TEST(PandaExecutor, ConfigKeys) {
 
 TEST(PandaExecutor, PlaceYawsAreDegreesInOrder) {
   EXPECT_EQ(PandaExecutorParams::from_config(Config()).place_yaws, std::vector<double>{0.0});
+  const PandaExecutorParams physical = PandaExecutorParams::from_config(
+      Config::parse("physical_grasp: true\ngrip: {force: 20, friction: 0.5}\n", "p.yaml"));
+  EXPECT_TRUE(physical.physical_grasp);
+  EXPECT_DOUBLE_EQ(physical.grip.force, 20);
+  EXPECT_DOUBLE_EQ(physical.grip.friction, 0.5);
+  try {
+    PandaExecutorParams::from_config(Config::parse("grip: {friction: -1}\n", "p.yaml"));
+    ADD_FAILURE() << "no error for a negative friction";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("p.yaml: grip.friction"), std::string::npos) << e.what();
+  }
   const PandaExecutorParams p =
       PandaExecutorParams::from_config(Config::parse("place_yaws_deg: [0, 45, -90]\n", "p.yaml"));
   ASSERT_EQ(p.place_yaws.size(), 3u);
