@@ -14,7 +14,7 @@ namespace {
 constexpr double kCell = 0.005;                            // metres
 constexpr double kYawCell = 2.5 * std::numbers::pi / 180;  // radians
 // The grasps of a node that are tried: the best candidates, each also turned by pi (the
-// executor tries up to panda::kMaxGraspPlans reachable ones).
+// executor tries up to panda.max_grasp_plans reachable ones).
 constexpr std::size_t kGraspsTried = 3;
 
 Eigen::Isometry3d shifted(const Eigen::Isometry3d& pose, const Vec3& shift, double dz = 0) {

@@ -43,6 +43,7 @@ const NumericField kFields[] = {
     {"collision_threshold", &P::collision_threshold, 0.0, 1.0},
     {"collision_margin", &P::collision_margin, 0.0, 1.0},
     {"max_placements", &P::max_placements, 1, 4096},
+    {"max_grasp_plans", &P::max_grasp_plans, 1, 256},
     {"goal_weight", &P::goal_weight, 0.0, 1e9},
     {"clearance_weight", &P::clearance_weight, 0.0, 1e12},
     {"contact_cost", &P::contact_cost, 0.0, 1e12},

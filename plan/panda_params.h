@@ -39,6 +39,9 @@ struct PandaExecutorParams {
   double collision_threshold = 0.5;  // u_ξ probability above which the held object collides
   double collision_margin = 0.02;    // bounding spheres farther apart skip the net
   int max_placements = 8;            // placement points tried, lowest cost first
+  // Reachable grasps (each candidate and its half turn count apart) tried for the placements
+  // before the executor gives up with "no ik": each costs IK for every placement point.
+  int max_grasp_plans = 3;
   // Radians the held object may turn about the vertical at the place, tried in this order at
   // each placement point (plan/panda_plans.h Placements); config key place_yaws_deg. {0}: the
   // object keeps the pick's yaw.

@@ -165,7 +165,7 @@ MotionPlan plan_motion(PandaMotion& motion, const GraspResult& grasps, const Pla
   Tally grasp_tally, place_tally;
   for (const GraspCandidate& g : grasps.candidates)
     for (const Eigen::Isometry3d& tcp : {g.tcp_pose(), flipped(g.tcp_pose())}) {
-      if (reachable_grasps >= kMaxGraspPlans) break;
+      if (reachable_grasps >= p.max_grasp_plans) break;
       std::optional<GraspPlan> gp = try_grasp(motion, g, tcp, p, motion.q(), id, grasp_tally);
       if (!gp) continue;
       ++reachable_grasps;

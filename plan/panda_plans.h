@@ -101,7 +101,7 @@ struct MotionPlan {
 };
 
 // Grasp candidates in rank order, each also turned by pi; for each grasp with a reachable,
-// contact-free approach and lift (at most kMaxGraspPlans of them), the shifts in order and at
+// contact-free approach and lift (at most p.max_grasp_plans of them), the shifts in order and at
 // each shift the yaws in order, the placements that the screen finds free and whose pre-place
 // and descent are reachable with the hand keeping its grip. The first such pair wins. id: the
 // object's World id (its contact with the fingers is not a collision once held).

@@ -19,9 +19,6 @@ inline constexpr double kReach = 0.95;
 // limit term pushes away from limits within MppiParams::limit_margin, 0.05 by default).
 inline constexpr double kGoodLimitMargin = 0.2;
 inline constexpr double kMinLimitMargin = 0.06;
-// Reachable grasps tried for a placement before the executor gives up with "no ik": each costs
-// IK restarts for every placement point.
-inline constexpr int kMaxGraspPlans = 3;
 // Metres kept between an object's top and the hand's capsules when the fingers reach into it.
 inline constexpr double kHandClearance = 0.003;
 // Physics of a release or a drop: seconds of settling at 240 Hz.

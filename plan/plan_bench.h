@@ -1,7 +1,8 @@
 #pragma once
 // `nerp bench plan` as a library function: the planning time per NeRP decision (perception
 // included) and its split (perception, encoder, proposals, collision net, goal net), timed over
-// whole teleport episodes on generated scenes of each object count, or on a dataset's problems.
+// whole episodes (the executor given: teleport or the Panda) on generated scenes of each object
+// count, or on a dataset's problems.
 // tools/cli/bench_plan.cpp loads the models and prints the table.
 #include <cstdint>
 #include <vector>

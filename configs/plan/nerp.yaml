@@ -133,6 +133,9 @@ panda:                       # the executor `panda` (plan/panda_executor.h): gra
   collision_threshold: 0.5   # u_xi probability above which the held object collides
   collision_margin: 0.02     # bounding spheres farther apart skip the net
   max_placements: 8          # placement points (Algorithm 1 lines 34-38) tried, cheapest first
+  # place_yaws_deg: [0]      # turns of the held object tried in order at each placement point
+  # physical_grasp: false    # true: force-limited fingers hold the object by friction, a slip
+                             # is a "drop" (grip.force 70 N, grip.friction 0.8; docs/design.md §9)
   mppi:                      # plan/mppi.h; `nerp bench mppi` times a control step at these
     samples: 64              # K
     horizon: 16              # T

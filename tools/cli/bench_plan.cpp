@@ -10,6 +10,7 @@
 #include "core/runtime.h"
 #include "core/stats.h"
 #include "plan/nerp_planner.h"
+#include "plan/panda_executor.h"
 #include "plan/plan_bench.h"
 #include "plan/plan_settings.h"
 #include "sim/dataset_reader.h"
@@ -44,17 +45,23 @@ void run_bench(const Args& a) {
       st.planner.collision_points);
   plan::NerpPlanner planner(st.planner, models->planner_model(), models->collision_model());
   plan::TeleportExecutor teleport(st.teleport);
+  // executor=panda: the Panda's feasibility (planner.robot_aware) is then part of every decision.
+  std::unique_ptr<plan::PandaExecutor> panda;
+  if (st.executor == "panda")
+    panda = std::make_unique<plan::PandaExecutor>(st.panda, models->collision_model());
+  plan::Executor& executor = panda ? static_cast<plan::Executor&>(*panda) : teleport;
   std::unique_ptr<sim::DatasetReader> data;
   if (!a.data.empty()) {
     data = std::make_unique<sim::DatasetReader>(a.data);
     NERP_CHECK(data->size() > 0, a.data + ": the dataset holds no problems");
   }
-  std::printf("%s: bench plan, %s, %d thread(s), %d decisions per size, %s\n",
-              version_string().c_str(), planner.name().c_str(), runtime_threads(), a.decisions,
+  std::printf("%s: bench plan, %s, executor %s, %d thread(s), %d decisions per size, %s\n",
+              version_string().c_str(), planner.name().c_str(), executor.name().c_str(),
+              runtime_threads(), a.decisions,
               data ? ("problems of " + a.data).c_str() : "generated scenes");
   std::printf("  %s\n  GEMM peak %s\n", st.planner.summary().c_str(), peak.describe().c_str());
   const std::vector<plan::PlanBenchRow> rows =
-      plan::bench_plan(st, planner, teleport, a.objects, a.decisions, data.get(), a.quiet);
+      plan::bench_plan(st, planner, executor, a.objects, a.decisions, data.get(), a.quiet);
   std::string radii;
   for (const double t : st.episode.thresholds)
     radii += (radii.empty() ? "" : "/") + std::to_string(static_cast<int>(std::lround(1000 * t)));
@@ -105,8 +112,10 @@ void register_bench_plan(CLI::App& bench) {
       "plan",
       "Planning time per NeRP decision (median, with perception) and its split into perception, "
       "encoder, proposals, collision net and goal net, on generated scenes of each --objects "
-      "count (or the problems of --data), running whole episodes with the teleport executor. "
-      "Also prints this machine's GEMM peak.");
+      "count (or the problems of --data), running whole episodes with the config's executor "
+      "(teleport; executor=panda moves every object with the simulated Panda, and with "
+      "planner.robot_aware its feasibility tests are timed inside each decision). Also prints "
+      "this machine's GEMM peak.");
   c->add_option("--model", a->model, "Core-model run folder")->required();
   c->add_option("--collision", a->collision, "Collision-net run folder");
   c->add_option("--objects", a->objects, "Object counts (2..8)")
