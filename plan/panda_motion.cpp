@@ -158,7 +158,10 @@ std::string PandaMotion::apply(const PandaJoints& q) {
     const Eigen::Isometry3d in_hand = kin_.tcp(q) * held_in_tcp;
     held_pose = grip ? grip->move(kin_.tcp(q), p_.mppi.dt) : in_hand;
     world_.set_pose(held, held_pose);
-    const double slip = (held_pose.translation() - in_hand.translation()).norm();
+    // Slip where the fingers hold it (the TCP's point of the object), not at the object's
+    // origin, which a turn about the fingers' axis moves too.
+    const Eigen::Vector3d grasped = held_in_tcp.inverse().translation();
+    const double slip = (held_pose * grasped - in_hand * grasped).norm();
     if (grip && slip > p_.max_slip) {
       record();
       slipped = true;

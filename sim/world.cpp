@@ -500,6 +500,7 @@ struct Grip::Impl {
     btDiscreteDynamicsWorld& dyn = scene->dynamics();
     dyn.getSolverInfo().m_numIterations = 50;  // a squeezed object between two motors is stiff
     scene->body().setActivationState(DISABLE_DEACTIVATION);
+    scene->body().setSpinningFriction(1);
     // The palm: a kinematic body without contacts that carries the sliders.
     palm = std::make_unique<btRigidBody>(0, nullptr, &palm_shape);
     palm->setCollisionFlags(palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT |
@@ -524,6 +525,12 @@ struct Grip::Impl {
       const Eigen::Isometry3d in_tcp{Eigen::Translation3d(0, y, -half.z())};
       btRigidBody::btRigidBodyConstructionInfo info(finger_mass, nullptr, &finger_shape, inertia);
       info.m_friction = btScalar(p.friction / kObjectFriction);  // Bullet multiplies frictions
+      // A pad's torsional friction about the contact normal (the closing axis), about friction
+      // x force x 2/3 of the pad's half width: without it two point contacts leave the object
+      // free to swing about the line between them. Bullet applies it only where the rolling
+      // friction is not zero, and multiplies the two bodies' values (the object's is 1).
+      info.m_spinningFriction = btScalar(p.friction * 2.0 / 3.0 * half.x());
+      info.m_rollingFriction = btScalar(1e-3);
       fingers[side] = std::make_unique<btRigidBody>(info);
       btRigidBody& f = *fingers[side];
       f.setFlags(f.getFlags() | BT_DISABLE_WORLD_GRAVITY);

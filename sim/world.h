@@ -34,7 +34,9 @@ struct GripParams {
   double friction = 0.8;  // finger-object friction coefficient
   double mass = 0.2;      // kg, the held object's (as settle's)
   double close_seconds = 0.25;  // the fingers close this long before the hand moves
-  double time_step = 1.0 / 240;
+  // Seconds per physics step: at 1/240 s (settle's) objects squeezed between the fingers crept
+  // out of them in most carries of a validation problem, at 1/1000 s in few.
+  double time_step = 1.0 / 1000;
   // Keys as the fields; an absent key keeps its value in `defaults`. The ranges are validate()'s.
   static GripParams from_config(const Config& section, const GripParams& defaults);
   // Throws nerp::Error naming prefix + the field out of its range.
