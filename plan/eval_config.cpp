@@ -229,6 +229,17 @@ EvalConfig EvalConfig::load(const std::string& path, const std::vector<std::stri
   }
   // Like `executor`: only read when used or given, so older configs' fingerprints hold.
   if (panda) c.panda = PandaExecutorParams::from_config(root.section("panda"));
+  for (MethodSpec& m : all) {
+    if (m.executor != "panda") continue;
+    const Config spec = root.section("methods").section(m.name);
+    if (spec.has("panda_overrides"))
+      m.panda_overrides = spec.get_string_list("panda_overrides", {});
+    m.panda = m.panda_overrides.empty()
+                  ? c.panda
+                  : read_with_overrides(root, "panda", m.panda_overrides,
+                                        where(path, "methods." + m.name + ".panda_overrides"),
+                                        PandaExecutorParams::from_config);
+  }
   const std::vector<std::string> only = root.get_string_list("only", {});
   for (const std::string& o : only) {
     std::string known;

@@ -87,6 +87,10 @@ struct MethodSpec {
   // Who carries the decisions out: "teleport" or "panda" (the Panda with grasps and MPPI; it
   // checks the held object with this method's collision model, `collision`).
   std::string executor = "teleport";
+  // panda: the shared panda section with this method's panda_overrides (e.g.
+  // ["physical_grasp=true"] for a row with the physical grasp), read only when given.
+  PandaExecutorParams panda;
+  std::vector<std::string> panda_overrides;
 };
 
 struct EvalConfig {

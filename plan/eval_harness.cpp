@@ -259,7 +259,7 @@ std::unique_ptr<MethodInstance> instantiate(const MethodSpec& m) {
 
 std::unique_ptr<Executor> make_executor(const EvalConfig& c, const MethodSpec& m,
                                         const MethodInstance& instance) {
-  if (m.executor == "panda") return std::make_unique<PandaExecutor>(c.panda, instance.collision());
+  if (m.executor == "panda") return std::make_unique<PandaExecutor>(m.panda, instance.collision());
   NERP_CHECK(m.executor == "teleport",
              c.file + ": methods." + m.name + ".executor: unknown executor '" + m.executor + "'");
   return std::make_unique<TeleportExecutor>(c.teleport);

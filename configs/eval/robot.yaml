@@ -43,6 +43,13 @@ methods:
     executor: panda
     model: models/default/core
     collision: models/default/collision
+  panda_physical:
+    label: NeRP (ours), Panda, physical grasp, budget 2|K|
+    policy: nerp
+    executor: panda
+    model: models/default/core
+    collision: models/default/collision
+    panda_overrides: [physical_grasp=true]   # force-limited fingers, friction; a slip is a drop
   teleport_k1:
     label: NeRP (ours), teleport, budget |K| + 1
     policy: nerp

@@ -50,6 +50,24 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
     EXPECT_EQ(m.episode.horizon, std::string(name).ends_with("_k1") ? HorizonMode::kObjectsPlusOne
                                                                     : HorizonMode::kTwiceObjects)
         << name;
+    EXPECT_FALSE(m.panda.physical_grasp) << name;
+  }
+  // The physical grasp's row: the Panda at 2|K| with panda_overrides of its own, which reach no
+  // other row.
+  const MethodSpec& physical = method(c, "panda_physical");
+  EXPECT_EQ(physical.executor, "panda");
+  EXPECT_TRUE(physical.panda.physical_grasp);
+  EXPECT_DOUBLE_EQ(physical.panda.base_offset, 0.30);
+  EXPECT_EQ(physical.episode.horizon, HorizonMode::kTwiceObjects);
+  EXPECT_FALSE(c.panda.physical_grasp);
+  try {
+    EvalConfig::load(config_file("robot"),
+                     {"methods.panda_physical.panda_overrides=[grip.forse=1]"});
+    ADD_FAILURE() << "no error for an unknown key in panda_overrides";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("methods.panda_physical.panda_overrides"),
+              std::string::npos)
+        << e.what();
   }
 }
 
