@@ -75,3 +75,7 @@ panda:
     base_offset: 0.30        # the 0.60 x 0.45 m table of these sets: 0.15 / 0.20 / 0.25 / 0.30 m
                              # left 59 / 81 / 75 / 49 "no ik" on the workspace set (0.15: 20 problems);
                              # sort set with grasp: 0.20 solved 55 (47 no ik), 0.30 57 (16)
+  place_yaws_deg: [0, 20, -20, 40, -40]  # the held object may turn at the place, so that its fingers
+                             # clear the goal's neighbours: "no ik" 54 -> 8 (workspace), 16 -> 4 (sort),
+                             # solved 46 -> 46, 57 -> 56 ([0, +-45, +-90]: no ik 4 / 3, solved 40 / 53:
+                             # the translation-only view registration misjudges turned objects)

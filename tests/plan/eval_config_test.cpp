@@ -51,6 +51,9 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
                                                                     : HorizonMode::kTwiceObjects)
         << name;
     EXPECT_FALSE(m.panda.physical_grasp) << name;
+    if (panda) {
+      EXPECT_EQ(m.panda.place_yaws.size(), 5u) << name;  // turns at the place
+    }
   }
   // The physical grasp's row: the Panda at 2|K| with panda_overrides of its own, which reach no
   // other row.
@@ -58,6 +61,7 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
   EXPECT_EQ(physical.executor, "panda");
   EXPECT_TRUE(physical.panda.physical_grasp);
   EXPECT_DOUBLE_EQ(physical.panda.base_offset, 0.30);
+  EXPECT_EQ(physical.panda.place_yaws, method(c, "panda").panda.place_yaws);
   EXPECT_EQ(physical.episode.horizon, HorizonMode::kTwiceObjects);
   EXPECT_FALSE(c.panda.physical_grasp);
   try {
