@@ -380,6 +380,8 @@ namespace {
 // compounds borrow the World's part shapes. Used for a settle and for a physical grip.
 class DynamicScene {
  public:
+  static constexpr btScalar kFriction = 0.8f;  // every body's, the moving object's included
+
   DynamicScene(const TableSpec& t, std::map<int, Object>& objects, int moving, double mass)
       : dispatcher_(&config_), dyn_(&dispatcher_, &broadphase_, &solver_, &config_) {
     dyn_.setGravity(btVector3(0, 0, -9.81));
@@ -412,7 +414,7 @@ class DynamicScene {
     moving_shape_.calculateLocalInertia(btScalar(mass), inertia);
     body_ = std::make_unique<btRigidBody>(btScalar(mass), nullptr, &moving_shape_, inertia);
     body_->setWorldTransform(bt(o.pose * shift_));
-    body_->setFriction(0.8f);
+    body_->setFriction(kFriction);
     body_->setRollingFriction(0.01f);
     body_->setDamping(0.05f, 0.2f);
     dyn_.addRigidBody(body_.get());
@@ -441,7 +443,7 @@ class DynamicScene {
   void add_static(btCollisionShape* shape, const btTransform& pose) {
     auto body = std::make_unique<btRigidBody>(0, nullptr, shape);
     body->setWorldTransform(pose);
-    body->setFriction(0.8f);
+    body->setFriction(kFriction);
     dyn_.addRigidBody(body.get());
     statics_.push_back(std::move(body));
   }
@@ -486,7 +488,8 @@ struct Grip::Impl {
   GripParams p;
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
   btSphereShape palm_shape{btScalar(1e-3)};
-  btBoxShape finger_shape{btVector3(0, 0, 0)};
+  btBoxShape finger_shape;
+  btVector3 finger_inertia{0, 0, 0};
   std::unique_ptr<btRigidBody> palm;
   std::array<std::unique_ptr<btRigidBody>, 2> fingers;
   std::array<std::unique_ptr<btSliderConstraint>, 2> sliders;
@@ -510,57 +513,58 @@ struct Grip::Impl {
     palm->setWorldTransform(bt(tcp));
     palm->setInterpolationWorldTransform(bt(tcp));
     dyn.addRigidBody(palm.get());
-    // Each finger slides along the TCP's y (a slider's axis is its frames' x: turn z by 90 deg;
-    // its position the finger centre's y, half a finger above the tip), and its motor closes it
-    // with at most `force`.
-    const btScalar finger_mass = 0.05f;
-    btVector3 inertia;
     finger_shape.setMargin(kMargin);
-    finger_shape.calculateLocalInertia(finger_mass, inertia);
-    const Eigen::Isometry3d axis_y{
-        Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())};
-    for (int side = 0; side < 2; ++side) {
-      const double sign = side == 0 ? -1 : 1;
-      const double y = sign * (opening / 2 + half.y());
-      const Eigen::Isometry3d in_tcp{Eigen::Translation3d(0, y, -half.z())};
-      btRigidBody::btRigidBodyConstructionInfo info(finger_mass, nullptr, &finger_shape, inertia);
-      info.m_friction = btScalar(p.friction / kObjectFriction);  // Bullet multiplies frictions
-      // A pad's torsional friction about the contact normal (the closing axis), about friction
-      // x force x 2/3 of the pad's half width: without it two point contacts leave the object
-      // free to swing about the line between them. Bullet applies it only where the rolling
-      // friction is not zero, and multiplies the two bodies' values (the object's is 1).
-      info.m_spinningFriction = btScalar(p.friction * 2.0 / 3.0 * half.x());
-      info.m_rollingFriction = btScalar(1e-3);
-      fingers[side] = std::make_unique<btRigidBody>(info);
-      btRigidBody& f = *fingers[side];
-      f.setFlags(f.getFlags() | BT_DISABLE_WORLD_GRAVITY);
-      f.setActivationState(DISABLE_DEACTIVATION);
-      f.setWorldTransform(bt(tcp * in_tcp));
-      f.setInterpolationWorldTransform(bt(tcp * in_tcp));
-      dyn.addRigidBody(&f);
-      sliders[side] = std::make_unique<btSliderConstraint>(
-          *palm, f, bt(Eigen::Translation3d(0, 0, -half.z()) * axis_y), bt(axis_y), true);
-      btSliderConstraint& s = *sliders[side];
-      s.setLowerLinLimit(btScalar(std::min(y, sign * half.y())));
-      s.setUpperLinLimit(btScalar(std::max(y, sign * half.y())));
-      s.setLowerAngLimit(0);
-      s.setUpperAngLimit(0);
-      s.setPoweredLinMotor(true);
-      s.setTargetLinMotorVelocity(btScalar(-sign * kCloseSpeed));
-      s.setMaxLinMotorForce(btScalar(p.force));
-      dyn.addConstraint(&s, true);
-    }
+    finger_shape.calculateLocalInertia(kFingerMass, finger_inertia);
+    for (int side = 0; side < 2; ++side) add_finger(side, opening);
     const int steps = static_cast<int>(std::ceil(p.close_seconds / p.time_step));
     for (int i = 0; i < steps; ++i) scene->step(p.time_step);
   }
   ~Impl() { scene.reset(); }
+
+  // Finger `side` (0: on the TCP's -y) slides along the TCP's y (a slider's axis is its frames'
+  // x: turn z by 90 deg; its position is the finger centre's y, half a finger above the tip),
+  // and its motor closes it with at most `force`.
+  void add_finger(int side, double opening) {
+    const Eigen::Isometry3d axis_y{
+        Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())};
+    const double sign = side == 0 ? -1 : 1;
+    const double y = sign * (opening / 2 + half.y());
+    const Eigen::Isometry3d in_tcp{Eigen::Translation3d(0, y, -half.z())};
+    btRigidBody::btRigidBodyConstructionInfo info(kFingerMass, nullptr, &finger_shape,
+                                                  finger_inertia);
+    info.m_friction = btScalar(p.friction / DynamicScene::kFriction);  // Bullet multiplies them
+    // A pad's torsional friction about the contact normal (the closing axis), about friction
+    // x force x 2/3 of the pad's half width: without it two point contacts leave the object
+    // free to swing about the line between them. Bullet applies it only where the rolling
+    // friction is not zero, and multiplies the two bodies' values (the object's is 1).
+    info.m_spinningFriction = btScalar(p.friction * 2.0 / 3.0 * half.x());
+    info.m_rollingFriction = btScalar(1e-3);
+    fingers[side] = std::make_unique<btRigidBody>(info);
+    btRigidBody& f = *fingers[side];
+    f.setFlags(f.getFlags() | BT_DISABLE_WORLD_GRAVITY);
+    f.setActivationState(DISABLE_DEACTIVATION);
+    f.setWorldTransform(bt(tcp * in_tcp));
+    f.setInterpolationWorldTransform(bt(tcp * in_tcp));
+    scene->dynamics().addRigidBody(&f);
+    sliders[side] = std::make_unique<btSliderConstraint>(
+        *palm, f, bt(Eigen::Translation3d(0, 0, -half.z()) * axis_y), bt(axis_y), true);
+    btSliderConstraint& s = *sliders[side];
+    s.setLowerLinLimit(btScalar(std::min(y, sign * half.y())));
+    s.setUpperLinLimit(btScalar(std::max(y, sign * half.y())));
+    s.setLowerAngLimit(0);
+    s.setUpperAngLimit(0);
+    s.setPoweredLinMotor(true);
+    s.setTargetLinMotorVelocity(btScalar(-sign * kCloseSpeed));
+    s.setMaxLinMotorForce(btScalar(p.force));
+    scene->dynamics().addConstraint(&s, true);
+  }
 
   // The slider offset of finger `side` along the TCP's y.
   double finger_y(int side) const {
     return (bt(tcp).inverse() * fingers[side]->getWorldTransform().getOrigin()).y();
   }
 
-  static constexpr double kObjectFriction = 0.8;  // DynamicScene's moving body
+  static constexpr btScalar kFingerMass = 0.05f;  // kg
   static constexpr double kCloseSpeed = 0.1;      // m/s, each finger's motor
 };
 
