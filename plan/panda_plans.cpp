@@ -131,6 +131,7 @@ PlacementScreen::PlacementScreen(const Mat& object_cloud, const std::vector<Othe
       points_(points),
       rng_(rng),
       net_pairs_(net_pairs),
+      sphere_(bounding_sphere(to_columns(object_cloud))),
       free_at_(placements.shifts.size() * placements.yaws.size(), -1) {}
 
 bool PlacementScreen::free(std::size_t shift, std::size_t yaw) {
@@ -140,7 +141,7 @@ bool PlacementScreen::free(std::size_t shift, std::size_t yaw) {
   if (!model_) return true;
   const Eigen::Isometry3d motion = placements_.motion(shift, yaw);
   const Eigen::Matrix3Xd moved = motion * to_columns(thinned(object_cloud_, points_, rng_));
-  Sphere ms = bounding_sphere(to_columns(object_cloud_));
+  Sphere ms = sphere_;
   ms.centre = motion * ms.centre;
   std::vector<CloudPair> pairs;
   for (const OtherCloud& o : others_)

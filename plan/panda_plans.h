@@ -90,6 +90,7 @@ class PlacementScreen {
   int points_;
   Rng& rng_;
   std::int64_t& net_pairs_;
+  Sphere sphere_;             // the object cloud's, before any placement moves it
   std::vector<int> free_at_;  // [shift * yaws + yaw]: -1 not scored, 0 colliding, 1 free
 };
 

@@ -519,7 +519,6 @@ struct Grip::Impl {
     const int steps = static_cast<int>(std::ceil(p.close_seconds / p.time_step));
     for (int i = 0; i < steps; ++i) scene->step(p.time_step);
   }
-  ~Impl() { scene.reset(); }
 
   // Finger `side` (0: on the TCP's -y) slides along the TCP's y (a slider's axis is its frames'
   // x: turn z by 90 deg; its position is the finger centre's y, half a finger above the tip),
