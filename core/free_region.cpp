@@ -1,5 +1,6 @@
 #include "core/free_region.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -40,6 +41,12 @@ void circle_side(const Disc& c, const Side& s, std::vector<V2>& out) {
   }
 }
 
+void check_discs(const std::vector<Disc>& keep_out, const std::string& who) {
+  for (const Disc& d : keep_out)
+    NERP_CHECK(d.centre.allFinite() && std::isfinite(d.radius) && d.radius >= 0,
+               who + ": a keep-out disc has radius " + std::to_string(d.radius));
+}
+
 }  // namespace
 
 bool FreeRegion::contains(const V2& p, double tol) const {
@@ -49,12 +56,48 @@ bool FreeRegion::contains(const V2& p, double tol) const {
   return true;
 }
 
+double FreeRegion::clearance(const V2& p) const {
+  double c = std::min((p - lo).minCoeff(), (hi - p).minCoeff());
+  for (const Disc& d : keep_out) c = std::min(c, (p - d.centre).norm() - d.radius);
+  return c;
+}
+
+std::optional<V2> FreeRegion::widest(double step) const {
+  NERP_CHECK(std::isfinite(step) && step > 0,
+             "FreeRegion::widest: step must be > 0, got " + std::to_string(step));
+  NERP_CHECK(
+      lo.allFinite() && hi.allFinite() && (lo.array() <= hi.array()).all() &&
+          ((hi - lo).array() <= 1e4 * step).all(),
+      "FreeRegion::widest: the box must be finite with lo <= hi and at most 1e4 steps a side");
+  check_discs(keep_out, "FreeRegion::widest");
+  std::optional<V2> best;
+  double best_c = -std::numeric_limits<double>::infinity();
+  // Points lo + step * (i, j), i along x first, up to and including hi's side.
+  const auto scan = [&](const V2& from, const V2& to, double h) {
+    const int nx = static_cast<int>(std::floor((to.x() - from.x()) / h + 1e-9));
+    const int ny = static_cast<int>(std::floor((to.y() - from.y()) / h + 1e-9));
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        const V2 p = from + h * V2(i, j);
+        const double c = clearance(p);
+        if (c >= 0 && c > best_c) {
+          best = p;
+          best_c = c;
+        }
+      }
+  };
+  scan(lo, hi, step);
+  if (!best) return best;
+  const V2 around = *best;
+  scan((around.array() - step).max(lo.array()).matrix(),
+       (around.array() + step).min(hi.array()).matrix(), step / 8);
+  return best;
+}
+
 std::optional<V2> FreeRegion::nearest(const V2& q) const {
   NERP_CHECK(lo.allFinite() && hi.allFinite() && q.allFinite() && (lo.array() <= hi.array()).all(),
              "FreeRegion::nearest: the box and the query must be finite with lo <= hi");
-  for (const Disc& d : keep_out)
-    NERP_CHECK(d.centre.allFinite() && std::isfinite(d.radius) && d.radius >= 0,
-               "FreeRegion::nearest: a keep-out disc has radius " + std::to_string(d.radius));
+  check_discs(keep_out, "FreeRegion::nearest");
   if (contains(q)) return q;
   const Side sides[4] = {{0, lo.x()}, {0, hi.x()}, {1, lo.y()}, {1, hi.y()}};
   std::vector<V2> candidates{

@@ -28,6 +28,20 @@ struct FreeRegion {
   //             nearest point is q itself, a projection onto one circle or box side, or a
   //             vertex where two of those boundaries meet; all of them are tried).
   std::optional<Eigen::Vector2d> nearest(const Eigen::Vector2d& q) const;
+
+  // How far p is inside the region: the smallest of its distances to the box's sides and to
+  // the keep-out circles (negative outside). 1-Lipschitz in p.
+  double clearance(const Eigen::Vector2d& p) const;
+
+  // The point of the region farthest inside it (the centre of the largest circle that fits):
+  // the best of a grid of spacing `step` over the box, refined by a grid of step / 8 around it.
+  //   requires: as nearest; step > 0 and the box at most 1e4 steps a side.
+  //   ensures:  nullopt iff no point of either grid lies in the region; otherwise w = *widest(step)
+  //             satisfies contains(w) and clearance(w) >= max over the region of clearance
+  //             - step / sqrt(2) (clearance is 1-Lipschitz and every point of the box is within
+  //             step / sqrt(2) of the coarse grid). Ties go to the first point in row order, so
+  //             the result is a deterministic function of the region.
+  std::optional<Eigen::Vector2d> widest(double step) const;
 };
 
 }  // namespace nerp

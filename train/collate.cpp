@@ -69,6 +69,17 @@ CoreBatch collate(const std::vector<const CoreSample*>& samples,
     for (const CoreSample* s : samples)
       b.targets.storage_free.push_back(storage_region(*s, options));
   }
+  if (options.target == StorageTarget::kWidestFree) {
+    options.validate();
+    for (Index i = 0; i < g; ++i) {
+      const CoreSample& s = *samples[i];
+      if (s.goal > 0.5f) continue;
+      const auto spot = storage_region(s, options).widest(kWidestStep);
+      if (!spot) continue;  // no free spot at all: the expert's label stays
+      const Eigen::Vector2d from(s.nodes(s.selected, 0), s.nodes(s.selected, 1));
+      b.targets.delta.row(i).head(2) = (*spot - from).transpose().cast<float>();
+    }
+  }
   return b;
 }
 

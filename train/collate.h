@@ -27,7 +27,13 @@ Mat model_input(const CoreBatch& batch, const nn::NerpNetConfig& config);
 // which is usually on another object. kNearestFree scores a storage proposal by its distance to
 // the set instead: the target is the free spot nearest to where the proposal lands, so any free
 // spot costs nothing and a proposal is pulled out of the nearest footprint it overlaps.
-enum class StorageTarget { kExpert, kNearestFree };
+// kWidestFree makes the label a function of the scene: the free spot farthest from every other
+// footprint and the edge (FreeRegion::widest), so the mean that eq. 6 learns is itself free and
+// a dropout proposal a few centimetres off it is still clear.
+enum class StorageTarget { kExpert, kNearestFree, kWidestFree };
+
+// Grid spacing of kWidestFree's search (metres; the spot is within step / sqrt(2) of the widest).
+inline constexpr double kWidestStep = 0.01;
 
 struct StorageTargetOptions {
   StorageTarget target = StorageTarget::kExpert;  // kExpert: the paper's label
@@ -45,7 +51,8 @@ FreeRegion storage_region(const CoreSample& s, const StorageTargetOptions& optio
 
 // requires: samples non-empty, each with nodes (n >= 1, 6) and selected in [0, n).
 // With options.target == kNearestFree, targets.storage_free gets one region per graph (used
-// for the storage moves only).
+// for the storage moves only); with kWidestFree, each storage move's δ̄ (x, y) is moved to its
+// region's widest spot (the label stays where the region is empty).
 CoreBatch collate(const std::vector<const CoreSample*>& samples,
                   const StorageTargetOptions& options = {});
 

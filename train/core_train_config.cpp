@@ -20,9 +20,11 @@ CoreTrainConfig CoreTrainConfig::from(const Config& cfg) {
   gn.scale = d.get_double("goal_negative_scale", gn.scale, 1e-6, 10.0);
   gn.positive_radius = d.get_double("goal_positive_radius", gn.positive_radius, 0.0, 10.0);
   StorageTargetOptions& st = c.storage;
-  st.target = d.get_string("storage_target", "expert", {"expert", "nearest_free"}) == "expert"
-                  ? StorageTarget::kExpert
-                  : StorageTarget::kNearestFree;
+  const std::string target =
+      d.get_string("storage_target", "expert", {"expert", "nearest_free", "widest_free"});
+  st.target = target == "expert"         ? StorageTarget::kExpert
+              : target == "nearest_free" ? StorageTarget::kNearestFree
+                                         : StorageTarget::kWidestFree;
   st.gap = d.get_double("storage_gap", st.gap, 0.0, 1.0);
   st.edge_margin = d.get_double("storage_edge_margin", st.edge_margin, 0.0, 1.0);
   c.samples.alignment = parse_sample_alignment(

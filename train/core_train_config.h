@@ -31,8 +31,8 @@ struct CoreTrainConfig {
   // data.goal_positive_radius); drawn afresh at every step from Rng(seed).split("goal_negatives")
   // .split(step), so a resumed run draws the same ones.
   GoalNegativeOptions goal_negatives;
-  // Storage moves' δ target (data.storage_target: expert | nearest_free, data.storage_gap,
-  // data.storage_edge_margin).
+  // Storage moves' δ target (data.storage_target: expert | nearest_free | widest_free,
+  // data.storage_gap, data.storage_edge_margin).
   StorageTargetOptions storage;
 
   // Reads the sections model, optim, train, data of `cfg`. Throws nerp::Error naming the file

@@ -1,4 +1,4 @@
-// FreeRegion::nearest against a brute-force search of a fine grid over the box.
+// FreeRegion::nearest and ::widest against brute-force searches of a fine grid over the box.
 #include "core/free_region.h"
 
 #include <gtest/gtest.h>
@@ -81,6 +81,44 @@ TEST(FreeRegion, MatchesBruteForceOnRandomScenes) {
   }
 }
 
+TEST(FreeRegion, TheWidestPointOfAnEmptyBoxIsItsCentreAndOneDiscPushesItToTheFarCorner) {
+  FreeRegion r = box(0.4, 0.2);
+  const V2 c = *r.widest(0.01);
+  EXPECT_NEAR(c.y(), 0.0, 1e-9);  // any x in [-0.2, 0.2] has clearance 0.2
+  EXPECT_NEAR(r.clearance(c), 0.2, 1e-9);
+  // A disc at the middle: the widest points are then towards the box's short ends.
+  r.keep_out.push_back({V2(0, 0), 0.1});
+  const V2 w = *r.widest(0.01);
+  EXPECT_GT(std::abs(w.x()), 0.2);
+  EXPECT_GE(r.clearance(w), 0.0);
+  EXPECT_TRUE(r.contains(w));
+}
+
+TEST(FreeRegion, WidestIsWithinItsBoundOfBruteForceOnRandomScenes) {
+  Rng rng(12);
+  const double h = 0.002, step = 0.02;
+  for (int trial = 0; trial < 40; ++trial) {
+    FreeRegion r = box(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.3));
+    const int discs = 1 + static_cast<int>(rng.uniform(0, 9));
+    for (int k = 0; k < discs; ++k)
+      r.keep_out.push_back({V2(rng.uniform(r.lo.x(), r.hi.x()), rng.uniform(r.lo.y(), r.hi.y())),
+                            rng.uniform(0.02, 0.15)});
+    double brute = -std::numeric_limits<double>::infinity();
+    for (double x = r.lo.x(); x <= r.hi.x() + 1e-12; x += h)
+      for (double y = r.lo.y(); y <= r.hi.y() + 1e-12; y += h)
+        brute = std::max(brute, r.clearance({x, y}));
+    const auto w = r.widest(step);
+    if (!w) {
+      // Nothing of the coarse grid is free: then the region is thin (at most step / sqrt(2) wide).
+      EXPECT_LT(brute, step / std::sqrt(2.0) + 1e-9) << "trial " << trial;
+      continue;
+    }
+    EXPECT_TRUE(r.contains(*w)) << "trial " << trial;
+    EXPECT_GE(r.clearance(*w), brute - step / std::sqrt(2.0) - 1e-9) << "trial " << trial;
+    EXPECT_EQ(*r.widest(step), *w) << "trial " << trial << ": not deterministic";
+  }
+}
+
 TEST(FreeRegion, RejectsAnInvertedBoxOrANegativeRadius) {
   FreeRegion r = box(0.1, 0.1);
   std::swap(r.lo, r.hi);
@@ -88,6 +126,8 @@ TEST(FreeRegion, RejectsAnInvertedBoxOrANegativeRadius) {
   FreeRegion s = box(0.1, 0.1);
   s.keep_out.push_back({V2(0, 0), -1});
   EXPECT_THROW(s.nearest(V2(0, 0)), Error);
+  EXPECT_THROW(s.widest(0.01), Error);
+  EXPECT_THROW(box(0.1, 0.1).widest(0), Error);
 }
 
 }  // namespace

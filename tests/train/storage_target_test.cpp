@@ -1,5 +1,6 @@
-// Storage moves' δ target from the free region (data.storage_target: nearest_free): the region
-// a sample gives, the targets the loss uses, their gradient, and the config keys.
+// Storage moves' δ target from the free region (data.storage_target: nearest_free |
+// widest_free): the region a sample gives, the targets the loss uses, their gradient, and the
+// config keys.
 #include <gtest/gtest.h>
 
 #include "autograd/gradcheck.h"
@@ -72,6 +73,23 @@ TEST(StorageTarget, StorageRowsAreMovedToTheNearestFreeSpotAndGoalRowsKeepTheirL
   EXPECT_FLOAT_EQ(plain.delta_target(0, 0), storage.delta.x());
 }
 
+TEST(StorageTarget, WidestFreeMovesStorageLabelsToTheRegionsWidestSpotAndKeepsGoalLabels) {
+  const train::CoreSample storage = sample(false), goal = sample(true);
+  const train::StorageTargetOptions on{train::StorageTarget::kWidestFree, 0.01, 0.01};
+  const train::CoreBatch b = train::collate({&storage, &goal}, on);
+  EXPECT_TRUE(b.targets.storage_free.empty());  // a fixed label: the loss needs no region
+  const FreeRegion r = train::storage_region(storage, on);
+  const Eigen::Vector2d spot = *r.widest(train::kWidestStep);
+  // p_t of node 0 is the origin, so δ̄ (x, y) is the spot; z stays the expert's.
+  EXPECT_NEAR(b.targets.delta(0, 0), spot.x(), 1e-6);
+  EXPECT_NEAR(b.targets.delta(0, 1), spot.y(), 1e-6);
+  EXPECT_FLOAT_EQ(b.targets.delta(0, 2), storage.delta.z());
+  EXPECT_TRUE(r.contains(spot));
+  // Wider than the expert's own spot (0.25, 0.2), which is free but 2 cm from the edge.
+  EXPECT_GT(r.clearance(spot), r.clearance({0.25, 0.2}) + 0.01);
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(b.targets.delta(1, c), goal.delta[c]);
+}
+
 TEST(StorageTarget, DeltaLossMatchesFiniteDifferences) {
   // Double precision, dropout on. The target moves with δ̂, yet ||δ̂ - δ̄|| is the distance to
   // the free set, whose gradient is the unit vector from the nearest spot (envelope theorem):
@@ -104,6 +122,10 @@ TEST(StorageTarget, ConfigKeysAreReadAndChecked) {
       "t.yaml");
   const auto c = train::CoreTrainConfig::from(cfg);
   EXPECT_EQ(c.storage.target, train::StorageTarget::kNearestFree);
+  EXPECT_EQ(train::CoreTrainConfig::from(
+                Config::parse("data:\n  storage_target: widest_free\n", "t.yaml"))
+                .storage.target,
+            train::StorageTarget::kWidestFree);
   EXPECT_DOUBLE_EQ(c.storage.gap, 0.02);
   EXPECT_DOUBLE_EQ(c.storage.edge_margin, 0.0);
   EXPECT_EQ(train::CoreTrainConfig::from(Config::parse("{}", "t.yaml")).storage.target,
