@@ -108,6 +108,7 @@ void add_problem(nn::NerpModel<float>& model, const sim::Problem& problem,
   Mat v_sel(G, 6);                                        // (G, 6)
   for (Index g = 0; g < G; ++g) v_sel.row(g) = b.x.row(rows[static_cast<std::size_t>(g)]);
   Rng rng = Rng(o.seed).split(static_cast<std::uint64_t>(problem.index));
+  Rng spots = rng.split("uniform storage spots");  // its own stream: the others' draws stay
 
   // h_Φ: argmax node against the label and against the valid set.
   const Mat logits = model.selector_logits(z).value();  // (nodes, 1)
@@ -155,6 +156,17 @@ void add_problem(nn::NerpModel<float>& model, const sim::Problem& problem,
         any = any || ok;
       }
       r.storage_any_valid += any;
+      r.storage_label_valid += storage_ok(problem, s, label);
+      const double r_sel =
+          problem.scene.shapes[static_cast<std::size_t>(s.objects[s.selected])].radius;
+      const Eigen::Vector2d half(std::max(0.0, problem.scene.table.half_x() - r_sel),
+                                 std::max(0.0, problem.scene.table.half_y() - r_sel));
+      const Eigen::Vector2d from(s.nodes(s.selected, 0), s.nodes(s.selected, 1));
+      for (Index k = 0; k < B; ++k) {
+        const Eigen::Vector2d at(spots.uniform(-half.x(), half.x()),
+                                 spots.uniform(-half.y(), half.y()));
+        r.storage_uniform_valid += storage_ok(problem, s, at - from);
+      }
     }
   }
 
@@ -245,6 +257,13 @@ double NetReport::storage_valid_fraction() const {
 double NetReport::storage_det_valid_fraction() const {
   return storage_error.empty() ? 0 : static_cast<double>(storage_det_valid) / storage_error.size();
 }
+double NetReport::storage_uniform_valid_fraction() const {
+  return storage_proposals ? static_cast<double>(storage_uniform_valid) / storage_proposals : 0;
+}
+double NetReport::storage_label_valid_fraction() const {
+  return storage_error.empty() ? 0
+                               : static_cast<double>(storage_label_valid) / storage_error.size();
+}
 double NetReport::storage_any_valid_fraction() const {
   return storage_error.empty() ? 0 : static_cast<double>(storage_any_valid) / storage_error.size();
 }
@@ -312,7 +331,8 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       " mean %s\n"
       "delta-proposal, storage moves: %s of %lld dropout proposals on the table and clear of the"
       " other objects' current and target spots   (target >= 90%%); dropout off %s of storage"
-      " moves, at least one of the %d %s\n"
+      " moves, at least one of the %d %s; references: a uniform spot on the table %s, the"
+      " expert's own spot %s\n"
       "goal net: ROC AUC %.4f on hard negatives (%s <= |eps| <= %s)   (target >= 0.95);"
       " %.4f goal vs storage moves; ranking by the observed offset alone: %.4f\n"
       "selector: top-1 in the expert's valid moves %s   (target >= 95%%); top-1 = expert's pick"
@@ -325,7 +345,8 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       mm(median(r.offset_error)).c_str(), mm(mean(r.offset_error)).c_str(),
       pct(r.storage_valid_fraction()).c_str(), static_cast<long long>(r.storage_proposals),
       pct(r.storage_det_valid_fraction()).c_str(), o.proposals,
-      pct(r.storage_any_valid_fraction()).c_str(), r.auc_hard(), mm(o.hard_min).c_str(),
+      pct(r.storage_any_valid_fraction()).c_str(), pct(r.storage_uniform_valid_fraction()).c_str(),
+      pct(r.storage_label_valid_fraction()).c_str(), r.auc_hard(), mm(o.hard_min).c_str(),
       mm(o.hard_max).c_str(), r.auc_storage(), r.auc_hard_offset(), pct(top1_valid).c_str(),
       pct(frac(r.top1_label, r.samples)).c_str(), pct(frac(r.label_valid, r.samples)).c_str());
   return b;
@@ -350,7 +371,9 @@ std::string report_json(const NetReport& r, const NetReportOptions& o) {
   j["delta_storage"] = {{"valid_fraction", r.storage_valid_fraction()},
                         {"proposals", r.storage_proposals},
                         {"dropout_off_valid_fraction", r.storage_det_valid_fraction()},
-                        {"any_of_b_valid_fraction", r.storage_any_valid_fraction()}};
+                        {"any_of_b_valid_fraction", r.storage_any_valid_fraction()},
+                        {"uniform_spot_valid_fraction", r.storage_uniform_valid_fraction()},
+                        {"expert_label_valid_fraction", r.storage_label_valid_fraction()}};
   if (!r.storage_error.empty()) j["delta_storage"]["median_error"] = median(r.storage_error);
   j["goal_net"] = {{"auc_hard", r.auc_hard()},
                    {"auc_storage", r.auc_storage()},

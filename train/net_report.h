@@ -50,6 +50,11 @@ struct NetReport {
   // planner's rollouts can pick from). Together with storage_valid they tell a wrong mean (the
   // net does not know where free space is) from a wide scatter (dropout throws it off).
   std::int64_t storage_det_valid = 0, storage_any_valid = 0;
+  // References for those fractions: B spots drawn uniformly where the selected object's
+  // footprint is on the table, per storage sample (what a proposal that knew nothing of the
+  // scene would reach), and the expert's own label δ̄ from the observed p_t (per sample: the
+  // partial views move the others' observed spots, so not every label is clear as seen).
+  std::int64_t storage_uniform_valid = 0, storage_label_valid = 0;
   // r_Ψ: sigmoid scores.
   std::vector<double> goal_scores;     // r_Ψ(z_i, δ̄) of goal moves
   std::vector<double> hard_scores;     // r_Ψ(z_i, δ̄ + ε)
@@ -65,8 +70,10 @@ struct NetReport {
   double auc_storage() const;
   double best_within(double radius) const;  // fraction of goal samples
   double storage_valid_fraction() const;
-  double storage_det_valid_fraction() const;  // of storage samples
-  double storage_any_valid_fraction() const;  // of storage samples
+  double storage_det_valid_fraction() const;      // of storage samples
+  double storage_any_valid_fraction() const;      // of storage samples
+  double storage_uniform_valid_fraction() const;  // of the uniform spots
+  double storage_label_valid_fraction() const;    // of storage samples
 };
 
 // The moves the expert could make before expert step `step` of `problem`, per scene object:

@@ -27,8 +27,11 @@ assert j["delta_goal"]["best_of_b_median"] <= j["delta_goal"]["p90"]
 for v in (j["delta_goal"]["best_of_b_within_radius"], j["delta_storage"]["valid_fraction"],
           j["goal_net"]["auc_hard"], j["goal_net"]["auc_storage"],
           j["goal_net"]["auc_hard_by_observed_offset"], j["selector"]["top1_valid"],
-          j["delta_storage"]["dropout_off_valid_fraction"], j["delta_storage"]["any_of_b_valid_fraction"]):
+          j["delta_storage"]["dropout_off_valid_fraction"], j["delta_storage"]["any_of_b_valid_fraction"],
+          j["delta_storage"]["uniform_spot_valid_fraction"], j["delta_storage"]["expert_label_valid_fraction"]):
     assert 0 <= v <= 1
+# The references: the expert chose its spots clear of the others, a uniform spot on the table is not.
+assert j["delta_storage"]["expert_label_valid_fraction"] > j["delta_storage"]["uniform_spot_valid_fraction"], j["delta_storage"]
 # Every sample has B proposals: the share with a valid one is at least the share of valid ones.
 assert j["delta_storage"]["any_of_b_valid_fraction"] >= j["delta_storage"]["valid_fraction"], j["delta_storage"]
 # The expert's own picks are moves the expert could make: the valid set is not empty nonsense.
