@@ -64,19 +64,45 @@ std::vector<bool> expert_valid_picks(const sim::Problem& p, int k, double at_goa
 
 namespace {
 
-// A storage proposal for the selected node lands at p_t + δ (xy): on the table (its footprint
-// circle inside) and clear of every other node's observed current and target position.
-bool storage_ok(const sim::Problem& p, const CoreSample& s, const Eigen::Vector2d& delta) {
+// Where a storage sample's objects are: as the planner sees them (the nodes' observed current
+// and target positions) or in the world (the true poses before the expert's step). xy, table
+// frame; index j is node j.
+struct Spots {
+  std::vector<Eigen::Vector2d> now, target;
+};
+Spots observed_spots(const CoreSample& s) {
+  Spots o;
+  for (Index j = 0; j < s.nodes.rows(); ++j) {
+    o.now.emplace_back(s.nodes(j, 0), s.nodes(j, 1));
+    o.target.emplace_back(s.nodes(j, 3), s.nodes(j, 4));
+  }
+  return o;
+}
+Spots true_spots(const sim::Problem& p, const CoreSample& s) {
+  const std::vector<sim::PlanarPose> now = poses_before(p, s.step);
+  Spots t;
+  for (const int o : s.objects) {
+    t.now.push_back(xy(now[static_cast<std::size_t>(o)]));
+    t.target.push_back(xy(p.scene.target[static_cast<std::size_t>(o)]));
+  }
+  return t;
+}
+
+// A storage move of the selected node by δ (xy) lands at its current spot + δ: on the table
+// (its footprint circle inside) and clear of every other node's current and target spot.
+bool storage_ok(const sim::Problem& p, const CoreSample& s, const Spots& at,
+                const Eigen::Vector2d& delta) {
   const auto& table = p.scene.table;
   const int sel = s.selected;
   const double r = p.scene.shapes[static_cast<std::size_t>(s.objects[sel])].radius;
-  const Eigen::Vector2d at = Eigen::Vector2d(s.nodes(sel, 0), s.nodes(sel, 1)) + delta;
-  if (std::abs(at.x()) > table.half_x() - r || std::abs(at.y()) > table.half_y() - r) return false;
+  const Eigen::Vector2d lands = at.now[static_cast<std::size_t>(sel)] + delta;
+  if (std::abs(lands.x()) > table.half_x() - r || std::abs(lands.y()) > table.half_y() - r)
+    return false;
   for (Index j = 0; j < s.nodes.rows(); ++j) {
     if (j == sel) continue;
     const double clear = r + p.scene.shapes[static_cast<std::size_t>(s.objects[j])].radius;
-    if (xy_distance(at, {s.nodes(j, 0), s.nodes(j, 1)}) < clear ||
-        xy_distance(at, {s.nodes(j, 3), s.nodes(j, 4)}) < clear)
+    if (xy_distance(lands, at.now[static_cast<std::size_t>(j)]) < clear ||
+        xy_distance(lands, at.target[static_cast<std::size_t>(j)]) < clear)
       return false;
   }
   return true;
@@ -147,25 +173,29 @@ void add_problem(nn::NerpModel<float>& model, const sim::Problem& problem,
       r.offset_error.push_back(xy_distance(offset, label));
     } else {
       r.storage_error.push_back(e);
-      r.storage_det_valid += storage_ok(problem, s, {det(g, 0), det(g, 1)});
+      const Spots seen = observed_spots(s), world = true_spots(problem, s);
+      r.storage_det_valid += storage_ok(problem, s, seen, {det(g, 0), det(g, 1)});
       bool any = false;
       for (Index k = g * B; k < (g + 1) * B; ++k) {
-        const bool ok = storage_ok(problem, s, {sto(k, 0), sto(k, 1)});
+        const bool ok = storage_ok(problem, s, seen, {sto(k, 0), sto(k, 1)});
         r.storage_proposals += 1;
         r.storage_valid += ok;
+        r.storage_world_valid += storage_ok(problem, s, world, {sto(k, 0), sto(k, 1)});
         any = any || ok;
       }
       r.storage_any_valid += any;
-      r.storage_label_valid += storage_ok(problem, s, label);
+      r.storage_label_valid += storage_ok(problem, s, seen, label);
+      r.storage_world_label_valid += storage_ok(problem, s, world, label);
+      // Uniform spots: where the footprint is on the table, as a move from the observed spot.
       const double r_sel =
           problem.scene.shapes[static_cast<std::size_t>(s.objects[s.selected])].radius;
       const Eigen::Vector2d half(std::max(0.0, problem.scene.table.half_x() - r_sel),
                                  std::max(0.0, problem.scene.table.half_y() - r_sel));
-      const Eigen::Vector2d from(s.nodes(s.selected, 0), s.nodes(s.selected, 1));
+      const Eigen::Vector2d from = seen.now[static_cast<std::size_t>(s.selected)];
       for (Index k = 0; k < B; ++k) {
         const Eigen::Vector2d at(spots.uniform(-half.x(), half.x()),
                                  spots.uniform(-half.y(), half.y()));
-        r.storage_uniform_valid += storage_ok(problem, s, at - from);
+        r.storage_uniform_valid += storage_ok(problem, s, seen, at - from);
       }
     }
   }
@@ -264,6 +294,14 @@ double NetReport::storage_label_valid_fraction() const {
   return storage_error.empty() ? 0
                                : static_cast<double>(storage_label_valid) / storage_error.size();
 }
+double NetReport::storage_world_valid_fraction() const {
+  return storage_proposals ? static_cast<double>(storage_world_valid) / storage_proposals : 0;
+}
+double NetReport::storage_world_label_valid_fraction() const {
+  return storage_error.empty()
+             ? 0
+             : static_cast<double>(storage_world_label_valid) / storage_error.size();
+}
 double NetReport::storage_any_valid_fraction() const {
   return storage_error.empty() ? 0 : static_cast<double>(storage_any_valid) / storage_error.size();
 }
@@ -333,6 +371,8 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       " other objects' current and target spots   (target >= 90%%); dropout off %s of storage"
       " moves, at least one of the %d %s; references: a uniform spot on the table %s, the"
       " expert's own spot %s\n"
+      "  the same proposals judged in the world (the objects' true spots, the true move): %s;"
+      " the expert's own spot %s\n"
       "goal net: ROC AUC %.4f on hard negatives (%s <= |eps| <= %s)   (target >= 0.95);"
       " %.4f goal vs storage moves; ranking by the observed offset alone: %.4f\n"
       "selector: top-1 in the expert's valid moves %s   (target >= 95%%); top-1 = expert's pick"
@@ -346,7 +386,8 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       pct(r.storage_valid_fraction()).c_str(), static_cast<long long>(r.storage_proposals),
       pct(r.storage_det_valid_fraction()).c_str(), o.proposals,
       pct(r.storage_any_valid_fraction()).c_str(), pct(r.storage_uniform_valid_fraction()).c_str(),
-      pct(r.storage_label_valid_fraction()).c_str(), r.auc_hard(), mm(o.hard_min).c_str(),
+      pct(r.storage_label_valid_fraction()).c_str(), pct(r.storage_world_valid_fraction()).c_str(),
+      pct(r.storage_world_label_valid_fraction()).c_str(), r.auc_hard(), mm(o.hard_min).c_str(),
       mm(o.hard_max).c_str(), r.auc_storage(), r.auc_hard_offset(), pct(top1_valid).c_str(),
       pct(frac(r.top1_label, r.samples)).c_str(), pct(frac(r.label_valid, r.samples)).c_str());
   return b;
@@ -368,12 +409,15 @@ std::string report_json(const NetReport& r, const NetReportOptions& o) {
                      {"best_of_b_median", median(r.goal_error_best)},
                      {"best_of_b_within_radius", r.best_within(o.best_radius)}};
   j["offset_floor"] = {{"median", median(r.offset_error)}, {"mean", mean(r.offset_error)}};
-  j["delta_storage"] = {{"valid_fraction", r.storage_valid_fraction()},
-                        {"proposals", r.storage_proposals},
-                        {"dropout_off_valid_fraction", r.storage_det_valid_fraction()},
-                        {"any_of_b_valid_fraction", r.storage_any_valid_fraction()},
-                        {"uniform_spot_valid_fraction", r.storage_uniform_valid_fraction()},
-                        {"expert_label_valid_fraction", r.storage_label_valid_fraction()}};
+  j["delta_storage"] = {
+      {"valid_fraction", r.storage_valid_fraction()},
+      {"proposals", r.storage_proposals},
+      {"dropout_off_valid_fraction", r.storage_det_valid_fraction()},
+      {"any_of_b_valid_fraction", r.storage_any_valid_fraction()},
+      {"uniform_spot_valid_fraction", r.storage_uniform_valid_fraction()},
+      {"expert_label_valid_fraction", r.storage_label_valid_fraction()},
+      {"world_valid_fraction", r.storage_world_valid_fraction()},
+      {"world_expert_label_valid_fraction", r.storage_world_label_valid_fraction()}};
   if (!r.storage_error.empty()) j["delta_storage"]["median_error"] = median(r.storage_error);
   j["goal_net"] = {{"auc_hard", r.auc_hard()},
                    {"auc_storage", r.auc_storage()},

@@ -6,7 +6,8 @@
 //    of B dropout proposals (Algorithm 1 keeps the best rollout, so the best proposal is what
 //    matters). xy only: the planner discards dz (objects rest on the table).
 //  - π_Ω on storage moves: the fraction of dropout proposals that land on the table and clear
-//    of the other objects' current and target spots (footprint circles).
+//    of the other objects' current and target spots (footprint circles), as observed and in
+//    the world, beside what a uniform spot and the expert's own spot reach.
 //  - goal net r_Ψ: ROC AUC of δ̄ (positive) against δ̄ + ε with hard_min <= |ε| <= hard_max
 //    (the near misses it must tell apart when ranking proposals), and against storage moves.
 //  - selector h_Φ: top-1 in the set of moves the expert could have made at that step (an object
@@ -55,6 +56,10 @@ struct NetReport {
   // scene would reach), and the expert's own label δ̄ from the observed p_t (per sample: the
   // partial views move the others' observed spots, so not every label is clear as seen).
   std::int64_t storage_uniform_valid = 0, storage_label_valid = 0;
+  // The same judged in the world: the true move (the object's true spot + δ) against the other
+  // objects' true current and target spots. The expert's labels are clear there by
+  // construction, so this is the metric whose ceiling is 100%.
+  std::int64_t storage_world_valid = 0, storage_world_label_valid = 0;
   // r_Ψ: sigmoid scores.
   std::vector<double> goal_scores;     // r_Ψ(z_i, δ̄) of goal moves
   std::vector<double> hard_scores;     // r_Ψ(z_i, δ̄ + ε)
@@ -70,10 +75,12 @@ struct NetReport {
   double auc_storage() const;
   double best_within(double radius) const;  // fraction of goal samples
   double storage_valid_fraction() const;
-  double storage_det_valid_fraction() const;      // of storage samples
-  double storage_any_valid_fraction() const;      // of storage samples
-  double storage_uniform_valid_fraction() const;  // of the uniform spots
-  double storage_label_valid_fraction() const;    // of storage samples
+  double storage_det_valid_fraction() const;          // of storage samples
+  double storage_any_valid_fraction() const;          // of storage samples
+  double storage_uniform_valid_fraction() const;      // of the uniform spots
+  double storage_label_valid_fraction() const;        // of storage samples
+  double storage_world_valid_fraction() const;        // of the proposals
+  double storage_world_label_valid_fraction() const;  // of storage samples
 };
 
 // The moves the expert could make before expert step `step` of `problem`, per scene object:

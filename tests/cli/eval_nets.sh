@@ -30,8 +30,11 @@ for v in (j["delta_goal"]["best_of_b_within_radius"], j["delta_storage"]["valid_
           j["delta_storage"]["dropout_off_valid_fraction"], j["delta_storage"]["any_of_b_valid_fraction"],
           j["delta_storage"]["uniform_spot_valid_fraction"], j["delta_storage"]["expert_label_valid_fraction"]):
     assert 0 <= v <= 1
-# The references: the expert chose its spots clear of the others, a uniform spot on the table is not.
-assert j["delta_storage"]["expert_label_valid_fraction"] > j["delta_storage"]["uniform_spot_valid_fraction"], j["delta_storage"]
+# The references: the expert chose its spots clear of the others, a uniform spot on the table is not;
+# in the world (the true spots it chose from, with its gap) every one of its spots is clear.
+ds = j["delta_storage"]
+assert ds["expert_label_valid_fraction"] > ds["uniform_spot_valid_fraction"], ds
+assert 0 <= ds["world_valid_fraction"] <= 1 and ds["world_expert_label_valid_fraction"] == 1, ds
 # Every sample has B proposals: the share with a valid one is at least the share of valid ones.
 assert j["delta_storage"]["any_of_b_valid_fraction"] >= j["delta_storage"]["valid_fraction"], j["delta_storage"]
 # The expert's own picks are moves the expert could make: the valid set is not empty nonsense.
