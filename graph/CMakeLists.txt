@@ -16,6 +16,10 @@ target_link_libraries(nerp_graph PUBLIC nerp_core PRIVATE pcl_common pcl_kdtree 
 # libraries into every binary).
 find_library(NERP_PCL_IO_PLY_LIBRARY pcl_io_ply REQUIRED)
 target_link_libraries(nerp_graph PRIVATE ${NERP_PCL_IO_PLY_LIBRARY})
+# graph/pcd_cloud.cpp: PCD's binary_compressed data is LZF (Debian's liblzf, the algorithm PCL
+# carries inside pcl_io).
+find_package(liblzf REQUIRED)
+target_link_libraries(nerp_graph PRIVATE liblzf::liblzf)
 # SYSTEM: warnings inside PCL/OpenCV headers are not ours to fix.
 target_include_directories(nerp_graph SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 

@@ -1,4 +1,4 @@
-#include "graph/ply_cloud.h"
+#include "graph/cloud_file.h"
 
 #include <pcl/io/ply/ply_parser.h>
 
@@ -41,14 +41,14 @@ class VertexReader {
     return {};
   }
 
-  PlyCloud take() {
+  CloudFile take() {
     NERP_CHECK(vertices_ > 0, path_ + ": no vertex element (or no vertices) in the PLY file");
     NERP_CHECK(seen_xyz_ == 3, path_ + ": the vertices have no x, y, z (float or double)");
     const auto n = static_cast<Index>(xyz_.size() / 3);
     NERP_CHECK(n == static_cast<Index>(vertices_),
                path_ + ": " + std::to_string(n) + " of " + std::to_string(vertices_) +
                    " vertices read (the file ends early or does not parse)");
-    PlyCloud c;
+    CloudFile c;
     c.points = Eigen::Map<const MatT<float>>(xyz_.data(), n, 3);
     c.rgb = Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>>(
         rgb_.data(), n, 3);
@@ -68,7 +68,7 @@ class VertexReader {
 
 }  // namespace
 
-PlyCloud read_ply_cloud(const std::string& path) {
+CloudFile read_ply_cloud(const std::string& path) {
   NERP_CHECK(std::filesystem::is_regular_file(path), path + ": no such file");
   VertexReader r(path);
   ply::ply_parser parser;

@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/runtime.h"
-#include "graph/ply_cloud.h"
+#include "graph/cloud_file.h"
 #include "graph/scene_graph.h"
 #include "plan/model_bundle.h"
 #include "plan/plan_log.h"
@@ -82,17 +82,23 @@ int int_at(const json& j, const char* key, int lo, const std::string& what) {
 
 sim::CameraFrame read_frame(const std::string& dir) {
   namespace fs = std::filesystem;
-  const fs::path ply = fs::path(dir) / "cloud.ply";
-  if (!fs::exists(ply) || fs::exists(fs::path(dir) / "depth.png"))
+  const fs::path ply = fs::path(dir) / "cloud.ply", pcd = fs::path(dir) / "cloud.pcd";
+  const bool has_ply = fs::exists(ply), has_pcd = fs::exists(pcd);
+  if ((!has_ply && !has_pcd) || fs::exists(fs::path(dir) / "depth.png"))
     return sim::read_frame_folder(dir);
+  NERP_CHECK(!(has_ply && has_pcd),
+             dir + ": holds both cloud.ply and cloud.pcd (a frame has one cloud; remove one)");
+  const fs::path cloud_path = has_ply ? ply : pcd;
   const std::string camera_file = (fs::path(dir) / "camera.json").string();
-  NERP_CHECK(fs::is_regular_file(camera_file),
-             camera_file + ": no such file (a cloud.ply frame needs the camera's intrinsics)");
+  NERP_CHECK(fs::is_regular_file(camera_file), camera_file + ": no such file (a " +
+                                                   cloud_path.filename().string() +
+                                                   " frame needs the camera's intrinsics)");
   json j = json::parse(read_file(camera_file), nullptr, false);
   NERP_CHECK(!j.is_discarded(), camera_file + ": not valid JSON");
   if (j.is_object() && !j.contains("depth_scale")) j["depth_scale"] = 0.001;  // unused here
   sim::CameraFrame f = sim::camera_of(j, camera_file);
-  const graph::PlyCloud c = graph::read_ply_cloud(ply.string());
+  const graph::CloudFile c = has_ply ? graph::read_ply_cloud(cloud_path.string())
+                                     : graph::read_pcd_cloud(cloud_path.string());
   const int w = f.intrinsics.width, h = f.intrinsics.height;
   f.depth = MatT<float>::Zero(h, w);
   f.rgb = sim::RgbImage::Constant(static_cast<Index>(w) * h, 3, 0);
@@ -109,7 +115,7 @@ sim::CameraFrame read_frame(const std::string& dir) {
     d = z;
     f.rgb.row(v * w + u) = c.rgb.row(i);
   }
-  NERP_CHECK(placed > 0, ply.string() + ": none of its " + std::to_string(c.points.rows()) +
+  NERP_CHECK(placed > 0, cloud_path.string() + ": none of its " + std::to_string(c.points.rows()) +
                              " points lies in front of the camera and inside the " +
                              std::to_string(w) + " x " + std::to_string(h) + " image of " +
                              camera_file + " (is the cloud in the camera frame, in metres?)");

@@ -30,11 +30,12 @@ namespace nerp::plan {
 struct ModelBundle;
 
 // A frame folder as a camera gives it: color.png + depth.png + camera.json
-// (sim::read_frame_folder), or cloud.ply (x, y, z in the camera frame, metres; red, green, blue
-// optional) + camera.json, whose intrinsics place each point on its pixel (the nearest point
-// where several fall on one; depth_scale is not needed). Planning then works the same on both.
-// throws: nerp::Error naming the file, as read_frame_folder, and for a cloud with no point in
-//         front of the camera and inside its image.
+// (sim::read_frame_folder), or cloud.ply or cloud.pcd (x, y, z in the camera frame, metres;
+// colour optional; graph/cloud_file.h) + camera.json, whose intrinsics place each point on its
+// pixel (the nearest point where several fall on one; depth_scale is not needed). Planning then
+// works the same on all three.
+// throws: nerp::Error naming the file, as read_frame_folder, for a cloud with no point in
+//         front of the camera and inside its image, and for a folder with both clouds.
 sim::CameraFrame read_frame(const std::string& dir);
 
 // The cloud of a camera frame in the camera's own frame (OpenCV axes), every pixel with a

@@ -27,6 +27,11 @@ foreach(module core autograd nn train sim graph plan)
     nerp_module_tests(${module} nerp_${module})
   endif()
 endforeach()
+# The cloud-frame tests write PCD's binary_compressed data themselves.
+if(TARGET test_plan)
+  find_package(liblzf REQUIRED)
+  target_link_libraries(test_plan PRIVATE liblzf::liblzf)
+endif()
 # End-to-end runs of the nerp executable.
 file(GLOB NERP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${NERP_CLI_TESTS})

@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
 # Fuzzes nerp's readers with libFuzzer (issue 16): builds the targets of tests/fuzz/ with clang,
-# libFuzzer, ASan and UBSan in build-fuzz/ (core and sim only), then runs each for SECONDS
+# libFuzzer, ASan and UBSan in build-fuzz/ (core, sim and graph only), then runs each for SECONDS
 # (default 60) on a working corpus seeded from tests/fuzz/corpus/<target>/, with a 2 GiB memory
 # limit and a 10 s per-input limit. Prints one line per target: runs, new corpus entries and
 # crashes (crash inputs land in build-fuzz/crashes/<target>/). Exit 1 when any target crashed,
 # leaked, ran out of memory or timed out.
-#   tools/fuzz.sh [SECONDS] [TARGET ...]      targets: safetensors config dataset (default: all)
+#   tools/fuzz.sh [SECONDS] [TARGET ...]      targets: safetensors config dataset pcd (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(safetensors config dataset)
+((${#targets[@]})) || targets=(safetensors config dataset pcd)
 [[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: SECONDS: expected a whole number, got '$seconds'" >&2; exit 2; }
 for t in "${targets[@]}"; do
   [[ -f "tests/fuzz/fuzz_$t.cpp" ]] || { echo "fuzz.sh: no target '$t' (tests/fuzz/fuzz_$t.cpp)" >&2; exit 2; }

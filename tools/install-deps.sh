@@ -11,6 +11,7 @@ BUILD_PKGS=(
   libgtest-dev libgmock-dev
   libbullet-dev
   libpcl-dev libopencv-dev
+  liblzf-dev                  # cloud.pcd frames' binary_compressed data (graph/pcd_cloud.cpp)
   libhdf5-dev
   libsuitesparse-dev
   libopenblas-openmp-dev libopenblas-serial-dev   # core/gemm.cpp (OpenMP build; -DNERP_OPENMP=OFF)

@@ -1,8 +1,8 @@
 # Fuzz targets (issue 16): the safetensors reader, the config loader with overrides, the dataset
-# manifest and shard checks. With NERP_FUZZ (clang; tools/fuzz.sh) each links libFuzzer and
+# manifest and shard checks, the PCD cloud reader (camera frames, issue 18). With NERP_FUZZ (clang; tools/fuzz.sh) each links libFuzzer and
 # searches for inputs; otherwise each links standalone_main.cpp and ctest replays its seed
 # corpus (tests/fuzz/corpus/<target>/), so every build, and the sanitizer pass, runs them.
-set(NERP_FUZZ_TARGETS safetensors:nerp_core config:nerp_core dataset:nerp_sim)
+set(NERP_FUZZ_TARGETS safetensors:nerp_core config:nerp_core dataset:nerp_sim pcd:nerp_graph)
 foreach(entry ${NERP_FUZZ_TARGETS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

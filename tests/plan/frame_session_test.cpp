@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <lzf.h>
+#include <cstring>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -281,23 +284,58 @@ TEST(FrameCloud, DecimatedFramesKeepThePointsOfThePixelsTheyKeep) {
   EXPECT_ERROR_HAS(decimated(full, 0), "stride");
 }
 
-// A cloud.ply frame (x, y, z in the camera frame) with camera.json's intrinsics is the image
-// frame its points came from: every pixel back at its depth and colour.
-TEST(FrameCloud, PlyFramesBecomeTheFramesTheirPointsCameFrom) {
+// A rendered image frame, its cloud in the camera frame, and its camera.json without
+// depth_scale (a cloud frame does not need it): what the cloud-file tests write and read back.
+struct CloudCase {
+  sim::CameraFrame img;
+  graph::ObservedCloud cloud;
+  nlohmann::json cam;
+};
+CloudCase cloud_case(const nerp::test::ScratchDir& dir) {
   sim::World world(sim::TableSpec{0.8, 0.6, 0.04});
   world.add(sim::make_shape(sim::ShapeFamily::kBox, {0.08, 0.06, 0.1}), sim::PlanarPose{0, 0, 0.3});
   const sim::RayCastCamera camera(sim::CameraIntrinsics{}.scaled(0.5), test::test_camera());
-  nerp::test::ScratchDir dir;
   sim::FrameWriteOptions o;
   o.base_from_camera = test::test_camera();
   sim::write_frame_folder(dir.file("img"), camera.render(world), o);
-  const sim::CameraFrame img = sim::read_frame_folder(dir.file("img"));
-  const graph::ObservedCloud cloud = frame_cloud(img);
-  nlohmann::json cam = nlohmann::json::parse(read_file(dir.file("img") + "/camera.json"));
-  cam.erase("depth_scale");  // not needed for a cloud
+  CloudCase c;
+  c.img = sim::read_frame_folder(dir.file("img"));
+  c.cloud = frame_cloud(c.img);
+  c.cam = nlohmann::json::parse(read_file(dir.file("img") + "/camera.json"));
+  c.cam.erase("depth_scale");
+  return c;
+}
+
+// Every pixel with a reading in the image frame is back at its depth (and colour) in f.
+void expect_same_frame(const CloudCase& c, const sim::CameraFrame& f, bool colour,
+                       const std::string& name) {
+  ASSERT_EQ(f.depth.rows(), c.img.depth.rows()) << name;
+  int same = 0, readings = 0;
+  for (Index p = 0; p < c.img.depth.size(); ++p) {
+    if (c.img.depth.data()[p] <= 0) continue;
+    ++readings;
+    same += std::abs(f.depth.data()[p] - c.img.depth.data()[p]) < 1e-5f;
+  }
+  EXPECT_EQ(same, readings) << name;
+  ASSERT_TRUE(f.base_from_camera) << name;
+  if (colour) {
+    EXPECT_TRUE(f.rgb == c.img.rgb) << name;
+  }
+}
+
+std::uint8_t byte_of(float unit) {
+  return static_cast<std::uint8_t>(std::lround(unit * 255.0f));
+}
+
+// A cloud.ply frame (x, y, z in the camera frame) with camera.json's intrinsics is the image
+// frame its points came from: every pixel back at its depth and colour.
+TEST(FrameCloud, PlyFramesBecomeTheFramesTheirPointsCameFrom) {
+  nerp::test::ScratchDir dir;
+  const CloudCase c = cloud_case(dir);
+  const graph::ObservedCloud& cloud = c.cloud;
   const auto write_ply = [&](const std::string& name, bool binary, bool colour) {
     std::filesystem::create_directories(dir.file(name));
-    atomic_write(dir.file(name) + "/camera.json", cam.dump());
+    atomic_write(dir.file(name) + "/camera.json", c.cam.dump());
     std::string out = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
                       " 1.0\nelement vertex " + std::to_string(cloud.size()) + "\nproperty " +
                       (binary ? "float" : "double") + " x\nproperty " +
@@ -312,8 +350,7 @@ TEST(FrameCloud, PlyFramesBecomeTheFramesTheirPointsCameFrom) {
           const float v = cloud.points(i, k);
           out.append(reinterpret_cast<const char*>(&v), sizeof v);
         }
-        for (int k = 0; k < 3; ++k)
-          out.push_back(static_cast<char>(std::lround(cloud.rgb(i, k) * 255.0f)));
+        for (int k = 0; k < 3; ++k) out.push_back(static_cast<char>(byte_of(cloud.rgb(i, k))));
       } else {
         char line[128];
         std::snprintf(line, sizeof line, "%.9g %.9g %.9g 0\n", cloud.points(i, 0),
@@ -325,21 +362,8 @@ TEST(FrameCloud, PlyFramesBecomeTheFramesTheirPointsCameFrom) {
   };
   write_ply("bin", true, true);
   write_ply("ascii", false, false);
-  for (const char* name : {"bin", "ascii"}) {
-    const sim::CameraFrame f = read_frame(dir.file(name));
-    ASSERT_EQ(f.depth.rows(), img.depth.rows());
-    int same = 0, readings = 0;
-    for (Index p = 0; p < img.depth.size(); ++p) {
-      if (img.depth.data()[p] <= 0) continue;
-      ++readings;
-      same += std::abs(f.depth.data()[p] - img.depth.data()[p]) < 1e-5f;
-    }
-    EXPECT_EQ(same, readings) << name;
-    ASSERT_TRUE(f.base_from_camera) << name;
-    if (std::string(name) == "bin") {
-      EXPECT_TRUE(f.rgb == img.rgb);
-    }
-  }
+  expect_same_frame(c, read_frame(dir.file("bin")), true, "bin");
+  expect_same_frame(c, read_frame(dir.file("ascii")), false, "ascii");
   // Errors name the file and what is wrong.
   atomic_write(dir.file("bin") + "/cloud.ply",
                "ply\nformat ascii 1.0\nelement vertex 2\n"
@@ -353,6 +377,110 @@ TEST(FrameCloud, PlyFramesBecomeTheFramesTheirPointsCameFrom) {
   EXPECT_ERROR_HAS(read_frame(dir.file("bin")), "cloud.ply", "in front of the camera");
   std::filesystem::remove(dir.file("bin") + "/camera.json");
   EXPECT_ERROR_HAS(read_frame(dir.file("bin")), "camera.json", "intrinsics");
+}
+
+// The same with cloud.pcd as PCL writes it (pcl::io::savePCDFile* of a PointXYZRGB cloud, plus
+// a field the reader skips): ASCII, binary and binary_compressed (LZF, fields one after
+// another), x, y, z as float or double.
+TEST(FrameCloud, PcdFramesBecomeTheFramesTheirPointsCameFrom) {
+  nerp::test::ScratchDir dir;
+  const CloudCase c = cloud_case(dir);
+  const graph::ObservedCloud& cloud = c.cloud;
+  const auto n = static_cast<std::size_t>(cloud.size());
+  const auto packed = [&](Index i) {
+    return (std::uint32_t{byte_of(cloud.rgb(i, 0))} << 16) |
+           (std::uint32_t{byte_of(cloud.rgb(i, 1))} << 8) | std::uint32_t{byte_of(cloud.rgb(i, 2))};
+  };
+  const auto header = [&](const std::string& xyz_size, const std::string& data) {
+    return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z normal rgb\n"
+           "SIZE " +
+           xyz_size + " " + xyz_size + " " + xyz_size +
+           " 4 4\nTYPE F F F F F\n"
+           "COUNT 1 1 1 1 1\nWIDTH " +
+           std::to_string(n) +
+           "\nHEIGHT 1\n"
+           "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+           std::to_string(n) + "\nDATA " + data + "\n";
+  };
+  const auto put = [](std::string& out, const auto& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof v);
+  };
+  const auto write = [&](const std::string& name, const std::string& bytes) {
+    std::filesystem::create_directories(dir.file(name));
+    atomic_write(dir.file(name) + "/camera.json", c.cam.dump());
+    atomic_write(dir.file(name) + "/cloud.pcd", bytes);
+  };
+  {  // ASCII: the packed colour written as the float whose bits it is (PCL's way)
+    std::string out = header("4", "ascii");
+    for (Index i = 0; i < cloud.size(); ++i) {
+      const std::uint32_t w = packed(i);
+      float f;
+      std::memcpy(&f, &w, 4);
+      char line[160];
+      std::snprintf(line, sizeof line, "%.9g %.9g %.9g 0.5 %.9g\n", cloud.points(i, 0),
+                    cloud.points(i, 1), cloud.points(i, 2), f);
+      out += line;
+    }
+    write("ascii", out);
+  }
+  {  // binary, x, y, z as doubles
+    std::string out = header("8", "binary");
+    for (Index i = 0; i < cloud.size(); ++i) {
+      for (int k = 0; k < 3; ++k) put(out, static_cast<double>(cloud.points(i, k)));
+      put(out, 0.5f);
+      put(out, packed(i));
+    }
+    write("binary", out);
+  }
+  {  // binary_compressed: every x, then every y, ..., LZF-compressed behind the two sizes
+    std::string fields;
+    for (int k = 0; k < 3; ++k)
+      for (Index i = 0; i < cloud.size(); ++i) put(fields, cloud.points(i, k));
+    for (Index i = 0; i < cloud.size(); ++i) put(fields, 0.5f);
+    for (Index i = 0; i < cloud.size(); ++i) put(fields, packed(i));
+    std::string z(fields.size() + fields.size() / 16 + 64, '\0');
+    const unsigned got = lzf_compress(fields.data(), static_cast<unsigned>(fields.size()), z.data(),
+                                      static_cast<unsigned>(z.size()));
+    ASSERT_GT(got, 0u);
+    std::string out = header("4", "binary_compressed");
+    put(out, static_cast<std::uint32_t>(got));
+    put(out, static_cast<std::uint32_t>(fields.size()));
+    out.append(z.data(), got);
+    write("compressed", out);
+    // Damaged: the compressed bytes cut short.
+    write("cut", out.substr(0, out.size() - got / 2));
+  }
+  for (const char* name : {"ascii", "binary", "compressed"})
+    expect_same_frame(c, read_frame(dir.file(name)), true, name);
+
+  // Errors name the file and what is wrong.
+  EXPECT_ERROR_HAS(read_frame(dir.file("cut")), "cloud.pcd", "binary_compressed");
+  const std::string cut = header("8", "binary").substr(0);
+  write("bad", cut + std::string(40, '\0'));
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "bytes");
+  write("bad",
+        "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+        "DATA ascii\n0 0\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "x, y and z");
+  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "WIDTH x HEIGHT");
+  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA lzma\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "DATA", "lzma");
+  write("bad", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 0 1\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "SIZE and TYPE");
+  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 1\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "ends");
+  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 zero 1\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "field y", "not a number");
+  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 99999999999\nDATA binary\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "POINTS");
+  write("bad", "hello\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "hello");
+  write("bad", "");
+  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "DATA line");
+  // One cloud per frame.
+  atomic_write(dir.file("ascii") + "/cloud.ply", "ply\n");
+  EXPECT_ERROR_HAS(read_frame(dir.file("ascii")), "both cloud.ply and cloud.pcd");
 }
 
 TEST(FramePlanner, RefusesPerceptionThatNeedsInstanceIds) {

@@ -184,7 +184,8 @@ void register_plan(CLI::App& app) {
   c->add_option("--current", a->current,
                 "Plan from camera frames: the current frame folder (color.png, 16-bit depth.png, "
                 "camera.json with fx fy cx cy depth_scale and optionally T_base_camera; or "
-                "cloud.ply in the camera frame + camera.json); makes one decision and writes "
+                "cloud.ply or cloud.pcd in the camera frame + camera.json); makes one decision and "
+                "writes "
                 "action.json + action.png into --out");
   c->add_option("--target", a->target, "With --current: the target frame folder");
   c->add_option("--state", a->state,
