@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fuzzes nerp's readers with libFuzzer (issue 16): builds the targets of tests/fuzz/ with clang,
-# libFuzzer, ASan and UBSan in build-fuzz/ (core, sim and graph only), then runs each for SECONDS
+# libFuzzer, ASan and UBSan in build-fuzz/ (core and sim, and the PCD reader), then runs each for SECONDS
 # (default 60) on a working corpus seeded from tests/fuzz/corpus/<target>/, with a 2 GiB memory
 # limit and a 10 s per-input limit. Prints one line per target: runs, new corpus entries and
 # crashes (crash inputs land in build-fuzz/crashes/<target>/). Exit 1 when any target crashed,
