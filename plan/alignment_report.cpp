@@ -97,6 +97,8 @@ ProblemAlignment score_alignment(const std::vector<std::int32_t>& current_ids,
   r.segments[0] = static_cast<int>(current.size());
   r.segments[1] = static_cast<int>(target.size());
   r.merged_segments = now.merged + goal.merged;
+  for (const ViewTruth* v : {&now, &goal})
+    for (const auto& [id, n] : v->count) r.split_segments += n - 1;
   for (const auto& v :
        {graph::segmentation_iou(current_ids, current), graph::segmentation_iou(target_ids, target)})
     for (const auto& o : v) {
@@ -158,6 +160,7 @@ AlignmentReport summarize(std::vector<ProblemAlignment> problems) {
     r.wrong_matches += p.wrong_matches;
     r.missed_segments += p.missed_segments;
     r.merged_segments += p.merged_segments;
+    r.split_segments += p.split_segments;
     all_ok += p.all_correct() ? 1 : 0;
     iou_sum += p.iou_sum;
     iou_count += p.iou_count;
@@ -280,6 +283,7 @@ std::string format_table(const AlignBenchOptions& o, const AlignmentReport& r) {
       "  segmentation IoU       %6.3f   (mean over objects and views)\n"
       "  missed segments        %6lld  (object-views without a segment)\n"
       "  merged segments        %6lld  (holding half of two or more objects)\n"
+      "  split segments         %6lld  (an object's segments beyond its first)\n"
       "  time per problem       render %.1f ms, segment %.1f ms, align %.2f ms (medians); "
       "%.1f s wall\n",
       r.problems.size(), o.data.c_str(), graph::to_string(o.segmentation.method).c_str(),
@@ -289,7 +293,7 @@ std::string format_table(const AlignBenchOptions& o, const AlignmentReport& r) {
       static_cast<long long>(r.unmatched), static_cast<long long>(r.missed),
       static_cast<long long>(r.wrong_matches), r.mean_iou,
       static_cast<long long>(r.missed_segments), static_cast<long long>(r.merged_segments),
-      r.render_ms, r.segment_ms, r.align_ms, r.wall_s);
+      static_cast<long long>(r.split_segments), r.render_ms, r.segment_ms, r.align_ms, r.wall_s);
   return buf;
 }
 
@@ -316,6 +320,7 @@ std::string to_json(const AlignBenchOptions& o, const AlignmentReport& r) {
                   {"mean_iou", r.mean_iou},
                   {"missed_segments", r.missed_segments},
                   {"merged_segments", r.merged_segments},
+                  {"split_segments", r.split_segments},
                   {"median_render_ms", r.render_ms},
                   {"median_segment_ms", r.segment_ms},
                   {"median_align_ms", r.align_ms},
@@ -332,6 +337,7 @@ std::string to_json(const AlignBenchOptions& o, const AlignmentReport& r) {
                     {"wrong_matches", p.wrong_matches},
                     {"missed_segments", p.missed_segments},
                     {"merged_segments", p.merged_segments},
+                    {"split_segments", p.split_segments},
                     {"segments", {p.segments[0], p.segments[1]}},
                     {"mean_iou", p.iou_count ? p.iou_sum / p.iou_count : 0.0},
                     {"render_ms", p.render_ms},

@@ -12,7 +12,9 @@
 //      wrong      when not, but one of its segments is matched (to another object's segment),
 //      unmatched  when it has segments in both views but none of them is matched,
 //      missed     when one view has no segment of it (segmentation lost or merged it);
-//  - a segment is merged when it holds at least half the points of two or more objects.
+//  - a segment is merged when it holds at least half the points of two or more objects;
+//  - an object is split when it owns (is the majority object of) two or more segments of a
+//    view, each extra segment counted (a mug's handle cut off from its body).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -45,6 +47,7 @@ struct ProblemAlignment {
   int wrong_matches = 0;     // matches whose two segments belong to different objects
   int missed_segments = 0;   // (object, view) pairs with no segment of that object
   int merged_segments = 0;   // in both views
+  int split_segments = 0;    // in both views: segments beyond the first that an object owns
   int segments[2] = {0, 0};  // current, target
   double iou_sum = 0;        // segmentation IoU summed over the (object, view) pairs ...
   int iou_count = 0;         // ... of the objects each render sees
@@ -68,7 +71,7 @@ ProblemAlignment score_alignment(const std::vector<std::int32_t>& current_ids,
 struct AlignmentReport {
   std::vector<ProblemAlignment> problems;  // in dataset order
   std::int64_t objects_seen = 0, correct = 0, wrong = 0, unmatched = 0, missed = 0;
-  std::int64_t wrong_matches = 0, missed_segments = 0, merged_segments = 0;
+  std::int64_t wrong_matches = 0, missed_segments = 0, merged_segments = 0, split_segments = 0;
   double problem_accuracy = 0;                         // share of problems with all_correct()
   double object_accuracy = 0;                          // correct / objects_seen
   double mean_iou = 0;                                 // over every (object, view) pair

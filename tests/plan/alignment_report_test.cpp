@@ -42,6 +42,7 @@ TEST(AlignmentReport, PerfectSegmentationAndPairingIsAllCorrect) {
   EXPECT_EQ(r.wrong_matches, 0);
   EXPECT_EQ(r.missed_segments, 0);
   EXPECT_EQ(r.merged_segments, 0);
+  EXPECT_EQ(r.split_segments, 0);
   EXPECT_DOUBLE_EQ(r.iou_sum / r.iou_count, 1.0);
   EXPECT_TRUE(r.all_correct());
   // Swapping two pairs makes both objects wrong.
@@ -81,6 +82,18 @@ TEST(AlignmentReport, MergedMissedAndUnmatchedObjectsAreCounted) {
   EXPECT_EQ(h.objects_seen, 2);
   EXPECT_EQ(h.correct, 2);
   EXPECT_THROW(plan::score_alignment(kIds, {seg({10})}, kIds, goal, matches({})), Error);
+}
+
+TEST(AlignmentReport, AnObjectCutIntoPiecesCountsEachExtraPiece) {
+  // Current view: object 1 in two segments (a mug and its handle), object 2 in three.
+  const std::vector<graph::Segment> now{seg({2, 3}), seg({4}),    seg({5}),   seg({6}),
+                                        seg({7}),    seg({8, 9}), seg({0, 1})};
+  const std::vector<graph::Segment> goal{seg({2, 3, 4}), seg({5, 6, 7}), seg({8, 9})};
+  const auto r = plan::score_alignment(kIds, now, kIds, goal, matches({{0, 0}, {2, 1}, {5, 2}}));
+  EXPECT_EQ(r.split_segments, 1 + 2);
+  EXPECT_EQ(r.merged_segments, 0);
+  EXPECT_EQ(r.correct, 3);  // the larger pieces are matched to their objects
+  EXPECT_EQ(plan::summarize({r, r}).split_segments, 6);
 }
 
 TEST(AlignmentReport, SummaryTotalsAndShares) {
