@@ -1,5 +1,6 @@
 #include "graph/segment_pcl.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -13,6 +14,65 @@ void check_range(const char* name, double v, double lo, double hi) {
   NERP_CHECK(std::isfinite(v) && v >= lo && v <= hi,
              std::string("PclSegmentationParams.") + name + ": expected a value in [" +
                  std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+}
+
+// Mean chromaticity (r, g, b) / (r + g + b) of a cluster's points.
+Eigen::Vector3d chromaticity(const ObservedCloud& cloud, const std::vector<int>& cluster) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const int i : cluster) {
+    const Eigen::Vector3d c = cloud.rgb.row(i).transpose().cast<double>();
+    sum += c / std::max(1e-6, c.sum());
+  }
+  return sum / static_cast<double>(cluster.size());
+}
+
+// Smallest distance between a point of a and a point of b.
+double gap(const ObservedCloud& cloud, const std::vector<int>& a, const std::vector<int>& b) {
+  double best = INFINITY;
+  for (const int i : a)
+    for (const int j : b)
+      best = std::min(
+          best, static_cast<double>((cloud.points.row(i) - cloud.points.row(j)).squaredNorm()));
+  return std::sqrt(best);
+}
+
+// Step 5 (segment_pcl.h): pieces join the nearest larger cluster of their colour. Smallest
+// pieces first, each looking at the clusters as they stand then; deterministic.
+void attach_pieces(const ObservedCloud& cloud, const PclSegmentationParams& p,
+                   std::vector<std::vector<int>>& clusters) {
+  if (p.attach_max_points <= 0 || clusters.size() < 2) return;
+  std::vector<std::size_t> order(clusters.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return clusters[a].size() < clusters[b].size();
+  });
+  std::vector<bool> gone(clusters.size(), false);
+  for (const std::size_t k : order) {
+    std::vector<int>& piece = clusters[k];
+    if (static_cast<int>(piece.size()) > p.attach_max_points) break;
+    const Eigen::Vector3d hue = chromaticity(cloud, piece);
+    std::size_t into = clusters.size();
+    double nearest = p.attach_distance;
+    for (std::size_t j = 0; j < clusters.size(); ++j) {
+      if (j == k || gone[j] || clusters[j].size() <= piece.size()) continue;
+      if ((chromaticity(cloud, clusters[j]) - hue).norm() > p.chroma_tolerance) continue;
+      const double d = gap(cloud, piece, clusters[j]);
+      if (d <= nearest) {
+        nearest = d;
+        into = j;
+      }
+    }
+    if (into == clusters.size()) continue;
+    std::vector<int>& big = clusters[into];
+    big.insert(big.end(), piece.begin(), piece.end());
+    std::sort(big.begin(), big.end());
+    piece.clear();
+    gone[k] = true;
+  }
+  std::erase_if(clusters, [](const std::vector<int>& c) { return c.empty(); });
+  // Ordered by their lowest point index, as without the step.
+  std::sort(clusters.begin(), clusters.end(),
+            [](const std::vector<int>& a, const std::vector<int>& b) { return a[0] < b[0]; });
 }
 
 }  // namespace
@@ -29,6 +89,8 @@ void PclSegmentationParams::validate() const {
   check_range("max_cluster_size", max_cluster_size, min_cluster_size, 2e9);
   check_range("chroma_tolerance", chroma_tolerance, 0, 2);
   check_range("dark_value", dark_value, 0, 1);
+  check_range("attach_max_points", attach_max_points, 0, 1e9);
+  check_range("attach_distance", attach_distance, 0, 0.5);
 }
 
 PclSegmentationParams PclSegmentationParams::from_config(const Config& c) {
@@ -45,6 +107,8 @@ PclSegmentationParams PclSegmentationParams::from_config(const Config& c) {
   p.colour_split = c.get_bool("colour_split", p.colour_split);
   p.chroma_tolerance = c.get_double("chroma_tolerance", p.chroma_tolerance, 0, 2);
   p.dark_value = c.get_double("dark_value", p.dark_value, 0, 1);
+  p.attach_max_points = c.get_int("attach_max_points", p.attach_max_points, 0);
+  p.attach_distance = c.get_double("attach_distance", p.attach_distance, 0, 0.5);
   p.validate();  // cross-field: max_cluster_size >= min_cluster_size
   return p;
 }
@@ -78,6 +142,7 @@ std::vector<Segment> segment_pcl(const ObservedCloud& cloud, const PclSegmentati
     stats->num_voxels = r.num_voxels;
     stats->num_euclidean_clusters = r.num_euclidean_clusters;
   }
+  attach_pieces(cloud, params, r.clusters);
   std::vector<Segment> out;
   out.reserve(r.clusters.size());
   for (auto& cl : r.clusters) out.push_back(make_segment(cloud, std::move(cl)));

@@ -23,6 +23,12 @@
 //     Limits: touching objects of nearly the same hue stay merged (a height criterion could
 //     split some of them; not done), and near-black points (max channel < dark_value) only
 //     join each other.
+//  5. Pieces: a segment of at most attach_max_points points whose nearest point is within
+//     attach_distance of a larger segment and whose mean chromaticity is within
+//     chroma_tolerance of that segment's joins it (the nearest such one). A mug's handle is
+//     often seen apart from its body (the junction hidden, or under the crop), and a piece
+//     becomes a node of its own that the planner moves and imagines apart from its object
+//     (`nerp bench align` counts such pieces as split segments).
 #include <string>
 #include <vector>
 
@@ -49,6 +55,8 @@ struct PclSegmentationParams {
   bool colour_split = true;        // step 4
   double chroma_tolerance = 0.05;  // chromaticity distance joining two neighbours
   double dark_value = 0.08;        // max(r, g, b) below which chromaticity is not trusted
+  int attach_max_points = 0;       // step 5: pieces of at most this many points; 0 = off
+  double attach_distance = 0.02;   // step 5: metres from the piece to the larger segment
 
   // Throws nerp::Error naming the field and value when one is out of range.
   void validate() const;

@@ -93,6 +93,44 @@ TEST(PclSegmentation, ColourSplitSeparatesTouchingObjects) {
   for (const auto& o : ious) EXPECT_GT(o.iou, 0.9) << "object " << o.instance_id;
 }
 
+// Step 5: a small piece 1.5 cm from a box, of the box's colour (its handle), joins it; a piece
+// as small and as near of another colour stays an object of its own.
+TEST(PclSegmentation, PiecesOfAnObjectsColourJoinIt) {
+  Rng rng = Rng(5).split("pieces");
+  const std::vector<SolidSpec> scene{
+      {Solid::kBox, 0.0f, 0.0f, 0.0f, 0.08f, 0.08f, 0.10f, {0.80f, 0.15f, 0.10f}, 1},
+      {Solid::kBox, 0.06f, 0.0f, 0.0f, 0.01f, 0.02f, 0.03f, {0.80f, 0.15f, 0.10f}, 1},
+      {Solid::kBox, -0.06f, 0.0f, 0.0f, 0.01f, 0.02f, 0.03f, {0.10f, 0.70f, 0.20f}, 2},
+  };
+  const ObservedCloud cloud = test::make_scene(scene, rng);
+  PclSegmentationParams off;
+  off.attach_max_points = 0;
+  const auto apart = segment_pcl(cloud, off);
+  ASSERT_EQ(apart.size(), 3u);  // 1.5 cm gaps: beyond the 1 cm cluster tolerance
+  PclSegmentationParams on;
+  on.attach_max_points = 200;
+  const auto joined = segment_pcl(cloud, on);
+  ASSERT_EQ(joined.size(), 2u);
+  const auto ious = segmentation_iou(cloud.ids, joined);
+  print_ious("a piece joins its object", ious);
+  for (const auto& o : ious) EXPECT_GT(o.iou, 0.9) << "object " << o.instance_id;
+  // The box with its piece: the object's own IoU rises from its body's share to nearly all.
+  EXPECT_LT(segmentation_iou(cloud.ids, apart)[0].iou, 0.95);
+  EXPECT_GT(ious[0].iou, 0.97);
+  // Farther than attach_distance: apart again.
+  on.attach_distance = 0.01;
+  EXPECT_EQ(segment_pcl(cloud, on).size(), 3u);
+  // Ordered by lowest point index, disjoint, every point once.
+  std::vector<int> seen(static_cast<std::size_t>(cloud.size()), 0);
+  for (std::size_t k = 0; k < joined.size(); ++k) {
+    if (k > 0) {
+      EXPECT_LT(joined[k - 1].indices[0], joined[k].indices[0]);
+    }
+    for (const std::int32_t i : joined[k].indices) seen[static_cast<std::size_t>(i)] += 1;
+  }
+  for (const int n : seen) ASSERT_LE(n, 1);
+}
+
 // The grid neighbour search (graph/pcl_clustering.cpp) against PCL's kd-tree, which it
 // replaces: the same clusters, point for point, on scenes with touching objects, depth noise,
 // with and without voxels, and on a cloud of random points where many pairs lie within float
@@ -229,11 +267,16 @@ TEST(PclSegmentation, RejectsBadClouds) {
 
 TEST(PclSegmentation, ParamsFromConfig) {
   const Config cfg = Config::parse(
-      "method: pcl\npcl:\n  min_cluster_size: 80\n  cluster_tolerance: 0.02\n", "seg.yaml");
+      "method: pcl\npcl:\n  min_cluster_size: 80\n  cluster_tolerance: 0.02\n"
+      "  attach_max_points: 150\n  attach_distance: 0.015\n",
+      "seg.yaml");
   const SegmentationParams p = SegmentationParams::from_config(cfg);
   EXPECT_EQ(p.method, SegmentationMethod::kPcl);
   EXPECT_EQ(p.pcl.min_cluster_size, 80);
   EXPECT_DOUBLE_EQ(p.pcl.cluster_tolerance, 0.02);
+  EXPECT_EQ(p.pcl.attach_max_points, 150);
+  EXPECT_DOUBLE_EQ(p.pcl.attach_distance, 0.015);
+  EXPECT_EQ(PclSegmentationParams{}.attach_max_points, 0);  // off unless a config asks
   cfg.check_unknown_keys();
 
   const Config bad = Config::parse("pcl:\n  min_cluster_size: 0\n", "seg.yaml");
