@@ -48,6 +48,11 @@ EpisodeParams EpisodeParams::from_config(const Config& s) {
   p.horizon = s.get_string("horizon", "2k", {"2k", "k+1"}) == "2k" ? HorizonMode::kTwiceObjects
                                                                    : HorizonMode::kObjectsPlusOne;
   p.max_failed_executions = s.get_int("max_failed_executions", p.max_failed_executions, 1, 1000);
+  p.failed_moves =
+      s.get_string("failed_moves", "forget_on_success",
+                   {"forget_on_success", "keep_until_unblocked"}) == "forget_on_success"
+          ? FailedMoveForget::kOnSuccess
+          : FailedMoveForget::kWhenUnblocked;
   p.thresholds = s.get_double_list("thresholds", p.thresholds, 0.0, 10.0);
   NERP_CHECK(!p.thresholds.empty(),
              where(s.file(), s.path().empty() ? "thresholds" : s.path() + ".thresholds") +
@@ -250,14 +255,20 @@ class EpisodeRun {
     res_.actions += 1;
   }
 
-  // Success spends one of the budget (line 33) and forgets the failed moves; a failure gives
-  // the horizon back (paper IV-C) and is remembered for failed_move_radius.
+  // Success spends one of the budget (line 33) and forgets the failed moves it may have
+  // unblocked (episode.failed_moves); a failure gives the horizon back (paper IV-C) and is
+  // remembered for failed_move_radius.
   void account(const EpisodeStep& st, const Perceived& per, const Vec3& planned_delta) {
     const Decision& d = st.decision;
     if (st.execution.ok) {
       h_ -= 1;
       fails_in_row_ = 0;
-      failed_moves_.clear();  // the scene changed: what failed may fit now
+      const bool seen = d.node >= 0 && d.node < per.num_nodes();
+      if (seen)
+        forget_failed_moves(failed_moves_, per.graph.nodes.block<1, 3>(d.node, 0).transpose(),
+                            p_.failed_moves);
+      else
+        failed_moves_.clear();  // nothing says where the scene changed
       return;
     }
     if (st.object >= 0 && d.node >= 0 && d.node < per.num_nodes()) {

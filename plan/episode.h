@@ -25,11 +25,14 @@ struct EpisodeParams {
   bool new_pose_per_observation = false;
   sim::CameraPoseRanges poses;
   HorizonMode horizon = HorizonMode::kTwiceObjects;
-  int max_failed_executions = 3;                      // in a row; then the episode ends
+  int max_failed_executions = 3;  // in a row; then the episode ends
+  // What a successful execution makes the policy forget of its failed moves (plan/policy.h).
+  FailedMoveForget failed_moves = FailedMoveForget::kOnSuccess;
   std::vector<double> thresholds{0.005, 0.01, 0.02};  // success radii, metres
 
   // Keys: perception.*, camera.* (as configs/datagen.yaml), render_scale,
-  // new_pose_per_observation, horizon (2k|k+1), max_failed_executions, thresholds.
+  // new_pose_per_observation, horizon (2k|k+1), max_failed_executions,
+  // failed_moves (forget_on_success | keep_until_unblocked), thresholds.
   static EpisodeParams from_config(const Config& section);
 };
 

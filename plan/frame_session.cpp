@@ -298,7 +298,7 @@ FrameAction FramePlanner::decide(const FrameTarget& target, const sim::CameraFra
     if (last == LastExecution::kOk) {
       state.horizon_left -= 1;
       state.failed_in_row = 0;
-      state.failed_moves.clear();  // the scene changed: what failed may fit now
+      forget_failed_moves(state.failed_moves, state.pending->from, settings_.episode.failed_moves);
     } else {
       state.failed_moves.push_back(*state.pending);
       state.failed_in_row += 1;

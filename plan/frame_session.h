@@ -126,7 +126,8 @@ class FramePlanner {
   FrameTarget perceive_target(const sim::CameraFrame& target, const std::string& what,
                               const std::optional<PerceivedTable>& table = std::nullopt) const;
 
-  // Applies `last` to state (pending action ok: h - 1, the memory cleared; failed: remembered,
+  // Applies `last` to state (pending action ok: h - 1, episode.failed_moves forgotten as the
+  // episode runner does; failed: remembered,
   // h kept), perceives `current` against the target and decides. A stop (the scene matches,
   // nothing perceived, the budget spent, too many failures in a row) is an action with
   // stop() true and the reason in decision.reason.

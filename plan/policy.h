@@ -6,6 +6,7 @@
 // classical baselines) read `perceived`; the model-based expert reads the ground truth
 // (`world`, `scene`), as the paper's expert does. An Executor carries a decision out on the
 // true world (plan/teleport_executor.h, or the simulated Panda of plan/panda_executor.h).
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -37,6 +38,29 @@ inline bool repeats_failed_move(const std::vector<FailedMove>* failed, const Vec
     if ((from - f.from).head<2>().norm() < 0.02f && (from + delta - f.to).head<2>().norm() < radius)
       return true;
   return false;
+}
+
+// When a successful execution makes the failed moves worth trying again (episode.failed_moves).
+//  kOnSuccess: all of them (the scene changed somewhere).
+//  kWhenUnblocked: only those the move may have unblocked: a failed destination within
+//    kUnblockRadius of where the moved object stood (it may have been what was in the way), or
+//    the moved object's own (its node is elsewhere now, so they no longer match anyway). A
+//    success elsewhere leaves a blocked placement blocked: without this the planner retried a
+//    blocked swap after every unrelated success (validation problem 157, README).
+enum class FailedMoveForget { kOnSuccess, kWhenUnblocked };
+inline constexpr double kUnblockRadius = 0.15;  // metres: two of the largest footprints' radii
+
+// moved_from: the successfully moved node's p_t (table frame, metres).
+inline void forget_failed_moves(std::vector<FailedMove>& failed, const Vec3& moved_from,
+                                FailedMoveForget how) {
+  if (how == FailedMoveForget::kOnSuccess) {
+    failed.clear();
+    return;
+  }
+  std::erase_if(failed, [&](const FailedMove& f) {
+    return (f.to - moved_from).head<2>().norm() < kUnblockRadius ||
+           (f.from - moved_from).head<2>().norm() < 0.02;
+  });
 }
 
 // What the robot that carries the moves out can do (issue 19; docs/design.md §17), as its

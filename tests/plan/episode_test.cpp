@@ -183,7 +183,8 @@ TEST(Episode, PlannerWithPerceptionSolvesARenderedSwap) {
 TEST(Episode, ConfigKeys) {
   Config c = Config::parse(
       "horizon: k+1\nmax_failed_executions: 2\nthresholds: [0.01]\nrender_scale: 0.25\n"
-      "new_pose_per_observation: true\ncamera: {width: 320, height: 240, fx: 300, fy: 300, "
+      "new_pose_per_observation: true\nfailed_moves: keep_until_unblocked\n"
+      "camera: {width: 320, height: 240, fx: 300, fy: 300, "
       "cx: 159.5, cy: 119.5, distance: [0.8, 0.9]}\nperception: {alignment: oracle}\n",
       "e.yaml");
   const EpisodeParams p = EpisodeParams::from_config(c);
@@ -192,12 +193,14 @@ TEST(Episode, ConfigKeys) {
   EXPECT_EQ(p.thresholds, std::vector<double>{0.01});
   EXPECT_DOUBLE_EQ(p.view.render_scale, 0.25);
   EXPECT_TRUE(p.new_pose_per_observation);
+  EXPECT_EQ(p.failed_moves, FailedMoveForget::kWhenUnblocked);
+  EXPECT_EQ(EpisodeParams{}.failed_moves, FailedMoveForget::kOnSuccess);
   EXPECT_EQ(p.view.camera.width, 320);
   EXPECT_DOUBLE_EQ(p.poses.distance.lo, 0.8);
   EXPECT_EQ(p.perception.alignment, AlignmentMethod::kOracle);
   EXPECT_NO_THROW(c.check_unknown_keys());
-  for (const char* bad :
-       {"horizon: 3k\n", "camera: {distance: [1.0, 0.5]}\n", "thresholds: []\n"}) {
+  for (const char* bad : {"horizon: 3k\n", "camera: {distance: [1.0, 0.5]}\n", "thresholds: []\n",
+                          "failed_moves: never\n"}) {
     try {
       EpisodeParams::from_config(Config::parse(bad, "e.yaml"));
       FAIL() << "accepted " << bad;
@@ -263,6 +266,29 @@ TEST(Episode, FailedMovesAreShownUntilAMoveSucceeds) {
   const FailedMove& f = policy.seen[2][0];
   EXPECT_LT((f.from - policy.tried[1]).norm(), 1e-6f);
   EXPECT_LT((f.to - f.from - r.steps[1].decision.delta).norm(), 1e-6f);
+}
+
+// episode.failed_moves: keep_until_unblocked forgets, after a success, only the failed moves
+// whose destination lay within kUnblockRadius of where the moved object stood, and the moved
+// object's own; forget_on_success forgets all.
+TEST(Episode, ASuccessForgetsOnlyTheFailedMovesItMayHaveUnblocked) {
+  const std::vector<FailedMove> failed{
+      {Vec3(0.0f, 0.0f, 0.02f), Vec3(0.3f, 0.0f, 0.02f)},     // to: 5 cm from the move's origin
+      {Vec3(0.1f, 0.1f, 0.02f), Vec3(-0.2f, 0.1f, 0.02f)},    // to: 50 cm away
+      {Vec3(0.2f, -0.2f, 0.02f), Vec3(0.25f, -0.1f, 0.02f)},  // to: 15.8 cm away
+  };
+  std::vector<FailedMove> kept = failed;
+  forget_failed_moves(kept, Vec3(0.3f, 0.05f, 0.02f), FailedMoveForget::kWhenUnblocked);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].to, failed[1].to);
+  EXPECT_EQ(kept[1].to, failed[2].to);
+  // The third move's own object moved: its failure no longer describes it.
+  forget_failed_moves(kept, Vec3(0.21f, -0.2f, 0.02f), FailedMoveForget::kWhenUnblocked);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].to, failed[1].to);
+  std::vector<FailedMove> all = failed;
+  forget_failed_moves(all, Vec3(0.3f, 0.05f, 0.02f), FailedMoveForget::kOnSuccess);
+  EXPECT_TRUE(all.empty());
 }
 
 // perception.table estimated: the planner works in the table frame perceived in the target
