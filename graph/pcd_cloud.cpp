@@ -137,36 +137,35 @@ const Field* find(const Header& h, const std::string& name) {
   return nullptr;
 }
 
-// One value of field f, as a double, from its bytes (little-endian as written on x86).
-double value(const Field& f, const char* p) {
-  const auto get = [p]<class T>(T) {
-    T v;
-    std::memcpy(&v, p, sizeof v);
-    return static_cast<double>(v);
-  };
-  if (f.type == 'F') return f.size == 4 ? get(float{}) : get(double{});
-  if (f.type == 'U') {
-    switch (f.size) {
-      case 1:
-        return get(std::uint8_t{});
-      case 2:
-        return get(std::uint16_t{});
-      case 4:
-        return get(std::uint32_t{});
-      default:
-        return get(std::uint64_t{});
-    }
-  }
-  switch (f.size) {
+// A value of type T from its bytes (little-endian as written on x86), as a double.
+template <class T>
+double read_as(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return static_cast<double>(v);
+}
+
+// An integer field's value by its SIZE (1, 2, 4 or 8 bytes).
+template <class T1, class T2, class T4, class T8>
+double integer_value(int size, const char* p) {
+  switch (size) {
     case 1:
-      return get(std::int8_t{});
+      return read_as<T1>(p);
     case 2:
-      return get(std::int16_t{});
+      return read_as<T2>(p);
     case 4:
-      return get(std::int32_t{});
+      return read_as<T4>(p);
     default:
-      return get(std::int64_t{});
+      return read_as<T8>(p);
   }
+}
+
+// One value of field f, as a double, from its bytes.
+double value(const Field& f, const char* p) {
+  if (f.type == 'F') return f.size == 4 ? read_as<float>(p) : read_as<double>(p);
+  if (f.type == 'U')
+    return integer_value<std::uint8_t, std::uint16_t, std::uint32_t, std::uint64_t>(f.size, p);
+  return integer_value<std::int8_t, std::int16_t, std::int32_t, std::int64_t>(f.size, p);
 }
 
 // The packed colour of an rgb/rgba field's 4 bytes: 0x00RRGGBB (PCL's PointXYZRGB).

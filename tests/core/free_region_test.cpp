@@ -30,6 +30,16 @@ double brute_nearest(const FreeRegion& r, const V2& q, double h) {
   return best;
 }
 
+// A box of 0.2-0.8 x 0.2-0.6 m with 1-9 discs of radius 2-15 cm centred inside it.
+FreeRegion random_region(Rng& rng) {
+  FreeRegion r = box(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.3));
+  const int discs = 1 + static_cast<int>(rng.uniform(0, 9));
+  for (int k = 0; k < discs; ++k)
+    r.keep_out.push_back({V2(rng.uniform(r.lo.x(), r.hi.x()), rng.uniform(r.lo.y(), r.hi.y())),
+                          rng.uniform(0.02, 0.15)});
+  return r;
+}
+
 TEST(FreeRegion, AFreePointIsItsOwnNearest) {
   FreeRegion r = box(0.4, 0.3);
   r.keep_out.push_back({V2(0.1, 0.1), 0.05});
@@ -62,11 +72,7 @@ TEST(FreeRegion, MatchesBruteForceOnRandomScenes) {
   Rng rng(11);
   const double h = 0.002;
   for (int trial = 0; trial < 60; ++trial) {
-    FreeRegion r = box(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.3));
-    const int discs = 1 + static_cast<int>(rng.uniform(0, 9));
-    for (int k = 0; k < discs; ++k)
-      r.keep_out.push_back({V2(rng.uniform(r.lo.x(), r.hi.x()), rng.uniform(r.lo.y(), r.hi.y())),
-                            rng.uniform(0.02, 0.15)});
+    const FreeRegion r = random_region(rng);
     const V2 q(rng.uniform(1.2 * r.lo.x(), 1.2 * r.hi.x()),
                rng.uniform(1.2 * r.lo.y(), 1.2 * r.hi.y()));
     const auto p = r.nearest(q);
@@ -98,11 +104,7 @@ TEST(FreeRegion, WidestIsWithinItsBoundOfBruteForceOnRandomScenes) {
   Rng rng(12);
   const double h = 0.002, step = 0.02;
   for (int trial = 0; trial < 40; ++trial) {
-    FreeRegion r = box(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.3));
-    const int discs = 1 + static_cast<int>(rng.uniform(0, 9));
-    for (int k = 0; k < discs; ++k)
-      r.keep_out.push_back({V2(rng.uniform(r.lo.x(), r.hi.x()), rng.uniform(r.lo.y(), r.hi.y())),
-                            rng.uniform(0.02, 0.15)});
+    const FreeRegion r = random_region(rng);
     double brute = -std::numeric_limits<double>::infinity();
     for (double x = r.lo.x(); x <= r.hi.x() + 1e-12; x += h)
       for (double y = r.lo.y(); y <= r.hi.y() + 1e-12; y += h)

@@ -458,26 +458,30 @@ TEST(FrameCloud, PcdFramesBecomeTheFramesTheirPointsCameFrom) {
   const std::string cut = header("8", "binary").substr(0);
   write("bad", cut + std::string(40, '\0'));
   EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "bytes");
-  write("bad",
-        "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
-        "DATA ascii\n0 0\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "x, y and z");
-  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "WIDTH x HEIGHT");
-  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA lzma\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "DATA", "lzma");
-  write("bad", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 0 1\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "SIZE and TYPE");
-  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 1\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "ends");
-  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 zero 1\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "field y", "not a number");
-  write("bad", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 99999999999\nDATA binary\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "POINTS");
-  write("bad", "hello\n");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "hello");
-  write("bad", "");
-  EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", "DATA line");
+  struct Bad {
+    const char* bytes;
+    const char* says[2];  // what the error names besides cloud.pcd
+  };
+  const Bad bad[] = {
+      {"VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 "
+       "0\n",
+       {"x, y and z", "TYPE F"}},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n",
+       {"WIDTH x HEIGHT", "POINTS = 3"}},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA lzma\n", {"DATA", "lzma"}},
+      {"FIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 0 1\n", {"SIZE and TYPE", "3"}},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 1\n", {"ends", "point 1 of 2"}},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 zero 1\n",
+       {"field y", "not a number"}},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 99999999999\nDATA binary\n",
+       {"POINTS", "exceeds"}},
+      {"hello\n", {"hello", "not a PCD header line"}},
+      {"", {"DATA line", "not a PCD file"}},
+  };
+  for (const Bad& b : bad) {
+    write("bad", b.bytes);
+    EXPECT_ERROR_HAS(read_frame(dir.file("bad")), "cloud.pcd", b.says[0], b.says[1]);
+  }
   // One cloud per frame.
   atomic_write(dir.file("ascii") + "/cloud.ply", "ply\n");
   EXPECT_ERROR_HAS(read_frame(dir.file("ascii")), "both cloud.ply and cloud.pcd");
