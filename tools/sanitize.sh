@@ -7,7 +7,7 @@
 # run here only where it is in those modules).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-suites=(test_core test_autograd test_nn test_graph test_sim fuzz_safetensors fuzz_config fuzz_dataset)
+suites=(test_core test_autograd test_nn test_graph test_sim fuzz_safetensors fuzz_config fuzz_dataset fuzz_pcd)
 if [[ ! -f build-asan/CMakeCache.txt ]]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DNERP_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" >/dev/null
