@@ -47,15 +47,17 @@ void attach_pieces(const ObservedCloud& cloud, const PclSegmentationParams& p,
     return clusters[a].size() < clusters[b].size();
   });
   std::vector<bool> gone(clusters.size(), false);
+  std::vector<Eigen::Vector3d> hues;  // each cluster's, updated when a piece joins it
+  for (const std::vector<int>& c : clusters) hues.push_back(chromaticity(cloud, c));
   for (const std::size_t k : order) {
     std::vector<int>& piece = clusters[k];
     if (static_cast<int>(piece.size()) > p.attach_max_points) break;
-    const Eigen::Vector3d hue = chromaticity(cloud, piece);
+    const Eigen::Vector3d& hue = hues[k];
     std::size_t into = clusters.size();
     double nearest = p.attach_distance;
     for (std::size_t j = 0; j < clusters.size(); ++j) {
       if (j == k || gone[j] || clusters[j].size() <= piece.size()) continue;
-      if ((chromaticity(cloud, clusters[j]) - hue).norm() > p.chroma_tolerance) continue;
+      if ((hues[j] - hue).norm() > p.chroma_tolerance) continue;
       const double d = gap(cloud, piece, clusters[j]);
       if (d <= nearest) {
         nearest = d;
@@ -66,6 +68,7 @@ void attach_pieces(const ObservedCloud& cloud, const PclSegmentationParams& p,
     std::vector<int>& big = clusters[into];
     big.insert(big.end(), piece.begin(), piece.end());
     std::sort(big.begin(), big.end());
+    hues[into] = chromaticity(cloud, big);
     piece.clear();
     gone[k] = true;
   }
