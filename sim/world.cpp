@@ -504,6 +504,7 @@ struct Grip::Impl {
     dyn.getSolverInfo().m_numIterations = 50;  // a squeezed object between two motors is stiff
     scene->body().setActivationState(DISABLE_DEACTIVATION);
     scene->body().setSpinningFriction(1);
+    anchor_friction(scene->body());
     // The palm: a kinematic body without contacts that carries the sliders.
     palm = std::make_unique<btRigidBody>(0, nullptr, &palm_shape);
     palm->setCollisionFlags(palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT |
@@ -517,7 +518,34 @@ struct Grip::Impl {
     finger_shape.calculateLocalInertia(kFingerMass, finger_inertia);
     for (int side = 0; side < 2; ++side) add_finger(side, opening);
     const int steps = static_cast<int>(std::ceil(p.close_seconds / p.time_step));
-    for (int i = 0; i < steps; ++i) scene->step(p.time_step);
+    for (int i = 0; i < steps; ++i) step(p.time_step);
+  }
+
+  // Bullet's friction anchors keep a contact point while its friction stays inside the cone,
+  // and its solver then corrects the point's drift too: without them static friction holds
+  // only to the solver's residual each step, and a squeezed object crept 1-2 mm/s out of a
+  // hand at rest (docs/design.md §9).
+  static void anchor_friction(btRigidBody& body) {
+    body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+  }
+
+  // One physics step. The Franka Hand's fingers are coupled (one drive, a mechanism that keeps
+  // them symmetric about the TCP); two independent force-limited motors pushing against each
+  // other leave the pair and the object free to drift along the closing axis (9 mm in 5 s at
+  // rest). The coupling is modelled as a stiff spring-damper on the fingers' mean offset that
+  // shifts force between the two motors; their sum stays 2 x force while neither saturates.
+  void step(double dt) {
+    const btTransform to_palm = palm->getWorldTransform().inverse();
+    const double mean = ((to_palm * fingers[0]->getWorldTransform().getOrigin()).y() +
+                         (to_palm * fingers[1]->getWorldTransform().getOrigin()).y()) /
+                        2;
+    const double rate = stepped && dt > 0 ? (mean - last_mean) / dt : 0.0;
+    stepped = true;
+    last_mean = mean;
+    const double shift = kCouplingStiffness * mean + kCouplingDamping * rate;
+    sliders[0]->setMaxLinMotorForce(btScalar(std::clamp(p.force - shift, 0.0, 2 * p.force)));
+    sliders[1]->setMaxLinMotorForce(btScalar(std::clamp(p.force + shift, 0.0, 2 * p.force)));
+    scene->step(dt);
   }
 
   // Finger `side` (0: on the TCP's -y) slides along the TCP's y (a slider's axis is its frames'
@@ -541,6 +569,7 @@ struct Grip::Impl {
     fingers[side] = std::make_unique<btRigidBody>(info);
     btRigidBody& f = *fingers[side];
     f.setFlags(f.getFlags() | BT_DISABLE_WORLD_GRAVITY);
+    anchor_friction(f);
     f.setActivationState(DISABLE_DEACTIVATION);
     f.setWorldTransform(bt(tcp * in_tcp));
     f.setInterpolationWorldTransform(bt(tcp * in_tcp));
@@ -565,25 +594,62 @@ struct Grip::Impl {
 
   static constexpr btScalar kFingerMass = 0.05f;  // kg
   static constexpr double kCloseSpeed = 0.1;      // m/s, each finger's motor
+  // The coupling: 1 mm off centre shifts 10 N; critically damped for the ~0.3 kg of two
+  // fingers and an object (2 sqrt(k m) = 110 N s/m), and stable at 1 ms steps (k dt^2 / m =
+  // 0.03).
+  static constexpr double kCouplingStiffness = 1e4;  // N/m
+  static constexpr double kCouplingDamping = 100;    // N s/m
+  bool stepped = false;
+  double last_mean = 0;
+  // The hand's velocity at the end of the last move (table frame) and its angular velocity
+  // (the TCP's frame): the next move starts from them.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();
 };
 
 Grip::Grip(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Grip::~Grip() = default;
 
+namespace {
+
+Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& r) {
+  const double angle = r.norm();
+  return angle > 0 ? Eigen::AngleAxisd(angle, r / angle).toRotationMatrix()
+                   : Eigen::Matrix3d::Identity();
+}
+
+}  // namespace
+
 Eigen::Isometry3d Grip::move(const Eigen::Isometry3d& to, double seconds) {
   Impl& m = *impl_;
   NERP_CHECK(seconds >= 0, "Grip::move: expected seconds >= 0");
   const Eigen::Isometry3d from = m.tcp;
-  const Eigen::Quaterniond q0(from.linear()), q1(to.linear());
   const int steps = std::max(1, static_cast<int>(std::ceil(seconds / m.p.time_step)));
-  for (int i = 1; i <= steps; ++i) {
-    const double a = static_cast<double>(i) / steps;
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.linear() = q0.slerp(a, q1).toRotationMatrix();
-    t.translation() = (1 - a) * from.translation() + a * to.translation();
-    m.palm->setWorldTransform(bt(t));
-    m.scene->step(seconds / steps);
+  if (seconds == 0) {  // a jump: no velocity to carry on
+    m.velocity.setZero();
+    m.spin.setZero();
   }
+  const double T = std::max(seconds, m.p.time_step);
+  const Eigen::Vector3d move = to.translation() - from.translation();
+  const Eigen::AngleAxisd turn(from.linear().transpose() * to.linear());
+  const Eigen::Vector3d v1 = move / T, w1 = turn.axis() * (turn.angle() / T);
+  for (int i = 1; i <= steps; ++i) {
+    // A cubic Hermite from the last move's velocity to this move's mean velocity, ending at
+    // `to`: a real arm's controller bounds its acceleration, and the piecewise-constant
+    // velocities of the commanded waypoints (MPPI's controls change every 50 ms) would jolt
+    // the hand by up to 1 m/s in one 1 ms step, a 100 g shake no friction grip holds. The path
+    // stays within a few millimetres of the straight one.
+    const double a = static_cast<double>(i) / steps;
+    const double h01 = a * a * (3 - 2 * a), h10 = a * (1 - a) * (1 - a), h11 = a * a * (a - 1);
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = from.translation() + h01 * move + T * (h10 * m.velocity + h11 * v1);
+    t.linear() = from.linear() * rotation_from_vector(T * (h10 * m.spin + (h01 + h11) * w1));
+    m.palm->setWorldTransform(bt(t));
+    m.step(seconds / steps);
+  }
+  m.velocity = seconds > 0 ? v1 : Eigen::Vector3d::Zero();
+  m.spin = seconds > 0 ? Eigen::Vector3d(to.linear().transpose() * from.linear() * w1)
+                       : Eigen::Vector3d::Zero();
   m.tcp = to;
   return object_pose();
 }

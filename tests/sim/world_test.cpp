@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 
@@ -194,6 +197,52 @@ TEST(World, AWeakGripLetsTheObjectFall) {
   GripParams slippery;
   slippery.friction = 0.001;
   EXPECT_GT(lift_slip(slippery), 0.1);
+}
+
+// A 4 x 6 x 8 cm box gripped across its 4 cm, lifted 5 cm, then moved for 5 s along
+// `velocities` (one (linear m/s, angular rad/s about z of the TCP, x and y) per 50 ms move, as
+// the Panda's waypoints come); returns the largest offset of the gripped point (the TCP's)
+// from where it would be had the box moved with the hand.
+double worst_slip(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& velocities) {
+  World w(TableSpec{});
+  const int a = w.add(make_shape(ShapeFamily::kBox, {0.04, 0.06, 0.08}), PlanarPose{0.1, 0, 0});
+  Eigen::Isometry3d tcp = tcp_across_x(0.1, 0, 0.04);
+  const std::unique_ptr<Grip> g = w.grip(a, tcp, 0.05, Eigen::Vector3d(0.01, 0.01, 0.025), {});
+  for (int i = 0; i < 5; ++i) {
+    tcp.translation().z() += 0.01;
+    g->move(tcp, 0.05);
+  }
+  const Eigen::Isometry3d in_hand = tcp.inverse() * g->object_pose();
+  const Eigen::Vector3d gripped = in_hand.inverse().translation();  // the TCP, object frame
+  double worst = 0;
+  for (const auto& [v, w_tcp] : velocities) {
+    tcp.translation() += v * 0.05;
+    tcp.linear() = tcp.linear() *
+                   Eigen::AngleAxisd(w_tcp.norm() * 0.05, w_tcp.normalized()).toRotationMatrix();
+    const Eigen::Isometry3d held = g->move(tcp, 0.05);
+    worst = std::max(worst, (held * gripped - tcp * in_hand * gripped).norm());
+  }
+  return worst;
+}
+
+TEST(World, AGripHoldsItsObjectWhileTheHandRests) {
+  // Before friction anchors and the fingers' coupling the box crept 3 mm in these 5 s.
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> rest(
+      100, {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1e-9)});
+  EXPECT_LT(worst_slip(rest), 0.5e-3);
+}
+
+TEST(World, AGripHoldsItsObjectThroughJerkyMoves) {
+  // Velocities that jump every 50 ms, up to 0.4 m/s and 0.4 rad/s per axis: before the hand's
+  // velocity was made continuous, the fingers' coupling and friction anchors, the box slipped
+  // 9 mm in the hand.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> jerky;
+  for (int i = 0; i < 100; ++i)
+    jerky.push_back(
+        {Eigen::Vector3d(u(rng), u(rng), 0.3 * u(rng)), Eigen::Vector3d(u(rng), u(rng), u(rng))});
+  EXPECT_LT(worst_slip(jerky), 3e-3);
 }
 
 TEST(World, GripParamsAreChecked) {
