@@ -275,11 +275,18 @@ double NetReport::auc_hard_offset() const {
 double NetReport::auc_storage() const {
   return auc_of(goal_scores, storage_scores);
 }
+namespace {
+double fraction_within(const std::vector<double>& errors, double radius) {
+  if (errors.empty()) return 0;
+  const auto n = std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= radius; });
+  return static_cast<double>(n) / static_cast<double>(errors.size());
+}
+}  // namespace
 double NetReport::best_within(double radius) const {
-  if (goal_error_best.empty()) return 0;
-  const auto n = std::count_if(goal_error_best.begin(), goal_error_best.end(),
-                               [&](double e) { return e <= radius; });
-  return static_cast<double>(n) / static_cast<double>(goal_error_best.size());
+  return fraction_within(goal_error_best, radius);
+}
+double NetReport::offset_within(double radius) const {
+  return fraction_within(offset_error, radius);
 }
 double NetReport::storage_valid_fraction() const {
   return storage_proposals ? static_cast<double>(storage_valid) / storage_proposals : 0;
@@ -366,7 +373,7 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       "delta-proposal, goal moves, best of %d dropout proposals within %s: %s   (target >= 95%%);"
       " median best %s\n"
       "perception floor, goal moves: the observed p_T - p_t misses the expert's move by median %s,"
-      " mean %s\n"
+      " mean %s; within %s on %s (the best of %d's reference)\n"
       "delta-proposal, storage moves: %s of %lld dropout proposals on the table and clear of the"
       " other objects' current and target spots   (target >= 90%%); dropout off %s of storage"
       " moves, at least one of the %d %s; references: a uniform spot on the table %s, the"
@@ -383,6 +390,7 @@ std::string format_report(const NetReport& r, const NetReportOptions& o) {
       mm(quantile(r.goal_error, 0.9)).c_str(), o.proposals, mm(o.best_radius).c_str(),
       pct(r.best_within(o.best_radius)).c_str(), mm(median(r.goal_error_best)).c_str(),
       mm(median(r.offset_error)).c_str(), mm(mean(r.offset_error)).c_str(),
+      mm(o.best_radius).c_str(), pct(r.offset_within(o.best_radius)).c_str(), o.proposals,
       pct(r.storage_valid_fraction()).c_str(), static_cast<long long>(r.storage_proposals),
       pct(r.storage_det_valid_fraction()).c_str(), o.proposals,
       pct(r.storage_any_valid_fraction()).c_str(), pct(r.storage_uniform_valid_fraction()).c_str(),
@@ -408,7 +416,9 @@ std::string report_json(const NetReport& r, const NetReportOptions& o) {
                      {"p90", quantile(r.goal_error, 0.9)},
                      {"best_of_b_median", median(r.goal_error_best)},
                      {"best_of_b_within_radius", r.best_within(o.best_radius)}};
-  j["offset_floor"] = {{"median", median(r.offset_error)}, {"mean", mean(r.offset_error)}};
+  j["offset_floor"] = {{"median", median(r.offset_error)},
+                       {"mean", mean(r.offset_error)},
+                       {"within_radius", r.offset_within(o.best_radius)}};
   j["delta_storage"] = {
       {"valid_fraction", r.storage_valid_fraction()},
       {"proposals", r.storage_proposals},

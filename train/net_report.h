@@ -73,7 +73,8 @@ struct NetReport {
   double auc_hard() const;
   double auc_hard_offset() const;  // of offset_goal_scores against offset_hard_scores
   double auc_storage() const;
-  double best_within(double radius) const;  // fraction of goal samples
+  double best_within(double radius) const;    // fraction of goal samples
+  double offset_within(double radius) const;  // of goal samples: offset_error <= radius
   double storage_valid_fraction() const;
   double storage_det_valid_fraction() const;          // of storage samples
   double storage_any_valid_fraction() const;          // of storage samples

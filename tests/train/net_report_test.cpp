@@ -1,6 +1,8 @@
 // The figures of `nerp eval-nets` that need a scene: which moves the expert could have made.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "train/net_report.h"
 
 namespace nerp {
@@ -45,6 +47,24 @@ TEST(ExpertValidPicks, AFreeGoalMakesItsObjectValidAndAThreeCycleOffersEveryOccu
   EXPECT_EQ(train::expert_valid_picks(p, 0, 0.001), (std::vector<bool>{true, true, true, true}));
   const sim::Problem home = line_problem({0, 1}, {0, 1});
   EXPECT_EQ(train::expert_valid_picks(home, 0, 0.001), (std::vector<bool>{false, false}));
+}
+
+TEST(NetReport, TheBestOfBAndThePerceptionFloorCountErrorsWithinTheRadius) {
+  train::NetReport r;
+  r.goal_error_best = {0.002, 0.01, 0.011, 0.03};  // the radius itself counts
+  r.offset_error = {0.02, 0.009, 0.05, 0.04};
+  r.goal_error = r.storage_error = r.goal_error_best;  // the other figures need values too
+  EXPECT_DOUBLE_EQ(r.best_within(0.01), 0.5);
+  EXPECT_DOUBLE_EQ(r.offset_within(0.01), 0.25);
+  EXPECT_DOUBLE_EQ(r.offset_within(0.05), 1.0);
+  EXPECT_DOUBLE_EQ(train::NetReport{}.offset_within(0.01), 0.0);  // no goal samples
+  train::NetReportOptions o;
+  o.best_radius = 0.02;
+  const std::string text = train::format_report(r, o);
+  EXPECT_NE(text.find("within 20.0 mm on 50.0% (the best of 16's reference)"), std::string::npos)
+      << text;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(train::report_json(r, o))["offset_floor"]["within_radius"],
+                   0.5);
 }
 
 TEST(ExpertValidPicks, AStepBeyondTheSolutionIsAnError) {
