@@ -127,6 +127,32 @@ MatT<T> storage_targets(const NerpTargets<T>& targets, const MatT<T>& pred, cons
 }  // namespace
 
 template <typename T>
+ag::Var<T> nearest_of(const std::vector<ag::Var<T>>& errors) {
+  const std::size_t k_count = errors.size();
+  NERP_CHECK(k_count >= 1, "nearest_of: expected at least one draw");
+  const Index g_count = errors[0].rows();
+  for (const ag::Var<T>& e : errors)
+    NERP_CHECK_SHAPE(e.rows() == g_count && e.cols() == 1,
+                     "nearest_of: a draw's errors " + shape_str(e.value()) + ", expected (" +
+                         std::to_string(g_count) + ", 1)");
+  if (k_count == 1) return errors[0];
+  std::vector<MatT<T>> w(k_count, MatT<T>(g_count, 1));
+  const T rest =
+      static_cast<T>(NerpNetConfig::kBestOfRelaxation / static_cast<double>(k_count - 1));
+  for (Index g = 0; g < g_count; ++g) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < k_count; ++k)
+      if (errors[k].value()(g, 0) < errors[best].value()(g, 0)) best = k;
+    for (std::size_t k = 0; k < k_count; ++k)
+      w[k](g, 0) = k == best ? static_cast<T>(1 - NerpNetConfig::kBestOfRelaxation) : rest;
+  }
+  ag::Var<T> sum = ag::mul(errors[0], ag::Var<T>(std::move(w[0])));
+  for (std::size_t k = 1; k < k_count; ++k)
+    sum = ag::add(sum, ag::mul(errors[k], ag::Var<T>(std::move(w[k]))));
+  return sum;
+}
+
+template <typename T>
 ag::Var<T> NerpModel<T>::propose(const ag::Var<T>& z_rows, const MatT<T>& v_rows, bool stochastic,
                                  Rng& rng, ag::RowShare share) const {
   ag::Var<T> out = delta_.forward(z_rows, stochastic, rng, share);  // (B, 3) in units of s
@@ -194,10 +220,20 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
   const ag::RowShare rows_share =
       share ? ag::RowShare{share->graphs_before, g_total - share->graphs_before - g_count}
             : ag::RowShare{};
-  out.delta_pred = propose(z_sel, v_sel, stochastic, rng, rows_share);
-  out.delta_target = storage_targets(targets, out.delta_pred.value(), v_sel);
+  // Eq. 6 on one dropout draw, or (delta_best_of K > 1, training only) on the nearest of K.
+  const int draws = stochastic ? config_.delta_best_of : 1;
+  std::vector<ag::Var<T>> draw_errors;  // K x (G, 1)
+  for (int k = 0; k < draws; ++k) {
+    const ag::Var<T> pred = propose(z_sel, v_sel, stochastic, rng, rows_share);
+    MatT<T> target = storage_targets(targets, pred.value(), v_sel);
+    draw_errors.push_back(ag::row_l2_norm(ag::sub(pred, ag::Var<T>(target))));
+    if (k == 0) {
+      out.delta_pred = pred;
+      out.delta_target = std::move(target);
+    }
+  }
   const ag::Var<T> delta_bar(out.delta_target);
-  const ag::Var<T> errors = ag::row_l2_norm(ag::sub(out.delta_pred, delta_bar));  // (G, 1)
+  const ag::Var<T> errors = nearest_of(draw_errors);  // (G, 1)
   if (config_.storage_delta_weight == 1.0) {
     out.delta = share ? ag::scale(ag::sum(errors), T(1) / T(g_total)) : ag::mean(errors);
   } else {  // Σ_g w_g e_g / Σ_g w_g, w = 1 for goal moves, storage_delta_weight for storage
@@ -246,5 +282,7 @@ NerpLoss<T> NerpModel<T>::loss(const GraphBatch& batch, const ag::Var<T>& x,
 
 template class NerpModel<float>;
 template class NerpModel<double>;
+template ag::Var<float> nearest_of(const std::vector<ag::Var<float>>&);
+template ag::Var<double> nearest_of(const std::vector<ag::Var<double>>&);
 
 }  // namespace nerp::nn

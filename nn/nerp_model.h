@@ -33,6 +33,12 @@ struct NerpNetConfig {
   // ||δ - δ̄|| pulls with a unit gradient, so a heavier weight keeps the storage moves from
   // being given up for a head that outputs nothing (and whose dropout then varies nothing).
   double storage_delta_weight = 1.0;
+  //  delta_best_of K > 1: in training, eq. 6 scores the nearest of K dropout draws of π_Ω
+  //    (relaxed: the others keep kBestOfRelaxation of the weight) instead of one draw, so the
+  //    draws learn to spread over what the partial views leave uncertain and Algorithm 1's B
+  //    proposals cover the move, rather than scatter about one mean. 1 = eq. 6.
+  int delta_best_of = 1;
+  static constexpr double kBestOfRelaxation = 0.05;
   //  occupancy_features: the encoder also sees, per node i, how close its goal is to another
   //    object and how close it is to another object's goal (x, y, in units of s, capped at
   //    kOccupancyCap): o_i = min_{j != i} ||p_T,i - p_t,j||, b_i = min_{j != i} ||p_t,i - p_T,j||.
@@ -86,6 +92,13 @@ struct BatchShare {
   double delta_weight_total = 0;     // Σ_g w_g of eq. 6's weights over the larger batch
   std::int32_t goal_rows_total = 0;  // its G + M goal-net rows
 };
+
+// delta_best_of's score: K draws' errors, each (G, 1) -> (G, 1), per row (1 - ε) x the smallest
+// + ε / (K - 1) x each other one (ε = NerpNetConfig::kBestOfRelaxation), so every draw keeps a
+// little of the gradient and none is left untrained. One draw is returned as it is.
+//   requires: K >= 1 draws of equal shape (G, 1).
+template <typename T>
+ag::Var<T> nearest_of(const std::vector<ag::Var<T>>& errors);
 
 template <typename T>
 struct NerpLoss {

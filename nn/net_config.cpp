@@ -19,6 +19,7 @@ NerpNetConfig read_nerp_net_config(const Config& m) {
   c.occupancy_features = m.get_bool("occupancy_features", c.occupancy_features);
   c.size_features = m.get_bool("size_features", c.size_features);
   c.storage_delta_weight = m.get_double("storage_delta_weight", c.storage_delta_weight, 1e-3, 1e3);
+  c.delta_best_of = m.get_int("delta_best_of", c.delta_best_of, 1, 64);
   NERP_CHECK(!c.delta_hidden.empty(),
              m.file() + ": model.delta_hidden: expected at least one hidden layer");
   return c;

@@ -11,7 +11,8 @@ namespace nerp::nn {
 
 // model: the `model` section. Keys as NerpNetConfig's fields (hidden, selector_hidden,
 // delta_hidden, goal_hidden, delta_dropout, coordinate_scale, relative_delta,
-// storage_delta_weight, occupancy_features, size_features); absent keys keep the defaults.
+// storage_delta_weight, delta_best_of, occupancy_features, size_features); absent keys keep the
+// defaults.
 // Throws nerp::Error "<file>: model.<key>: ..." for a bad value or an empty delta_hidden.
 NerpNetConfig read_nerp_net_config(const Config& model);
 

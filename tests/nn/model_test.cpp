@@ -221,10 +221,10 @@ TEST(NerpModel, RelativeDeltaIsTheNodeOffsetPlusTheHeadsResidual) {
 // have losses and gradients that sum to the whole batch's, with dropout on (each share draws the
 // whole batch's masks), eq. 6's storage weights and extra goal rows; the mask stream ends where
 // the whole batch's does.
-TEST(NerpModel, SharesOfABatchSumToTheBatchsLossAndGradients) {
+void expect_shares_sum_to_the_batch(const nn::NerpNetConfig& config) {
   Rng rng(21);
   Rng init = rng.split("init");
-  nn::NerpModel<double> model(scaled_relative_config(), init);
+  nn::NerpModel<double> model(config, init);
   model.train();
   const std::vector<int> counts{4, 1, 2, 3, 2};
   const auto whole = nn::GraphBatch::build(counts);
@@ -291,6 +291,74 @@ TEST(NerpModel, SharesOfABatchSumToTheBatchsLossAndGradients) {
   EXPECT_NEAR(total, full.total.item(), 1e-12);
   for (std::size_t k = 0; k < want.size(); ++k)
     test::expect_close(sum[k], want[k], 1e-9, 1e-12, params[k].name);
+}
+
+TEST(NerpModel, SharesOfABatchSumToTheBatchsLossAndGradients) {
+  expect_shares_sum_to_the_batch(scaled_relative_config());
+}
+
+nn::NerpNetConfig best_of_config(int draws) {
+  nn::NerpNetConfig c = scaled_relative_config();
+  c.delta_best_of = draws;
+  return c;
+}
+
+// K dropout draws per graph, each share drawing the whole batch's masks for its rows.
+TEST(NerpModel, BestOfSharesSumToTheBatchsLossAndGradients) {
+  expect_shares_sum_to_the_batch(best_of_config(3));
+}
+
+TEST(NerpModel, BestOfLossGradientsMatchFiniteDifferences) {
+  expect_loss_gradients_match(best_of_config(4), 16, 79);
+}
+
+// Per row: (1 - ε) to the nearest draw, ε / (K - 1) to each other, values and gradients.
+TEST(NerpModel, NearestOfWeighsTheSmallestErrorOfEachRow) {
+  const double eps = nn::NerpNetConfig::kBestOfRelaxation;
+  std::vector<Var<double>> draws{Var<double>((MatD(2, 1) << 0.3, 0.1).finished(), true),
+                                 Var<double>((MatD(2, 1) << 0.2, 0.4).finished(), true),
+                                 Var<double>((MatD(2, 1) << 0.5, 0.6).finished(), true)};
+  const Var<double> y = nn::nearest_of(draws);
+  EXPECT_NEAR(y.value()(0, 0), (1 - eps) * 0.2 + eps / 2 * (0.3 + 0.5), 1e-15);
+  EXPECT_NEAR(y.value()(1, 0), (1 - eps) * 0.1 + eps / 2 * (0.4 + 0.6), 1e-15);
+  ag::sum(y).backward();
+  EXPECT_EQ(draws[0].grad(), (MatD(2, 1) << eps / 2, 1 - eps).finished());
+  EXPECT_EQ(draws[1].grad(), (MatD(2, 1) << 1 - eps, eps / 2).finished());
+  EXPECT_EQ(draws[2].grad(), (MatD(2, 1) << eps / 2, eps / 2).finished());
+  const Var<double> one((MatD(2, 1) << 0.7, 0.8).finished());
+  EXPECT_EQ(nn::nearest_of<double>({one}).value(), one.value());
+  EXPECT_THROW(nn::nearest_of<double>({}), Error);
+  EXPECT_THROW(nn::nearest_of<double>({one, Var<double>(MatD::Zero(3, 1))}), Error);
+}
+
+// Without dropout every draw is the same, and the relaxed weights sum to one: eq. 6 exactly.
+// With it, the first draw is the one-draw loss's, and over a batch the nearest of 8 draws
+// scores less than one draw (nearest_of's weights are tested above); out of training there is
+// one draw.
+TEST(NerpModel, BestOfScoresTheNearestDraw) {
+  const std::vector<int> counts{3, 2, 4, 2, 3, 2};
+  const auto batch = nn::GraphBatch::build(counts);
+  Rng data(17);
+  const auto targets = random_targets(data, counts);
+  const Var<double> x(random_features(data, batch.num_nodes()));
+  const auto delta_loss = [&](nn::NerpNetConfig c, int draws, bool training) {
+    c.delta_best_of = draws;
+    Rng init(18);
+    nn::NerpModel<double> model(c, init);
+    training ? model.train() : model.eval();
+    Rng masks(19);
+    return model.loss(batch, x, targets, masks);
+  };
+  nn::NerpNetConfig no_dropout = scaled_relative_config();
+  no_dropout.delta_dropout = 0;
+  EXPECT_NEAR(delta_loss(no_dropout, 4, true).delta.item(),
+              delta_loss(no_dropout, 1, true).delta.item(), 1e-12);
+  const auto one = delta_loss(scaled_relative_config(), 1, true);
+  const auto eight = delta_loss(scaled_relative_config(), 8, true);
+  EXPECT_TRUE(eight.delta_pred.value() == one.delta_pred.value());
+  EXPECT_LT(eight.delta.item(), one.delta.item());
+  EXPECT_EQ(delta_loss(scaled_relative_config(), 8, false).delta.item(),
+            delta_loss(scaled_relative_config(), 1, false).delta.item());
 }
 
 TEST(NerpModel, BadTargetsAreRejected) {

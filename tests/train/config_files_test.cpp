@@ -68,6 +68,17 @@ TEST(ConfigFiles, TyposAndBadValuesAreNamed) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.yaml: train.batch"), std::string::npos) << e.what();
   }
+  Config draws = Config::parse("model:\n  delta_best_of: 0\n", "draws.yaml");
+  try {
+    train::CoreTrainConfig::from(draws);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("draws.yaml: model.delta_best_of"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(train::CoreTrainConfig::from(Config::parse("model:\n  delta_best_of: 4\n", "k.yaml"))
+                .model.delta_best_of,
+            4);
 }
 
 }  // namespace
