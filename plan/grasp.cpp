@@ -233,6 +233,33 @@ std::string check_hand(const AxisView& view, double a_lo, double a_hi, double b_
                        const GraspParams& params, const Eigen::Vector2d& footprint_centre,
                        GraspCandidate* out);
 
+// Where fingertips hold a convex object without a wedge above them: one kWidestBin slice below
+// the highest slice of the band's points whose extent along the closing axis is within
+// kWidestTolerance of the widest slice's (a straight-sided object's top slice; an ellipsoid's
+// slice at its equator, each slice's extent being that of its widest points).
+// Returns the height (metres above the table), or `top` when no slice holds two points.
+//   band: indices of the band's points in `object` (N, 3); view.a their closing-axis coordinate.
+double widest_section_z(const AxisView& view, const Mat& object, const std::vector<Index>& band,
+                        double top) {
+  constexpr double kWidestBin = 0.005, kWidestTolerance = 0.0005;  // metres
+  const int bins = std::max(1, static_cast<int>(std::ceil(top / kWidestBin)));
+  std::vector<double> lo(static_cast<std::size_t>(bins), kInf), hi(lo.size(), -kInf);
+  for (const Index i : band) {
+    const auto b = static_cast<std::size_t>(
+        std::clamp(static_cast<int>(object(i, 2) / kWidestBin), 0, bins - 1));
+    lo[b] = std::min(lo[b], view.a[static_cast<std::size_t>(i)]);
+    hi[b] = std::max(hi[b], view.a[static_cast<std::size_t>(i)]);
+  }
+  double widest = 0;
+  for (std::size_t b = 0; b < lo.size(); ++b)
+    if (hi[b] > lo[b]) widest = std::max(widest, hi[b] - lo[b]);
+  for (int b = bins - 1; b >= 0; --b) {
+    const auto k = static_cast<std::size_t>(b);
+    if (hi[k] > lo[k] && hi[k] - lo[k] >= widest - kWidestTolerance) return (b - 1) * kWidestBin;
+  }
+  return top;
+}
+
 // One candidate: the axis, shifted sideways by `shift` from the middle of the object's extent
 // across it. Returns "" and fills *out when feasible, else the reason it is not.
 std::string evaluate(const AxisView& view, double shift, const Mat& object,
@@ -243,25 +270,28 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
   // The object's points under the fingers' band (grown by the margin) fix the width: the
   // fingers sweep down past all of them.
   double a_lo = kInf, a_hi = -kInf, top = -kInf;
-  int band = 0;
+  std::vector<Index> band;
   for (Index i = 0; i < object.rows(); ++i) {
     const std::size_t s = static_cast<std::size_t>(i);
     if (std::abs(view.b[s] - b_c) > half_depth + params.margin) continue;
-    ++band;
+    band.push_back(i);
     a_lo = std::min(a_lo, view.a[s]);
     a_hi = std::max(a_hi, view.a[s]);
     top = std::max(top, static_cast<double>(object(i, 2)));
   }
-  if (band < params.min_band_points)
-    return fmt("only %.0f observed points under the fingers, expected >= %.0f", band,
-               params.min_band_points);
+  if (static_cast<int>(band.size()) < params.min_band_points)
+    return fmt("only %.0f observed points under the fingers, expected >= %.0f",
+               static_cast<double>(band.size()), params.min_band_points);
   const double width = a_hi - a_lo;
   const double opening = width + 2 * params.margin;
   if (opening > params.max_opening)
     return fmt("opening %.3f m (width %.3f m + 2 x margin) exceeds the gripper's %.3f m", opening,
                width, params.max_opening);
   // The table top is z = 0 and objects stand on it, so the top is also the height.
-  const double depth = std::min(params.depth_fraction * top, params.finger_length);
+  double depth = std::min(params.depth_fraction * top, params.finger_length);
+  if (params.below_widest)
+    depth =
+        std::clamp(top - widest_section_z(view, object, band, top), depth, params.finger_length);
   const double tcp_z = std::max(top - depth, params.table_clearance);
   const double grip = top - tcp_z;
   // The tolerance absorbs float32 cloud coordinates (0.015f is 0.01499999966).

@@ -15,6 +15,7 @@ GraspParams GraspParams::from_config(const Config& s, const GraspParams& default
   g.margin = s.get_double("margin", g.margin);
   g.obstacle_margin = s.get_double("obstacle_margin", g.obstacle_margin);
   g.depth_fraction = s.get_double("depth_fraction", g.depth_fraction);
+  g.below_widest = s.get_bool("below_widest", g.below_widest);
   g.table_clearance = s.get_double("table_clearance", g.table_clearance);
   g.min_grip_depth = s.get_double("min_grip_depth", g.min_grip_depth);
   g.num_yaws = s.get_int("num_yaws", g.num_yaws);

@@ -17,7 +17,12 @@ struct GraspParams {
   // margin), and the distance a finger's sweep must keep from other objects' points.
   double margin = 0.01;
   double obstacle_margin = 0.005;
-  double depth_fraction = 0.5;     // fingertips this fraction of the object's height below its top
+  double depth_fraction = 0.5;  // fingertips this fraction of the object's height below its top
+  // Fingertips also at or below the band's widest section (plan/grasp.cpp widest_section_z): an
+  // egg-shaped object gripped above its equator is squeezed out downward by a physical grip
+  // (panda.physical_grasp), while a straight-sided one is as wide at every height. Off: the
+  // depth_fraction rule alone.
+  bool below_widest = false;
   double table_clearance = 0.005;  // metres: lowest fingertip height above the table top
   double min_grip_depth = 0.005;   // metres of object between the fingers, top to fingertip
   int num_yaws = 8;                // closing axes spread over pi (incl. minor and major); >= 2

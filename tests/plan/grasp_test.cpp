@@ -81,6 +81,20 @@ Mat sample_cylinder(double x, double y, double radius, double height, int n, Rng
   return out;
 }
 
+// An ellipsoid standing on the table at (x, y) with semi-axes (ax, ay, c): its centre c above
+// the table. Points uniform in the parameter angles on the upper 90% of its surface (the camera
+// does not see under it). Returns (n, 3), table frame.
+Mat sample_ellipsoid(double x, double y, double ax, double ay, double c, int n, Rng& rng) {
+  Mat out(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double t = rng.uniform(0, 2 * kPi), h = rng.uniform(-0.8, 1.0);
+    const double r = std::sqrt(1 - h * h);
+    out.row(i) << static_cast<float>(x + ax * r * std::cos(t)),
+        static_cast<float>(y + ay * r * std::sin(t)), static_cast<float>(c + c * h);
+  }
+  return out;
+}
+
 // A bowl at (x, y) like sim::make_shape's: outer wall r(z) = rf + (R - rf) sin(pi/2 z / H), the
 // inner wall `thick` inside it, the rim's top face at z = H, the floor at z = thick. Points are
 // sampled about uniformly in z (walls), radius (rim) and area (floor). With `view` non-zero (the
@@ -186,6 +200,25 @@ TEST(Grasp, BoxClosesAlongItsShortSide) {
         j.reason.find("exceeds") != std::string::npos)
       major_rejected = true;
   EXPECT_TRUE(major_rejected);
+}
+
+// below_widest: the fingertips go under an ellipsoid's equator (the half-height rule puts them
+// at it, where a physical grip squeezes it out downward) and stay where they were on a box.
+TEST(Grasp, BelowWidestPutsTheFingertipsUnderTheEquatorAndLeavesABoxAlone) {
+  Rng rng(31);
+  const Mat egg = sample_ellipsoid(0.05, 0.0, 0.045, 0.03, 0.03, 4000, rng);
+  GraspParams below;
+  below.below_widest = true;
+  const GraspResult plain = plan_grasps(egg, {}, kTable), low = plan_grasps(egg, {}, kTable, below);
+  ASSERT_FALSE(plain.empty() || low.empty()) << plain.summary() << low.summary();
+  EXPECT_NEAR(plain.candidates[0].tcp.z(), 0.03, 0.002);
+  EXPECT_LT(low.candidates[0].tcp.z(), 0.03 - 0.003);
+  EXPECT_GT(low.candidates[0].tcp.z(), 0.03 - 0.011);
+  const Mat box = sample_box(BoxShape{}, 3000, rng);
+  const GraspResult box_plain = plan_grasps(box, {}, kTable),
+                    box_low = plan_grasps(box, {}, kTable, below);
+  ASSERT_FALSE(box_plain.empty() || box_low.empty());
+  EXPECT_EQ(box_low.candidates[0].tcp, box_plain.candidates[0].tcp);
 }
 
 TEST(Grasp, CylinderWidthIsItsDiameter) {

@@ -640,7 +640,7 @@ TEST(PandaExecutor, ShortCloudWidthIsToleratedUpToGraspContactDepth) {
 TEST(PandaExecutor, RimGraspConfigKeys) {
   const Config c = Config::parse(
       "grasp: {rim_grasps: false, rim_band: 0.008, max_rim_width: 0.015, rim_grip_depth: 0.01, "
-      "num_rim_rays: 16, rim_penalty: 2}\n",
+      "num_rim_rays: 16, rim_penalty: 2, below_widest: true}\n",
       "panda.yaml");
   const PandaExecutorParams p = PandaExecutorParams::from_config(c);
   c.check_unknown_keys();
@@ -650,6 +650,7 @@ TEST(PandaExecutor, RimGraspConfigKeys) {
   EXPECT_DOUBLE_EQ(p.grasp.rim_grip_depth, 0.01);
   EXPECT_EQ(p.grasp.num_rim_rays, 16);
   EXPECT_DOUBLE_EQ(p.grasp.rim_penalty, 2);
+  EXPECT_TRUE(p.grasp.below_widest);
 }
 
 TEST(PandaExecutor, ConfigKeys) {
