@@ -35,8 +35,8 @@ struct GripParams {
   double mass = 0.2;      // kg, the held object's (as settle's)
   double close_seconds = 0.25;  // the fingers close this long before the hand moves
   // Seconds per physics step: at 1/240 s (settle's) objects squeezed between the fingers crept
-  // out of them in every carry of a validation problem, at 1/1000 s in 2 of its 9 (most carries
-  // on the robot sets still slip: README, "The Panda executor, measured").
+  // out of them in every carry of a validation problem, at 1/1000 s in 2 of its 9 (before the
+  // fingers' coupling and friction anchors; README, "The Panda executor, measured").
   double time_step = 1.0 / 1000;
   // Keys as the fields; an absent key keeps its value in `defaults`. The ranges are validate()'s.
   static GripParams from_config(const Config& section, const GripParams& defaults);
