@@ -270,18 +270,20 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
   // The object's points under the fingers' band (grown by the margin) fix the width: the
   // fingers sweep down past all of them.
   double a_lo = kInf, a_hi = -kInf, top = -kInf;
-  std::vector<Index> band;
+  int band = 0;
+  std::vector<Index> band_points;  // kept only for below_widest
   for (Index i = 0; i < object.rows(); ++i) {
     const std::size_t s = static_cast<std::size_t>(i);
     if (std::abs(view.b[s] - b_c) > half_depth + params.margin) continue;
-    band.push_back(i);
+    ++band;
+    if (params.below_widest) band_points.push_back(i);
     a_lo = std::min(a_lo, view.a[s]);
     a_hi = std::max(a_hi, view.a[s]);
     top = std::max(top, static_cast<double>(object(i, 2)));
   }
-  if (static_cast<int>(band.size()) < params.min_band_points)
-    return fmt("only %.0f observed points under the fingers, expected >= %.0f",
-               static_cast<double>(band.size()), params.min_band_points);
+  if (band < params.min_band_points)
+    return fmt("only %.0f observed points under the fingers, expected >= %.0f", band,
+               params.min_band_points);
   const double width = a_hi - a_lo;
   const double opening = width + 2 * params.margin;
   if (opening > params.max_opening)
@@ -290,8 +292,8 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
   // The table top is z = 0 and objects stand on it, so the top is also the height.
   double depth = std::min(params.depth_fraction * top, params.finger_length);
   if (params.below_widest)
-    depth =
-        std::clamp(top - widest_section_z(view, object, band, top), depth, params.finger_length);
+    depth = std::clamp(top - widest_section_z(view, object, band_points, top), depth,
+                       params.finger_length);
   const double tcp_z = std::max(top - depth, params.table_clearance);
   const double grip = top - tcp_z;
   // The tolerance absorbs float32 cloud coordinates (0.015f is 0.01499999966).

@@ -254,6 +254,13 @@ double auc_of(const std::vector<double>& pos, const std::vector<double>& neg) {
   return roc_auc(s, l);
 }
 
+// The share of errors within radius (0 for none).
+double fraction_within(const std::vector<double>& errors, double radius) {
+  if (errors.empty()) return 0;
+  const auto n = std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= radius; });
+  return static_cast<double>(n) / static_cast<double>(errors.size());
+}
+
 }  // namespace
 
 void NetReportOptions::validate() const {
@@ -275,13 +282,6 @@ double NetReport::auc_hard_offset() const {
 double NetReport::auc_storage() const {
   return auc_of(goal_scores, storage_scores);
 }
-namespace {
-double fraction_within(const std::vector<double>& errors, double radius) {
-  if (errors.empty()) return 0;
-  const auto n = std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= radius; });
-  return static_cast<double>(n) / static_cast<double>(errors.size());
-}
-}  // namespace
 double NetReport::best_within(double radius) const {
   return fraction_within(goal_error_best, radius);
 }

@@ -217,8 +217,9 @@ double worst_slip(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>
   double worst = 0;
   for (const auto& [v, w_tcp] : velocities) {
     tcp.translation() += v * 0.05;
-    tcp.linear() = tcp.linear() *
-                   Eigen::AngleAxisd(w_tcp.norm() * 0.05, w_tcp.normalized()).toRotationMatrix();
+    if (w_tcp.norm() > 0)  // a turn about w_tcp for 50 ms
+      tcp.linear() = tcp.linear() *
+                     Eigen::AngleAxisd(w_tcp.norm() * 0.05, w_tcp.normalized()).toRotationMatrix();
     const Eigen::Isometry3d held = g->move(tcp, 0.05);
     worst = std::max(worst, (held * gripped - tcp * in_hand * gripped).norm());
   }
@@ -228,7 +229,7 @@ double worst_slip(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>
 TEST(World, AGripHoldsItsObjectWhileTheHandRests) {
   // Before friction anchors and the fingers' coupling the box crept 3 mm in these 5 s.
   const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> rest(
-      100, {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1e-9)});
+      100, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
   EXPECT_LT(worst_slip(rest), 0.5e-3);
 }
 
