@@ -24,9 +24,9 @@ double wrap_half(double yaw) {
   return a;
 }
 
-std::string fmt(const char* format, double a, double b = 0, double c = 0) {
+std::string fmt(const char* format, double a, double b = 0, double c = 0, double d = 0) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, format, a, b, c);
+  std::snprintf(buf, sizeof buf, format, a, b, c, d);
   return buf;
 }
 
@@ -229,9 +229,19 @@ struct AxisView {
 };
 
 std::string check_hand(const AxisView& view, double a_lo, double a_hi, double b_c, double top,
-                       double tcp_z, const Mat& object, const std::vector<Mat>& others,
+                       double tcp_z, double gap, const Mat& object, const std::vector<Mat>& others,
                        const GraspParams& params, const Eigen::Vector2d& footprint_centre,
                        GraspCandidate* out);
+
+// The gap each open finger leaves beside an object `width` wide along the closing axis: margin,
+// or for an object too wide for the stroke with it, what the stroke leaves, but not below
+// min_margin (the caller then rejects the opening). The view's errors are a few millimetres, so
+// a 7.3 cm object need not be left for lack of a 5 mm gap; the descent's own contact test still
+// guards the fingers (plan/panda_motion.h).
+double gap_for(double width, const GraspParams& params) {
+  if (width + 2 * params.margin <= params.max_opening) return params.margin;
+  return std::max(std::min(params.margin, params.min_margin), (params.max_opening - width) / 2);
+}
 
 // Where fingertips hold a convex object without a wedge above them: one kWidestBin slice below
 // the highest slice of the band's points whose extent along the closing axis is within
@@ -285,10 +295,11 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
     return fmt("only %.0f observed points under the fingers, expected >= %.0f", band,
                params.min_band_points);
   const double width = a_hi - a_lo;
-  const double opening = width + 2 * params.margin;
-  if (opening > params.max_opening)
-    return fmt("opening %.3f m (width %.3f m + 2 x margin) exceeds the gripper's %.3f m", opening,
-               width, params.max_opening);
+  const double gap = gap_for(width, params);
+  const double opening = width + 2 * gap;
+  if (opening > params.max_opening + 1e-12)  // gap_for's opening may round above it
+    return fmt("opening %.3f m (width %.3f m + 2 x %.3f m gap) exceeds the gripper's %.3f m",
+               opening, width, gap, params.max_opening);
   // The table top is z = 0 and objects stand on it, so the top is also the height.
   double depth = std::min(params.depth_fraction * top, params.finger_length);
   if (params.below_widest)
@@ -306,22 +317,22 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
     return fmt("fingertips at z %.3f m, below the table clearance %.3f m", tcp_z,
                params.table_clearance);
 
-  return check_hand(view, a_lo, a_hi, b_c, top, tcp_z, object, others, params, footprint_centre,
-                    out);
+  return check_hand(view, a_lo, a_hi, b_c, top, tcp_z, gap, object, others, params,
+                    footprint_centre, out);
 }
 
 // The tests every candidate passes once its width [a_lo, a_hi] along view.u, its centre b_c
-// across, the object's top and the fingertip height are known: the fingers' and the palm's sweeps
-// must hold none of the object's own points and keep obstacle_margin from the others'. Fills
-// *out (the ordinary score) and returns "" when feasible, else the reason.
-// object (N, 3), the cloud view was built from; others[j] (M_j, 3).
+// across, the object's top, the fingertip height and each finger's gap are known: the fingers' and
+// the palm's sweeps must hold none of the object's own points and keep obstacle_margin from the
+// others'. Fills *out (the ordinary score) and returns "" when feasible, else the reason. object
+// (N, 3), the cloud view was built from; others[j] (M_j, 3).
 std::string check_hand(const AxisView& view, double a_lo, double a_hi, double b_c, double top,
-                       double tcp_z, const Mat& object, const std::vector<Mat>& others,
+                       double tcp_z, double gap, const Mat& object, const std::vector<Mat>& others,
                        const GraspParams& params, const Eigen::Vector2d& footprint_centre,
                        GraspCandidate* out) {
   const double half_depth = params.finger_depth / 2;
   const double width = a_hi - a_lo;
-  const double opening = width + 2 * params.margin;
+  const double opening = width + 2 * gap;
   const double grip = top - tcp_z;
   const double a_c = (a_lo + a_hi) / 2;
   std::vector<Sweep> sweeps{Sweep{a_c - opening / 2 - params.finger_width, a_c - opening / 2,
@@ -500,12 +511,13 @@ std::string evaluate_rim(const Mat& object, const std::vector<Mat>& others, cons
   if (a_hi - a0 < rim.r_inner)
     return fmt("rim: the ray's outermost point is %.3f m from the centre, inside the rim at %.3f m",
                a_hi - a0, rim.r_inner);
-  const double opening = width + 2 * params.margin;
-  if (opening > params.max_opening)
-    return fmt("rim: opening %.3f m (width %.3f m + 2 x margin) exceeds the gripper's %.3f m",
-               opening, width, params.max_opening);
-  if (const std::string why =
-          check_hand(view, a_lo, a_hi, b_c, rim.top, tcp_z, object, others, params, centre, out);
+  const double gap = gap_for(width, params);
+  const double opening = width + 2 * gap;
+  if (opening > params.max_opening + 1e-12)  // gap_for's opening may round above it
+    return fmt("rim: opening %.3f m (width %.3f m + 2 x %.3f m gap) exceeds the gripper's %.3f m",
+               opening, width, gap, params.max_opening);
+  if (const std::string why = check_hand(view, a_lo, a_hi, b_c, rim.top, tcp_z, gap, object, others,
+                                         params, centre, out);
       !why.empty())
     return "rim: " + why;
   out->yaw = wrap_half(theta);

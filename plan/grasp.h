@@ -10,11 +10,12 @@
 // Widths and centres come from extents, not means: the midpoint of the points' extent is where
 // the object is, while the mean of a partial cloud leans towards the camera. The fingertips go
 // about half the object's height below its top (at most the finger length), never below the
-// table top plus a clearance. A candidate is rejected when the opening it needs exceeds the
-// gripper's stroke, when a finger's vertical sweep from above down to the grasp height comes
-// (or the palm's, from the top of the fingers up) within a margin of another object's points, or
-// when a finger at the open width would sit in
-// the object's own points.
+// table top plus a clearance. Each open finger leaves `margin` beside the object, or, for an
+// object too wide for the stroke with that gap, what the stroke leaves down to `min_margin`. A
+// candidate is rejected when the opening it needs exceeds the gripper's stroke, when a finger's
+// vertical sweep from above down to the grasp height comes (or the palm's, from the top of the
+// fingers up) within a margin of another object's points, or when a finger at the open width would
+// sit in the object's own points.
 //
 // Rim grasps. A bowl (or any open container) is often wider than the stroke across, yet its wall
 // is thin: it is grasped by the rim, the closing axis radial, one finger inside the cavity and one
@@ -45,7 +46,7 @@ namespace nerp::plan {
 struct GraspCandidate {
   Vec3d tcp = Vec3d::Zero();  // table frame, midway between the fingertips
   double yaw = 0;             // closing axis direction, radians in (-pi/2, pi/2]
-  double opening = 0;         // metres, finger gap before closing = object_width + 2 margin
+  double opening = 0;         // metres, finger gap before closing = object_width + 2 gap
   double object_width = 0;    // metres, the object's extent along the closing axis
   double score = 0;           // higher is better
   double clearance = 0;      // metres from the hand's sweeps to the nearest other point (inf: none)
@@ -73,9 +74,9 @@ struct GraspResult {
   double minor_yaw = 0;                    // refined minor principal axis, (-pi/2, pi/2]
 
   bool empty() const { return candidates.empty(); }
-  // "no grasp: yaw 30.0 deg: opening 0.140 m (width 0.120 m + 2 x margin) exceeds the gripper's
-  // 0.080 m; ..." with at most max_reasons of the first rejections (the most promising axes),
-  // for the executor's failure message; "3 feasible grasp(s), best yaw ..." when not empty.
+  // "no grasp: yaw 30.0 deg: opening 0.130 m (width 0.120 m + 2 x 0.005 m gap) exceeds the
+  // gripper's 0.080 m; ..." with at most max_reasons of the first rejections (the most promising
+  // axes), for the executor's failure message; "3 feasible grasp(s), best yaw ..." when not empty.
   std::string summary(int max_reasons = 3) const;
 };
 

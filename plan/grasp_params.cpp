@@ -13,6 +13,7 @@ GraspParams GraspParams::from_config(const Config& s, const GraspParams& default
   g.finger_depth = s.get_double("finger_depth", g.finger_depth);
   g.finger_length = s.get_double("finger_length", g.finger_length);
   g.margin = s.get_double("margin", g.margin);
+  g.min_margin = s.get_double("min_margin", g.min_margin);
   g.obstacle_margin = s.get_double("obstacle_margin", g.obstacle_margin);
   g.depth_fraction = s.get_double("depth_fraction", g.depth_fraction);
   g.below_widest = s.get_bool("below_widest", g.below_widest);
@@ -60,6 +61,7 @@ void GraspParams::validate(const std::string& prefix) const {
   positive(finger_depth, "finger_depth");
   positive(finger_length, "finger_length");
   length(margin, "margin");
+  length(min_margin, "min_margin");
   length(obstacle_margin, "obstacle_margin");
   check(depth_fraction > 0 && depth_fraction <= 1, "depth_fraction", depth_fraction,
         "a fraction in (0, 1]");

@@ -16,6 +16,11 @@ struct GraspParams {
   // Gap left on each side between the object's extent and an open finger (opening = width + 2
   // margin), and the distance a finger's sweep must keep from other objects' points.
   double margin = 0.01;
+  // The least gap per side an object too wide for the stroke with `margin` may have: its gap
+  // shrinks to what the stroke leaves, down to this (plan/grasp.cpp gap_for). An object a
+  // little narrower than the stroke is then taken with less room for the view's errors instead
+  // of not at all. min_margin >= margin: the gap is always margin.
+  double min_margin = 0.01;
   double obstacle_margin = 0.005;
   double depth_fraction = 0.5;  // fingertips this fraction of the object's height below its top
   // Fingertips also at or below the band's widest section (plan/grasp.cpp widest_section_z): an

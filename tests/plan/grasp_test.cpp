@@ -242,6 +242,32 @@ TEST(Grasp, BoxWiderThanTheGripperHasNoGrasp) {
   EXPECT_NE(r.summary().find("exceeds"), std::string::npos) << r.summary();
 }
 
+// min_margin: a box 7.3 cm across (too wide for the stroke with 5 mm gaps) is taken with the
+// gap the stroke leaves, 3.5 mm a side, when min_margin allows it, and not when it asks for 4 mm.
+TEST(Grasp, ABoxJustNarrowerThanTheStrokeTakesTheGapThatIsLeft) {
+  Rng rng(32);
+  const Mat cloud = sample_box({0, 0, deg(20), 0.073, 0.11, 0.06}, 3000, rng);
+  GraspParams p;
+  p.margin = 0.005;
+  const GraspResult wide = plan_grasps(cloud, {}, kTable, p);
+  EXPECT_TRUE(wide.empty()) << wide.summary();
+  EXPECT_NE(wide.summary().find("2 x 0.005 m gap) exceeds"), std::string::npos) << wide.summary();
+  p.min_margin = 0.002;
+  const GraspResult tight = plan_grasps(cloud, {}, kTable, p);
+  ASSERT_FALSE(tight.empty()) << tight.summary();
+  const GraspCandidate& g = tight.candidates[0];
+  EXPECT_LT(axis_angle(g.yaw, deg(20)), deg(2)) << g.yaw;
+  EXPECT_NEAR(g.object_width, 0.073, 0.002);
+  EXPECT_NEAR(g.opening, p.max_opening, 1e-9);
+  EXPECT_FALSE(sweep_hits(g, p, cloud, 0)) << "an open finger overlaps the object";
+  p.min_margin = 0.004;
+  EXPECT_TRUE(plan_grasps(cloud, {}, kTable, p).empty());
+  // An object that fits with the full margin keeps it.
+  const GraspResult narrow = plan_grasps(sample_box(BoxShape{}, 3000, rng), {}, kTable, p);
+  ASSERT_FALSE(narrow.empty());
+  EXPECT_NEAR(narrow.candidates[0].opening, narrow.candidates[0].object_width + 2 * p.margin, 1e-9);
+}
+
 TEST(Grasp, NeighbourAtTheLongFaceBlocksTheShortAxis) {
   Rng rng(4);
   const BoxShape box{0, 0, deg(30)};

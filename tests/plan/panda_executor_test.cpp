@@ -657,7 +657,8 @@ TEST(PandaExecutor, ConfigKeys) {
   const Config c = Config::parse(
       "approach_height: 0.12\ngrasp_contact_depth: 0.002\nmax_control_steps: 50\nrobot: {base_x: "
       "0.1, base_y: -0.5, "
-      "base_yaw_deg: 90}\nik: {max_restarts: 5}\ngrasp: {margin: 0.008, num_yaws: 4}\n"
+      "base_yaw_deg: 90}\nik: {max_restarts: 5}\ngrasp: {margin: 0.008, min_margin: 0.003, "
+      "num_yaws: 4}\n"
       "mppi: {samples: 32, horizon: 10}\n",
       "panda.yaml");
   const PandaExecutorParams p = PandaExecutorParams::from_config(c);
@@ -670,6 +671,7 @@ TEST(PandaExecutor, ConfigKeys) {
   EXPECT_NEAR(p.robot.base.linear().col(0).y(), 1, 1e-12);
   EXPECT_EQ(p.ik.max_restarts, 5);
   EXPECT_DOUBLE_EQ(p.grasp.margin, 0.008);
+  EXPECT_DOUBLE_EQ(p.grasp.min_margin, 0.003);
   EXPECT_EQ(p.grasp.num_yaws, 4);
   EXPECT_EQ(p.mppi.samples, 32);
   EXPECT_EQ(p.mppi.horizon, 10);
@@ -693,6 +695,9 @@ TEST(PandaExecutor, ConfigKeys) {
   }
   EXPECT_THROW(PandaExecutorParams::from_config(Config::parse("lift_height: -1\n", "p.yaml")),
                Error);
+  EXPECT_THROW(
+      PandaExecutorParams::from_config(Config::parse("grasp: {min_margin: -0.001}\n", "p.yaml")),
+      Error);
 }
 
 TEST(PandaExecutor, PlaceYawsAreDegreesInOrder) {
