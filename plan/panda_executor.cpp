@@ -90,9 +90,9 @@ class PickAndPlace {
     motion_.opening = grasp_.grasp.opening;
     bool timeout = false;
     if (std::string why = motion_.mppi_to(grasp_.pre, nullptr, nullptr, timeout); !why.empty())
-      return failed(motion_mode(timeout), why);
+      return failed(motion_mode(timeout), "approaching: " + why);
     if (std::string why = motion_.follow(grasp_.down); !why.empty())
-      return failed(FailureMode::kCollision, why);
+      return failed(FailureMode::kCollision, "descending to the grasp: " + why);
     motion_.opening = std::max(0.0, std::min(grasp_.grasp.object_width, sim::kPandaMaxOpening));
     motion_.held = id_;
     const Eigen::Isometry3d tcp = motion_.kinematics().tcp(motion_.q());
@@ -108,7 +108,7 @@ class PickAndPlace {
     motion_.held_rest_low = world_.bounds(id_).first.z();
     motion_.record();
     if (std::string why = motion_.follow(grasp_.up); !why.empty())
-      return drop(FailureMode::kCollision, why);
+      return drop(FailureMode::kCollision, "lifting: " + why);
     return std::nullopt;
   }
 
@@ -117,9 +117,16 @@ class PickAndPlace {
                                        const std::vector<panda::OtherCloud>& others) {
     bool timeout = false;
     if (std::string why = motion_.mppi_to(place_.pre, &held, &others, timeout); !why.empty())
-      return drop(motion_mode(timeout), why);
-    if (std::string why = motion_.follow(place_.down); !why.empty())
-      return drop(FailureMode::kCollision, why);
+      return drop(motion_mode(timeout), "carrying: " + why);
+    if (std::string why = motion_.follow(place_.down); !why.empty()) {
+      if (!p_.guarded_place || !motion_.held_hit)
+        return drop(FailureMode::kCollision, "lowering: " + why);
+      // Guarded: the object stays where it last was free, to be released from there.
+      world_.set_pose(id_, motion_.last_free_held);
+      lowered_ = motion_.followed;
+      return std::nullopt;
+    }
+    lowered_ = place_.down.size();
     return std::nullopt;
   }
 
@@ -132,7 +139,13 @@ class PickAndPlace {
     world_.settle(id_,
                   sim::SettleParams{p_.settle_drop, panda::kSettleSeconds, panda::kSettleStep});
     motion_.record();
-    std::vector<PandaJoints> back(place_.down.rbegin() + 1, place_.down.rend());
+    // Back up the descent from the last waypoint reached (all of it, unless a guarded descent
+    // stopped short).
+    const std::size_t n = place_.down.size();
+    const std::size_t below = lowered_ == n && n > 0 ? n - 1 : std::min(lowered_, n);
+    std::vector<PandaJoints> back(place_.down.begin(),
+                                  place_.down.begin() + static_cast<std::ptrdiff_t>(below));
+    std::reverse(back.begin(), back.end());
     back.push_back(place_.pre);
     const std::string retreat = motion_.follow(back);
     if (const std::string bad = judge(FailureMode::kPlacement); !bad.empty())
@@ -175,6 +188,7 @@ class PickAndPlace {
   const panda::GraspPlan& grasp_;
   const panda::PlacePlan& place_;
   Eigen::Isometry3d before_;
+  std::size_t lowered_ = 0;  // descent waypoints reached (carry)
 };
 
 }  // namespace

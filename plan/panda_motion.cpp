@@ -153,6 +153,7 @@ std::vector<PandaJoints> PandaMotion::line(const PandaJoints& start, const Eigen
 
 std::string PandaMotion::apply(const PandaJoints& q) {
   q_ = q;
+  held_hit = false;
   Eigen::Isometry3d held_pose = Eigen::Isometry3d::Identity();
   if (held) {
     const Eigen::Isometry3d in_hand = kin_.tcp(q) * held_in_tcp;
@@ -174,10 +175,14 @@ std::string PandaMotion::apply(const PandaJoints& q) {
            (d->object == 0 ? std::string("the table") : "object " + std::to_string(d->object - 1)) +
            " (" + mm(-d->distance) + " deep)";
   if (held) {
-    if (const auto hit = world_.colliding_with(held); !hit.empty())
+    if (const auto hit = world_.colliding_with(held); !hit.empty()) {
+      held_hit = true;
       return "the held object hit object " + std::to_string(hit.front() - 1);
-    if (world_.bounds(held).first.z() < std::min(0.0, held_rest_low) - kBelowTable)
+    }
+    if (world_.bounds(held).first.z() < std::min(0.0, held_rest_low) - kBelowTable) {
+      held_hit = true;
       return "the held object hit the table";
+    }
     last_free_held = held_pose;
   }
   return "";
@@ -209,8 +214,8 @@ std::string PandaMotion::interpolate_to(const PandaJoints& target) {
 }
 
 std::string PandaMotion::follow(const std::vector<PandaJoints>& path) {
-  for (const PandaJoints& q : path)
-    if (std::string why = interpolate_to(q); !why.empty()) return why;
+  for (followed = 0; followed < path.size(); ++followed)
+    if (std::string why = interpolate_to(path[followed]); !why.empty()) return why;
   return "";
 }
 

@@ -89,6 +89,11 @@ class PandaMotion {
   // slipped when it moved more than max_slip in the hand.
   std::unique_ptr<sim::Grip> grip;
   bool slipped = false;
+  // Whether the last apply's failure was the held object touching another object or the table
+  // (not the arm, not a slip): what a guarded place descent stops at (panda.guarded_place).
+  bool held_hit = false;
+  // Waypoints of the last follow()'s path reached before it stopped (all of them on success).
+  std::size_t followed = 0;
 
   // Signed distance of the arm at q to the world (exclude_id left out, the table included).
   sim::PandaDistance arm_distance(const sim::PandaJoints& q, double open, int exclude_id,

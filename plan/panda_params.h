@@ -53,6 +53,11 @@ struct PandaExecutorParams {
   bool physical_grasp = false;
   sim::GripParams grip;
   double max_slip = 0.02;  // metres the held object may move in the hand before it is dropped
+  // The place descent stops at the held object's first contact (a neighbour or the table) and
+  // the hand releases it there, from its last contact-free pose, as a robot that senses contact
+  // (the Franka's external-force estimate) would; where it comes to rest is judged as any
+  // placement. false: that contact is a collision and the object drops.
+  bool guarded_place = false;
   // MPPI task cost per rollout state (plan/panda_segment_cost.h): goal_weight * ||q - q*||^2,
   // clearance_weight * (arm_clearance - d)^2 while the arm is within arm_clearance of the scene,
   // contact_cost per state in contact (arm, or held object below the table top), net_cost per

@@ -376,6 +376,45 @@ TEST(PandaExecutor, HiddenObstacleAtThePlaceIsACollisionAndLeavesTheWorldValid) 
   EXPECT_TRUE(restored || s.world.bounds(1).first.z() < 0.005) << r.failure;
 }
 
+// guarded_place: a 3 mm mat the camera never saw lies under the goal. Lowering the box onto it
+// is a collision (the object drops) without the guard; with it the descent stops at the
+// contact, the box is released there and rests on the mat at its goal, and the arm backs out.
+TEST(PandaExecutor, AGuardedPlaceReleasesAtTheFirstContact) {
+  for (const bool guarded : {false, true}) {
+    SCOPED_TRACE(guarded ? "guarded" : "unguarded");
+    Staged s(box_and_neighbour());
+    ASSERT_GE(s.node, 0);
+    const int mat = s.world.add(sim::make_shape(sim::ShapeFamily::kBox, {0.12, 0.12, 0.003}),
+                                s.scene.target[0]);
+    PandaExecutorParams p;
+    p.guarded_place = guarded;
+    p.record_frames = true;
+    PandaExecutor ex(p, nullptr);
+    Rng rng(9);
+    const Decision d = s.decision();
+    const ExecutionResult r = ex.execute(s.world, request_for(s, d, rng));
+    for (const int id : s.world.ids()) EXPECT_TRUE(s.world.colliding_with(id).empty()) << id;
+    if (!guarded) {
+      EXPECT_EQ(r.mode, FailureMode::kCollision) << r.failure;
+      EXPECT_NE(r.failure.find("lowering: the held object hit object " + std::to_string(mat - 1)),
+                std::string::npos)
+          << r.failure;
+      continue;
+    }
+    ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+    const Eigen::Vector3d at = s.world.pose(1).translation();
+    const sim::PlanarPose& goal = s.scene.target[0];
+    EXPECT_LT(std::hypot(at.x() - goal.x, at.y() - goal.y), 0.01) << at.transpose();
+    EXPECT_NEAR(s.world.bounds(1).first.z(), 0.003, 0.002);
+    // The retreat starts where the descent stopped: the last frames rise, the hand open.
+    const sim::PandaKinematics kin(ex.robot());
+    const std::vector<PandaFrame>& f = ex.frames();
+    ASSERT_GE(f.size(), 2u);
+    EXPECT_EQ(f.back().held_world_id, 0);
+    EXPECT_GT(kin.tcp(f.back().q).translation().z(), kin.tcp(f[f.size() - 2].q).translation().z());
+  }
+}
+
 TEST(PandaExecutor, TooFewControlStepsIsATimeoutWithTheWorldUnchanged) {
   Staged s(box_and_neighbour());
   ASSERT_GE(s.node, 0);
@@ -655,7 +694,8 @@ TEST(PandaExecutor, RimGraspConfigKeys) {
 
 TEST(PandaExecutor, ConfigKeys) {
   const Config c = Config::parse(
-      "approach_height: 0.12\ngrasp_contact_depth: 0.002\nmax_control_steps: 50\nrobot: {base_x: "
+      "approach_height: 0.12\nguarded_place: true\ngrasp_contact_depth: 0.002\nmax_control_steps: "
+      "50\nrobot: {base_x: "
       "0.1, base_y: -0.5, "
       "base_yaw_deg: 90}\nik: {max_restarts: 5}\ngrasp: {margin: 0.008, min_margin: 0.003, "
       "num_yaws: 4}\n"
@@ -664,6 +704,8 @@ TEST(PandaExecutor, ConfigKeys) {
   const PandaExecutorParams p = PandaExecutorParams::from_config(c);
   c.check_unknown_keys();
   EXPECT_DOUBLE_EQ(p.approach_height, 0.12);
+  EXPECT_TRUE(p.guarded_place);
+  EXPECT_FALSE(PandaExecutorParams{}.guarded_place);
   EXPECT_DOUBLE_EQ(p.grasp_contact_depth, 0.002);
   EXPECT_EQ(p.max_control_steps, 50);
   EXPECT_FALSE(p.base_beside_table);
