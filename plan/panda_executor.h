@@ -15,8 +15,11 @@
 // cloud), kNoIk (no pre-grasp/grasp or no placement reachable), kCollision (the arm touched the
 // scene or the held object hit another object), kTimeout (MPPI did not reach a waypoint in
 // max_control_steps), kPlacement (it came to rest interpenetrating, on another object or off
-// the table). A collision or timeout while the object is held drops it from its last
-// contact-free pose; the mode stays kCollision or kTimeout (there is no drop mode). The
+// the table), kDrop (physical grasp: it slipped from the fingers). A collision or timeout while
+// the object is held drops it from its last contact-free pose; the mode stays kCollision or
+// kTimeout (kDrop when it slipped). With guarded_place, the held object's contact on the place
+// descent is not a collision: it is released there and judged as a placement. Failure
+// messages name the stage ("approaching: ", "lifting: ", "carrying: ", "lowering: ", ...). The
 // runner gives the horizon back on every failure.
 //
 // The parts, one concept a file: the settings (plan/panda_params.h), the tuning constants

@@ -70,7 +70,14 @@ planner:
   robot_aware: grasp         # objects no grasp takes are skipped and reported, not tried until the
                              # failure budget ends the episode: workspace failed executions 103 -> 66
                              # (no grasp 44 -> 0), 45 -> 46 solved; teleport rows are unaffected
+episode:
+  failed_moves: keep_until_unblocked  # a success elsewhere leaves a blocked placement blocked:
+                             # with guarded_place the same solved, failed executions 17 -> 14
+                             # (workspace), 0 -> 0 (swap), 7 -> 6 (sort)
 panda:
+  guarded_place: true        # the place descent stops at the held object's first contact and
+                             # releases it there: workspace solved 46 -> 48, failed executions
+                             # 24 -> 17 (collision 16 -> 2); swap 59 -> 59, sort 56 -> 56 (11 -> 7)
   robot:
     base_offset: 0.30        # the 0.60 x 0.45 m table of these sets: 0.15 / 0.20 / 0.25 / 0.30 m
                              # left 59 / 81 / 75 / 49 "no ik" on the workspace set (0.15: 20 problems);

@@ -51,8 +51,10 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
                                                                     : HorizonMode::kTwiceObjects)
         << name;
     EXPECT_FALSE(m.panda.physical_grasp) << name;
+    EXPECT_EQ(m.episode.failed_moves, FailedMoveForget::kWhenUnblocked) << name;
     if (panda) {
       EXPECT_EQ(m.panda.place_yaws.size(), 5u) << name;  // turns at the place
+      EXPECT_TRUE(m.panda.guarded_place) << name;         // releases at the first contact
     }
   }
   // The physical grasp's row: the Panda at 2|K| with panda_overrides of its own, which reach no
