@@ -54,7 +54,7 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
     EXPECT_EQ(m.episode.failed_moves, FailedMoveForget::kWhenUnblocked) << name;
     if (panda) {
       EXPECT_EQ(m.panda.place_yaws.size(), 5u) << name;  // turns at the place
-      EXPECT_TRUE(m.panda.guarded_place) << name;         // releases at the first contact
+      EXPECT_TRUE(m.panda.guarded_place) << name;        // releases at the first contact
     }
   }
   // The physical grasp's row: the Panda at 2|K| with panda_overrides of its own, which reach no
