@@ -124,11 +124,14 @@ class PickAndPlace {
       // Guarded: the object stays where it last was free, to be released from there.
       world_.set_pose(id_, motion_.last_free_held);
       lowered_ = motion_.followed;
+      guarded_ = true;
       return std::nullopt;
     }
     lowered_ = place_.down.size();
     return std::nullopt;
   }
+
+  bool guarded() const { return guarded_; }
 
   // Release (physics settles the object), open, retreat along the descent; then judge where
   // the object came to rest.
@@ -189,6 +192,7 @@ class PickAndPlace {
   const panda::PlacePlan& place_;
   Eigen::Isometry3d before_;
   std::size_t lowered_ = 0;  // descent waypoints reached (carry)
+  bool guarded_ = false;     // a contact ended the descent (guarded_place)
 };
 
 }  // namespace
@@ -263,6 +267,7 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
       panda::held_cloud(object_cloud, panda::thinned(object_cloud, points, net_rng),
                         motion.kinematics().tcp(plan.grasp->down.back()));
   if (std::optional<ExecutionResult> bad = run.carry(held, other_clouds)) return *bad;
+  if (run.guarded()) ++m.stats.guarded_releases;
   return run.release();
 }
 

@@ -33,11 +33,12 @@ struct PandaFrame {
   Eigen::Isometry3d held_pose = Eigen::Isometry3d::Identity();  // table frame
 };
 
-struct PandaStats {                // summed over the executor's life
-  std::int64_t control_steps = 0;  // MPPI control steps (each one Mppi::step)
-  std::int64_t line_steps = 0;     // steps along interpolated segments (vertical, finishing)
-  std::int64_t net_pairs = 0;      // u_ξ pairs scored
-  double mppi_seconds = 0;         // inside Mppi::step, costs included
+struct PandaStats {                   // summed over the executor's life
+  std::int64_t control_steps = 0;     // MPPI control steps (each one Mppi::step)
+  std::int64_t line_steps = 0;        // steps along interpolated segments (vertical, finishing)
+  std::int64_t net_pairs = 0;         // u_ξ pairs scored
+  double mppi_seconds = 0;            // inside Mppi::step, costs included
+  std::int64_t guarded_releases = 0;  // place descents a contact ended (panda.guarded_place)
 };
 
 namespace panda {

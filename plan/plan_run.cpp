@@ -151,7 +151,8 @@ void add_to_log(const std::string& path, const PandaStats& s) {
   j["panda"] = {{"control_steps", s.control_steps},
                 {"line_steps", s.line_steps},
                 {"net_pairs", s.net_pairs},
-                {"mppi_seconds", s.mppi_seconds}};
+                {"mppi_seconds", s.mppi_seconds},
+                {"guarded_releases", s.guarded_releases}};
   atomic_write(path, j.dump(2) + "\n");
 }
 

@@ -396,12 +396,14 @@ TEST(PandaExecutor, AGuardedPlaceReleasesAtTheFirstContact) {
     for (const int id : s.world.ids()) EXPECT_TRUE(s.world.colliding_with(id).empty()) << id;
     if (!guarded) {
       EXPECT_EQ(r.mode, FailureMode::kCollision) << r.failure;
+      EXPECT_EQ(ex.stats().guarded_releases, 0);
       EXPECT_NE(r.failure.find("lowering: the held object hit object " + std::to_string(mat - 1)),
                 std::string::npos)
           << r.failure;
       continue;
     }
     ASSERT_TRUE(r.ok) << r.mode << ": " << r.failure;
+    EXPECT_EQ(ex.stats().guarded_releases, 1);
     const Eigen::Vector3d at = s.world.pose(1).translation();
     const sim::PlanarPose& goal = s.scene.target[0];
     EXPECT_LT(std::hypot(at.x() - goal.x, at.y() - goal.y), 0.01) << at.transpose();

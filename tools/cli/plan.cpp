@@ -71,11 +71,11 @@ void print_result(const plan::PlanRunResult& run, const std::vector<double>& thr
     const plan::PandaStats& ps = run.panda;
     std::printf(
         "panda: %lld control steps (+%lld interpolated), %.3f s in MPPI (%.1f ms per step), "
-        "%lld net pairs\n",
+        "%lld net pairs, %lld guarded releases\n",
         static_cast<long long>(ps.control_steps), static_cast<long long>(ps.line_steps),
         ps.mppi_seconds,
         ps.control_steps ? 1000 * ps.mppi_seconds / static_cast<double>(ps.control_steps) : 0.0,
-        static_cast<long long>(ps.net_pairs));
+        static_cast<long long>(ps.net_pairs), static_cast<long long>(ps.guarded_releases));
   }
 }
 
