@@ -35,6 +35,7 @@ for s in j["steps"]:
     executed += s["executed"]
 assert sum(j["result"]["failure_modes"].values()) <= j["result"]["failed_executions"], j["result"]["failure_modes"]
 assert j["panda"]["control_steps"] > 0, j["panda"]
+assert isinstance(j["panda"]["guarded_releases"], int), j["panda"]
 # Frames: for every step that reached the executor, step-NN-MMM.png, at most 20 per step.
 frames = sorted(os.listdir(os.path.join(out, "frames")))
 reached = [i + 1 for i, s in enumerate(j["steps"]) if s["object"] >= 0]
