@@ -243,6 +243,15 @@ double gap_for(double width, const GraspParams& params) {
   return std::max(std::min(params.margin, params.min_margin), (params.max_opening - width) / 2);
 }
 
+// gap_for's gap into *gap; "" when the opening it needs fits the stroke, else the reason.
+std::string fit_gap(double width, const GraspParams& params, double* gap) {
+  *gap = gap_for(width, params);
+  const double opening = width + 2 * *gap;
+  if (opening <= params.max_opening + 1e-12) return "";  // gap_for's opening may round above it
+  return fmt("opening %.3f m (width %.3f m + 2 x %.3f m gap) exceeds the gripper's %.3f m", opening,
+             width, *gap, params.max_opening);
+}
+
 // Where fingertips hold a convex object without a wedge above them: one kWidestBin slice below
 // the highest slice of the band's points whose extent along the closing axis is within
 // kWidestTolerance of the widest slice's (a straight-sided object's top slice; an ellipsoid's
@@ -295,11 +304,8 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
     return fmt("only %.0f observed points under the fingers, expected >= %.0f", band,
                params.min_band_points);
   const double width = a_hi - a_lo;
-  const double gap = gap_for(width, params);
-  const double opening = width + 2 * gap;
-  if (opening > params.max_opening + 1e-12)  // gap_for's opening may round above it
-    return fmt("opening %.3f m (width %.3f m + 2 x %.3f m gap) exceeds the gripper's %.3f m",
-               opening, width, gap, params.max_opening);
+  double gap = 0;
+  if (std::string why = fit_gap(width, params, &gap); !why.empty()) return why;
   // The table top is z = 0 and objects stand on it, so the top is also the height.
   double depth = std::min(params.depth_fraction * top, params.finger_length);
   if (params.below_widest)
@@ -511,11 +517,8 @@ std::string evaluate_rim(const Mat& object, const std::vector<Mat>& others, cons
   if (a_hi - a0 < rim.r_inner)
     return fmt("rim: the ray's outermost point is %.3f m from the centre, inside the rim at %.3f m",
                a_hi - a0, rim.r_inner);
-  const double gap = gap_for(width, params);
-  const double opening = width + 2 * gap;
-  if (opening > params.max_opening + 1e-12)  // gap_for's opening may round above it
-    return fmt("rim: opening %.3f m (width %.3f m + 2 x %.3f m gap) exceeds the gripper's %.3f m",
-               opening, width, gap, params.max_opening);
+  double gap = 0;
+  if (std::string why = fit_gap(width, params, &gap); !why.empty()) return "rim: " + why;
   if (const std::string why = check_hand(view, a_lo, a_hi, b_c, rim.top, tcp_z, gap, object, others,
                                          params, centre, out);
       !why.empty())

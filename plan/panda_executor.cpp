@@ -124,14 +124,14 @@ class PickAndPlace {
       // Guarded: the object stays where it last was free, to be released from there.
       world_.set_pose(id_, motion_.last_free_held);
       lowered_ = motion_.followed;
-      guarded_ = true;
       return std::nullopt;
     }
     lowered_ = place_.down.size();
     return std::nullopt;
   }
 
-  bool guarded() const { return guarded_; }
+  // Whether a contact ended the descent (guarded_place): it stopped short of its last waypoint.
+  bool guarded() const { return lowered_ < place_.down.size(); }
 
   // Release (physics settles the object), open, retreat along the descent; then judge where
   // the object came to rest.
@@ -142,12 +142,11 @@ class PickAndPlace {
     world_.settle(id_,
                   sim::SettleParams{p_.settle_drop, panda::kSettleSeconds, panda::kSettleStep});
     motion_.record();
-    // Back up the descent from the last waypoint reached (all of it, unless a guarded descent
-    // stopped short).
-    const std::size_t n = place_.down.size();
-    const std::size_t below = lowered_ == n && n > 0 ? n - 1 : std::min(lowered_, n);
+    // Back up the descent through the waypoints above the hand: a full descent stands at the
+    // last one, a guarded one short of waypoint lowered_.
+    const std::size_t above = guarded() ? lowered_ : std::max<std::size_t>(lowered_, 1) - 1;
     std::vector<PandaJoints> back(place_.down.begin(),
-                                  place_.down.begin() + static_cast<std::ptrdiff_t>(below));
+                                  place_.down.begin() + static_cast<std::ptrdiff_t>(above));
     std::reverse(back.begin(), back.end());
     back.push_back(place_.pre);
     const std::string retreat = motion_.follow(back);
@@ -192,7 +191,6 @@ class PickAndPlace {
   const panda::PlacePlan& place_;
   Eigen::Isometry3d before_;
   std::size_t lowered_ = 0;  // descent waypoints reached (carry)
-  bool guarded_ = false;     // a contact ended the descent (guarded_place)
 };
 
 }  // namespace
