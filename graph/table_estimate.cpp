@@ -51,6 +51,8 @@ void TableEstimateParams::validate() const {
   require_in_range(prefix, "plane_iterations", plane_iterations, 1, 1e6);
   require_in_range(prefix, "max_tilt_deg", max_tilt_deg, 0.01, 89);
   require_in_range(prefix, "min_inliers", min_inliers, 3, 1e9);
+  require_in_range(prefix, "cover_margin", cover_margin, 0, 0.5);
+  require_in_range(prefix, "rest_height", rest_height, 0, 1);
 }
 
 TableEstimateParams TableEstimateParams::from_config(const Config& s) {
@@ -59,6 +61,9 @@ TableEstimateParams TableEstimateParams::from_config(const Config& s) {
   p.plane_iterations = s.get_int("plane_iterations", p.plane_iterations, 1, 1000000);
   p.max_tilt_deg = s.get_double("max_tilt_deg", p.max_tilt_deg, 0.01, 89);
   p.min_inliers = s.get_int("min_inliers", p.min_inliers, 3, 1000000000);
+  p.cover_objects = s.get_bool("cover_objects", p.cover_objects);
+  p.cover_margin = s.get_double("cover_margin", p.cover_margin, 0, 0.5);
+  p.rest_height = s.get_double("rest_height", p.rest_height, 0, 1);
   return p;
 }
 
@@ -138,6 +143,34 @@ TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eige
   t.frame_from_table.linear().col(1) = normal.cross(x);
   t.frame_from_table.linear().col(2) = normal;
   t.frame_from_table.translation() = origin;
+  return t;
+}
+
+TableEstimate cover_resting(const TableEstimate& table, const std::vector<Segment>& segments,
+                            const TableEstimateParams& params) {
+  params.validate();
+  double x0 = -0.5 * table.size_x, x1 = 0.5 * table.size_x;
+  double y0 = -0.5 * table.size_y, y1 = 0.5 * table.size_y;
+  bool grown = false;
+  for (const Segment& s : segments) {
+    if (s.size() == 0 || s.points.col(2).minCoeff() > params.rest_height) continue;
+    const double m = params.cover_margin;
+    const double sx0 = s.points.col(0).minCoeff() - m, sx1 = s.points.col(0).maxCoeff() + m;
+    const double sy0 = s.points.col(1).minCoeff() - m, sy1 = s.points.col(1).maxCoeff() + m;
+    grown = grown || sx0 < x0 || sx1 > x1 || sy0 < y0 || sy1 > y1;
+    x0 = std::min(x0, sx0), x1 = std::max(x1, sx1);
+    y0 = std::min(y0, sy0), y1 = std::max(y1, sy1);
+  }
+  if (!grown) return table;
+  TableEstimate t = table;
+  t.frame_from_table =
+      table.frame_from_table * Eigen::Translation3d(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0);
+  t.size_x = x1 - x0;
+  t.size_y = y1 - y0;
+  if (t.size_y > t.size_x) {  // x stays along the longer side
+    std::swap(t.size_x, t.size_y);
+    t.frame_from_table = t.frame_from_table * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  }
   return t;
 }
 

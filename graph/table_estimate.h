@@ -13,12 +13,15 @@
 //      side, y = z x x.
 //
 // The rectangle is what the camera saw of the table: a table that leaves the image is
-// under-estimated by what is outside it.
+// under-estimated by what is outside it. Objects standing on it are seen there too, so
+// cover_resting grows the rectangle under them (step 5, once the objects are segmented).
 #include <Eigen/Geometry>
 #include <optional>
+#include <vector>
 
 #include "core/config.h"
 #include "core/tensor.h"
+#include "graph/segment.h"
 
 namespace nerp::graph {
 
@@ -28,11 +31,18 @@ struct TableEstimateParams {
   int plane_iterations = 500;
   double max_tilt_deg = 30;  // allowed angle between the normal and `up`, when up is given
   int min_inliers = 500;     // fewer: no table found (an error)
+  // Step 5 (cover_resting): the table reaches at least cover_margin beyond every segment whose
+  // lowest point is within rest_height of the plane (an object standing on it). Off: the
+  // rectangle of the plane's inliers alone.
+  bool cover_objects = false;
+  double cover_margin = 0.01;  // metres (datagen keeps objects 1 cm from the edge)
+  double rest_height = 0.02;   // metres above the plane
 
   // Throws nerp::Error naming the field and value when one is out of range.
   void validate() const;
-  // Keys: plane_distance, plane_iterations, max_tilt_deg, min_inliers (defaults above); throws
-  // nerp::Error naming the file and key of a bad value.
+  // Keys: plane_distance, plane_iterations, max_tilt_deg, min_inliers, cover_objects,
+  // cover_margin, rest_height (defaults above); throws nerp::Error naming the file and key of a
+  // bad value.
   static TableEstimateParams from_config(const Config& section);
 };
 
@@ -51,5 +61,16 @@ struct TableEstimate {
 //             (the input origin) when up is not given, else within 90 degrees of up.
 TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eigen::Vector3d>& up,
                              const TableEstimateParams& params);
+
+// Step 5: `table` grown, keeping its orientation and plane, to the smallest rectangle that holds
+// its own and every resting segment's xy bounds widened by cover_margin; the frame re-centred on
+// it (and turned by 90 degrees about z when the y side becomes the longer one).
+// segments: points (n, 3) in the table's frame (z = height above the plane).
+//   requires: params valid.
+//   ensures:  the result contains the input rectangle; frame_from_table stays rigid with the same
+//             z axis; equal to `table` (bit for bit) when no resting segment leaves it;
+//             size_x >= size_y.
+TableEstimate cover_resting(const TableEstimate& table, const std::vector<Segment>& segments,
+                            const TableEstimateParams& params);
 
 }  // namespace nerp::graph

@@ -151,8 +151,15 @@ class EpisodeRun {
       table_from_world_ = table_.frame_from_table.inverse();
       estimated_ = true;
     }
-    const ViewGeometry view = view_of(pose);
-    target_ = perceive_target(in_table(cloud), p_.perception, &view);
+    const auto segment_target = [&] {
+      const ViewGeometry view = view_of(pose);
+      target_ = perceive_target(in_table(cloud), p_.perception, &view);
+    };
+    segment_target();
+    if (estimated_ && cover_resting_objects(table_, target_.segments, p_.perception)) {
+      table_from_world_ = table_.frame_from_table.inverse();
+      segment_target();
+    }
   }
   // An observation and its camera in the frame the planner works in.
   graph::ObservedCloud in_table(graph::ObservedCloud cloud) const {

@@ -263,12 +263,18 @@ FrameTarget FramePlanner::perceive_target(const sim::CameraFrame& full, const st
       up = target.base_from_camera->linear().transpose() * Eigen::Vector3d::UnitZ();
     t.table = perceive_table(cloud, up, settings_.episode.perception, what);
   }
-  t.table_from_camera = t.table.frame_from_table.inverse();
+  const auto perceive_in_table = [&] {
+    t.table_from_camera = t.table.frame_from_table.inverse();
+    const ViewGeometry view{target.intrinsics, t.table_from_camera};
+    t.perceived = plan::perceive_target(graph::transformed(cloud, t.table_from_camera),
+                                        settings_.episode.perception, &view);
+  };
+  perceive_in_table();
+  // A table given (from a state file) was covered when it was first perceived.
+  if (!table && cover_resting_objects(t.table, t.perceived.segments, settings_.episode.perception))
+    perceive_in_table();
   if (target.base_from_camera)
     t.base_from_table = *target.base_from_camera * t.table.frame_from_table;
-  const ViewGeometry view{target.intrinsics, t.table_from_camera};
-  t.perceived = plan::perceive_target(graph::transformed(cloud, t.table_from_camera),
-                                      settings_.episode.perception, &view);
   t.camera = full.intrinsics;  // pictures are drawn at the frame's own resolution
   t.rgb = full.rgb;
   sim::Sha256 h;

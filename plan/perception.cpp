@@ -157,6 +157,21 @@ PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
   return t;
 }
 
+bool cover_resting_objects(PerceivedTable& table, const std::vector<graph::Segment>& segments,
+                           const PerceptionParams& params) {
+  if (!params.table_estimate.cover_objects) return false;
+  const graph::TableEstimate before{table.frame_from_table, table.spec.size_x, table.spec.size_y,
+                                    table.inliers};
+  const graph::TableEstimate after = graph::cover_resting(before, segments, params.table_estimate);
+  if (after.frame_from_table.matrix() == before.frame_from_table.matrix() &&
+      after.size_x == before.size_x && after.size_y == before.size_y)
+    return false;
+  table.spec.size_x = after.size_x;
+  table.spec.size_y = after.size_y;
+  table.frame_from_table = after.frame_from_table;
+  return true;
+}
+
 Perceived perceive(const graph::ObservedCloud& current, const graph::ObservedCloud& target,
                    const PerceptionParams& params) {
   return perceive(current, perceive_target(target, params), params);

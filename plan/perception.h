@@ -98,5 +98,11 @@ struct PerceivedTable {
 PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
                               const std::optional<Eigen::Vector3d>& up,
                               const PerceptionParams& params, const std::string& what);
+// With table_estimate.cover_objects: `table` grown under the objects resting on it
+// (graph::cover_resting); segments: the view's segments, points in `table`'s frame. A camera
+// whose image cuts the table sees objects, and their goals, beyond the plane's inliers.
+// Returns whether the table's frame moved (the view's segments are then perceived again in it).
+bool cover_resting_objects(PerceivedTable& table, const std::vector<graph::Segment>& segments,
+                           const PerceptionParams& params);
 
 }  // namespace nerp::plan
