@@ -71,5 +71,70 @@ TEST(TableEstimate, NoPlaneIsAClearError) {
   EXPECT_ERROR_HAS(estimate_table(blob, std::nullopt, bad), "table.max_tilt_deg");
 }
 
+// A segment of the points (x, y, z) in the table's frame.
+Segment segment_of(std::initializer_list<Eigen::Vector3f> points) {
+  Segment s;
+  s.points.resize(static_cast<Index>(points.size()), 3);
+  Index i = 0;
+  for (const Eigen::Vector3f& p : points) s.points.row(i++) = p.transpose();
+  return s;
+}
+
+// Where `p` (a point in the input frame) lies in table t's frame.
+Eigen::Vector3d in_table(const TableEstimate& t, const Eigen::Vector3d& p) {
+  return t.frame_from_table.inverse() * p;
+}
+
+TEST(TableEstimate, CoverRestingGrowsTheRectangleUnderObjectsStandingBeyondIt) {
+  TableEstimate t;  // 0.6 x 0.4 m, its frame turned and moved in the input frame
+  t.frame_from_table = Eigen::Translation3d(0.3, -0.2, 0.9) *
+                       Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.1, 0.2, 1).normalized());
+  t.size_x = 0.6, t.size_y = 0.4, t.inliers = 1000;
+  TableEstimateParams p;  // cover_margin 1 cm, rest_height 2 cm
+  const Segment inside = segment_of({{0.1f, 0.1f, 0.0f}, {0.2f, 0.15f, 0.08f}});
+  const Segment floating = segment_of({{0.5f, 0.0f, 0.03f}, {0.55f, 0.0f, 0.1f}});
+  // Nothing resting beyond the rectangle: the table as it was, bit for bit.
+  for (const auto& segments : {std::vector<Segment>{}, std::vector<Segment>{inside, floating}}) {
+    const TableEstimate same = cover_resting(t, segments, p);
+    EXPECT_EQ(same.frame_from_table.matrix(), t.frame_from_table.matrix());
+    EXPECT_EQ(same.size_x, t.size_x);
+    EXPECT_EQ(same.size_y, t.size_y);
+  }
+  // A box standing 5 cm beyond the +x side (its bottom 1 cm up): that side moves to 1 cm past it.
+  const Segment beyond = segment_of({{0.30f, -0.05f, 0.01f}, {0.35f, 0.02f, 0.06f}});
+  const TableEstimate g = cover_resting(t, {inside, floating, beyond}, p);
+  EXPECT_NEAR(g.size_x, 0.66, 1e-6);
+  EXPECT_NEAR(g.size_y, 0.4, 1e-9);
+  EXPECT_EQ(g.inliers, t.inliers);
+  EXPECT_LT((g.frame_from_table.linear() - t.frame_from_table.linear()).norm(), 1e-12);
+  const auto old_corner = [&](double sx, double sy) {  // of t's rectangle, in the input frame
+    return t.frame_from_table * Eigen::Vector3d(sx * 0.3, sy * 0.2, 0);
+  };
+  for (const double sx : {-1.0, 1.0})
+    for (const double sy : {-1.0, 1.0}) {  // the old rectangle inside the new one
+      const Eigen::Vector3d c = in_table(g, old_corner(sx, sy));
+      EXPECT_LE(std::abs(c.x()), 0.5 * g.size_x + 1e-9);
+      EXPECT_LE(std::abs(c.y()), 0.5 * g.size_y + 1e-9);
+      EXPECT_NEAR(c.z(), 0, 1e-9);
+    }
+  const Eigen::Vector3d far = in_table(g, t.frame_from_table * Eigen::Vector3d(0.35, 0.02, 0));
+  EXPECT_NEAR(far.x(), 0.5 * g.size_x - 0.01, 1e-6);  // 1 cm of table beyond the box
+  // Objects beyond both y sides make y the longer side: the frame turns so that x is.
+  const Segment south = segment_of({{0.0f, -0.45f, 0.0f}}),
+                north = segment_of({{0.0f, 0.45f, 0.0f}});
+  const TableEstimate turned = cover_resting(t, {south, north}, p);
+  EXPECT_NEAR(turned.size_x, 0.92, 1e-6);
+  EXPECT_NEAR(turned.size_y, 0.6, 1e-9);
+  EXPECT_NEAR(
+      std::abs(turned.frame_from_table.linear().col(0).dot(t.frame_from_table.linear().col(1))), 1,
+      1e-12);
+  EXPECT_LT((turned.frame_from_table.linear().col(2) - t.frame_from_table.linear().col(2)).norm(),
+            1e-12);
+  EXPECT_NEAR(turned.frame_from_table.linear().determinant(), 1.0, 1e-12);
+  TableEstimateParams bad;
+  bad.cover_margin = -0.01;
+  EXPECT_ERROR_HAS(cover_resting(t, {beyond}, bad), "table.cover_margin");
+}
+
 }  // namespace
 }  // namespace nerp::graph
