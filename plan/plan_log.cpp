@@ -80,7 +80,20 @@ nlohmann::json episode_to_json(const EpisodeResult& r, const std::vector<double>
   nlohmann::json success = nlohmann::json::object();
   for (std::size_t k = 0; k < thresholds.size() && k < r.success.size(); ++k)
     success[std::to_string(thresholds[k])] = r.success[k] != 0;
+  // The table the planner planned on: estimated (its frame in the world's) or the simulator's.
+  nlohmann::json table = {{"source", r.table.inliers > 0 ? "estimated" : "true"},
+                          {"size_m", {r.table.spec.size_x, r.table.spec.size_y}}};
+  if (r.table.inliers > 0) {
+    nlohmann::json m = nlohmann::json::array();
+    for (int i = 0; i < 4; ++i)
+      m.push_back({r.table.frame_from_table(i, 0), r.table.frame_from_table(i, 1),
+                   r.table.frame_from_table(i, 2), r.table.frame_from_table(i, 3)});
+    table["world_from_table"] = m;
+    table["inliers"] = r.table.inliers;
+    table["extent_error_m"] = r.table_extent_error;
+  }
   return {{"steps", steps},
+          {"table", table},
           {"result",
            {{"success", success},
             {"thresholds_m", thresholds},
