@@ -68,7 +68,8 @@ TableEstimateParams TableEstimateParams::from_config(const Config& s) {
 }
 
 TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eigen::Vector3d>& up,
-                             const TableEstimateParams& params) {
+                             const TableEstimateParams& params,
+                             const std::optional<Eigen::Vector3d>& forward) {
   params.validate();
   NERP_CHECK_SHAPE(points.cols() == 3,
                    "estimate_table: points must be (N, 3), got " + shape_str(points));
@@ -127,9 +128,16 @@ TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eige
   }
   const auto [x0, x1] = edges_along(along_x);
   const auto [y0, y1] = edges_along(along_y);
-  Eigen::Vector2d side = ax;  // the longer side becomes the table's x
+  // The table's x: the side nearest to the base's x, its way; without a base, the longer side.
+  Eigen::Vector2d side = ax;
   double size_x = x1 - x0, size_y = y1 - y0;
-  if (size_y > size_x) std::swap(size_x, size_y), side = ay;
+  const Eigen::Vector2d f =
+      forward ? Eigen::Vector2d(u.dot(*forward), v.dot(*forward)) : Eigen::Vector2d::Zero();
+  // A base x within ~6 degrees of the normal says nothing about the sides.
+  const bool aligned = forward && f.norm() > 0.1 * forward->norm();
+  if (aligned ? std::abs(f.dot(ay)) > std::abs(f.dot(ax)) : size_y > size_x)
+    std::swap(size_x, size_y), side = ay;
+  if (aligned && f.dot(side) < 0) side = -side;
   const Eigen::Vector2d centre = 0.5 * (x0 + x1) * ax + 0.5 * (y0 + y1) * ay;  // in (u, v)
 
   // 4. The table frame.
@@ -167,10 +175,6 @@ TableEstimate cover_resting(const TableEstimate& table, const std::vector<Segmen
       table.frame_from_table * Eigen::Translation3d(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0);
   t.size_x = x1 - x0;
   t.size_y = y1 - y0;
-  if (t.size_y > t.size_x) {  // x stays along the longer side
-    std::swap(t.size_x, t.size_y);
-    t.frame_from_table = t.frame_from_table * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
-  }
   return t;
 }
 

@@ -9,8 +9,10 @@
 //      the inliers projected on the plane, its sides where the inliers' density along each
 //      axis ends (1 mm bins; robust to the few noisy points thrown out at grazing edges);
 //   4. a table frame like the simulator's: z along the plane normal, pointing to the camera's
-//      side (or along `up`), origin on the plane at the rectangle's centre, x along the longer
-//      side, y = z x x.
+//      side (or along `up`), origin on the plane at the rectangle's centre, y = z x x, and x
+//      along the side nearest to the base's x axis, pointing its way, when that is known (a
+//      robot's base; the simulator's table), else along the longer side. minAreaRect's angle
+//      alone would leave which side and which way arbitrary.
 //
 // The rectangle is what the camera saw of the table: a table that leaves the image is
 // under-estimated by what is outside it. Objects standing on it are seen there too, so
@@ -48,28 +50,31 @@ struct TableEstimateParams {
 
 struct TableEstimate {
   Eigen::Isometry3d frame_from_table = Eigen::Isometry3d::Identity();  // table -> input frame
-  double size_x = 0, size_y = 0;  // metres, size_x >= size_y (the rectangle's sides)
+  double size_x = 0, size_y = 0;  // metres, the rectangle's sides along the frame's x and y
   int inliers = 0;                // points within plane_distance of the plane
 };
 
 // points: (N, 3) in any frame (the camera's, or the base's with up = base z); non-finite rows
-// are ignored. up: the table's up direction in that frame, when known.
+// are ignored. up: the table's up direction in that frame, when known; forward: the base's x
+// axis in that frame, when known.
 //   requires: params valid.
 //   throws:   nerp::Error "no table plane found: ..." when RANSAC finds none or the plane has
 //             fewer than min_inliers points.
 //   ensures:  frame_from_table is rigid; its z axis is the plane normal, pointing to the camera
-//             (the input origin) when up is not given, else within 90 degrees of up.
+//             (the input origin) when up is not given, else within 90 degrees of up; its x axis
+//             within 45 degrees of forward projected on the plane when that is given (and over
+//             6 degrees from the normal), else size_x >= size_y.
 TableEstimate estimate_table(const MatT<float>& points, const std::optional<Eigen::Vector3d>& up,
-                             const TableEstimateParams& params);
+                             const TableEstimateParams& params,
+                             const std::optional<Eigen::Vector3d>& forward = std::nullopt);
 
 // Step 5: `table` grown, keeping its orientation and plane, to the smallest rectangle that holds
 // its own and every resting segment's xy bounds widened by cover_margin; the frame re-centred on
-// it (and turned by 90 degrees about z when the y side becomes the longer one).
+// it, its axes kept (so y may become the longer side).
 // segments: points (n, 3) in the table's frame (z = height above the plane).
 //   requires: params valid.
 //   ensures:  the result contains the input rectangle; frame_from_table stays rigid with the same
-//             z axis; equal to `table` (bit for bit) when no resting segment leaves it;
-//             size_x >= size_y.
+//             rotation; equal to `table` (bit for bit) when no resting segment leaves it.
 TableEstimate cover_resting(const TableEstimate& table, const std::vector<Segment>& segments,
                             const TableEstimateParams& params);
 

@@ -139,15 +139,15 @@ class EpisodeRun {
   }
 
   // The target view, rendered and segmented once (Algorithm 1 line 1, target side); with
-  // perception.table estimated, the table perceived in it first. The world's z is the up
-  // direction a robot knows from its base (frames from `nerp render --frames` carry it as
-  // T_base_camera).
+  // perception.table estimated, the table perceived in it first (and grown under the objects
+  // segmented in it, with table_estimate.cover_objects). The world's axes are what a robot knows
+  // from its base (frames from `nerp render --frames` carry them as T_base_camera).
   void perceive_target_view() {
     const sim::World target_world = sim::build_world(scene_, scene_.target);
     const Eigen::Isometry3d pose = next_pose();
     graph::ObservedCloud cloud = render_view(target_world, pose, p_.view, noise());
     if (p_.perception.table == TableSource::kEstimated) {
-      table_ = perceive_table(cloud, Eigen::Vector3d::UnitZ(), p_.perception, "target view");
+      table_ = perceive_table(cloud, Eigen::Matrix3d::Identity(), p_.perception, "target view");
       table_from_world_ = table_.frame_from_table.inverse();
       estimated_ = true;
     }

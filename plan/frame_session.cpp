@@ -258,10 +258,9 @@ FrameTarget FramePlanner::perceive_target(const sim::CameraFrame& full, const st
   if (table) {
     t.table = *table;
   } else {
-    std::optional<Eigen::Vector3d> up;  // the base's z seen from the camera
-    if (target.base_from_camera)
-      up = target.base_from_camera->linear().transpose() * Eigen::Vector3d::UnitZ();
-    t.table = perceive_table(cloud, up, settings_.episode.perception, what);
+    std::optional<Eigen::Matrix3d> base;  // the base's axes seen from the camera
+    if (target.base_from_camera) base = target.base_from_camera->linear();
+    t.table = perceive_table(cloud, base, settings_.episode.perception, what);
   }
   const auto perceive_in_table = [&] {
     t.table_from_camera = t.table.frame_from_table.inverse();

@@ -140,12 +140,17 @@ Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& t
 }
 
 PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
-                              const std::optional<Eigen::Vector3d>& up,
+                              const std::optional<Eigen::Matrix3d>& base_from_cloud,
                               const PerceptionParams& params, const std::string& what) {
   graph::validate(cloud, what);
+  std::optional<Eigen::Vector3d> up, forward;  // the base's z and x in the cloud's frame
+  if (base_from_cloud) {
+    up = base_from_cloud->transpose().col(2);
+    forward = base_from_cloud->transpose().col(0);
+  }
   graph::TableEstimate e;
   try {
-    e = graph::estimate_table(cloud.points, up, params.table_estimate);
+    e = graph::estimate_table(cloud.points, up, params.table_estimate, forward);
   } catch (const Error& err) {
     throw Error(what + ": " + err.what());
   }

@@ -92,11 +92,12 @@ struct PerceivedTable {
   Eigen::Isometry3d frame_from_table = Eigen::Isometry3d::Identity();
   int inliers = 0;  // the plane's points (0: not estimated)
 };
-// The table seen in `cloud` (graph::estimate_table on its points). up: the cloud frame's up
-// direction when known (a robot's base z; the simulator's table z).
+// The table seen in `cloud` (graph::estimate_table on its points). base: the rotation from the
+// cloud's frame to a robot base's (the simulator's table frame plays it), when known: the table's
+// z is then within 90 degrees of the base's z and its x along the side nearest to the base's x.
 // throws: nerp::Error "no table plane found: ..." (what names the view) when there is none.
 PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
-                              const std::optional<Eigen::Vector3d>& up,
+                              const std::optional<Eigen::Matrix3d>& base_from_cloud,
                               const PerceptionParams& params, const std::string& what);
 // With table_estimate.cover_objects: `table` grown under the objects resting on it
 // (graph::cover_resting); segments: the view's segments, points in `table`'s frame. A camera

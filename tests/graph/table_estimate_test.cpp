@@ -55,6 +55,24 @@ TEST(TableEstimate, FindsTheRectangleAndAFrameOnTheTable) {
     const TableEstimate u = estimate_table(cloud, up, TableEstimateParams{});
     EXPECT_NEAR(u.size_x, t.size_x, 1e-6);
     EXPECT_GT(u.frame_from_table.linear().col(2).dot(up), 0.99);
+    // With the base's x known too, the table's x follows it: along a short side, or against the
+    // way minAreaRect happened to give, when the base says so (the sizes follow their sides).
+    for (const Eigen::Vector3d& base_x : {Eigen::Vector3d(0.2, 1, 0.3), Eigen::Vector3d(-1, 0.3, 0),
+                                          Eigen::Vector3d(1, -0.2, -0.4)}) {
+      const Eigen::Vector3d forward = camera_from_table.linear() * base_x;
+      const TableEstimate b = estimate_table(cloud, up, TableEstimateParams{}, forward);
+      const Eigen::Vector3d x = table_from_camera.linear() * b.frame_from_table.linear().col(0);
+      const Eigen::Vector3d flat(base_x.x(), base_x.y(), 0);
+      EXPECT_GT(x.dot(flat.normalized()), std::cos(M_PI / 4)) << base_x.transpose();
+      const bool along_y = std::abs(base_x.y()) > std::abs(base_x.x());
+      EXPECT_NEAR(b.size_x, along_y ? 0.5 : 0.8, 0.01) << base_x.transpose();
+      EXPECT_NEAR(b.size_y, along_y ? 0.8 : 0.5, 0.01) << base_x.transpose();
+      EXPECT_LT((b.frame_from_table.translation() - u.frame_from_table.translation()).norm(), 1e-9);
+      EXPECT_NEAR(b.frame_from_table.linear().determinant(), 1.0, 1e-9);
+    }
+    // A base x along the normal says nothing about the sides: the longer side, as without it.
+    const TableEstimate n = estimate_table(cloud, up, TableEstimateParams{}, up);
+    EXPECT_NEAR(n.size_x, u.size_x, 1e-12);
   }
 }
 
@@ -119,18 +137,13 @@ TEST(TableEstimate, CoverRestingGrowsTheRectangleUnderObjectsStandingBeyondIt) {
     }
   const Eigen::Vector3d far = in_table(g, t.frame_from_table * Eigen::Vector3d(0.35, 0.02, 0));
   EXPECT_NEAR(far.x(), 0.5 * g.size_x - 0.01, 1e-6);  // 1 cm of table beyond the box
-  // Objects beyond both y sides make y the longer side: the frame turns so that x is.
+  // Objects beyond both y sides: y grows past x, the axes stay.
   const Segment south = segment_of({{0.0f, -0.45f, 0.0f}}),
                 north = segment_of({{0.0f, 0.45f, 0.0f}});
-  const TableEstimate turned = cover_resting(t, {south, north}, p);
-  EXPECT_NEAR(turned.size_x, 0.92, 1e-6);
-  EXPECT_NEAR(turned.size_y, 0.6, 1e-9);
-  EXPECT_NEAR(
-      std::abs(turned.frame_from_table.linear().col(0).dot(t.frame_from_table.linear().col(1))), 1,
-      1e-12);
-  EXPECT_LT((turned.frame_from_table.linear().col(2) - t.frame_from_table.linear().col(2)).norm(),
-            1e-12);
-  EXPECT_NEAR(turned.frame_from_table.linear().determinant(), 1.0, 1e-12);
+  const TableEstimate wide = cover_resting(t, {south, north}, p);
+  EXPECT_NEAR(wide.size_x, 0.6, 1e-9);
+  EXPECT_NEAR(wide.size_y, 0.92, 1e-6);
+  EXPECT_EQ(wide.frame_from_table.linear(), t.frame_from_table.linear());
   TableEstimateParams bad;
   bad.cover_margin = -0.01;
   EXPECT_ERROR_HAS(cover_resting(t, {beyond}, bad), "table.cover_margin");
