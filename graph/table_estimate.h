@@ -34,9 +34,9 @@ struct TableEstimateParams {
   double max_tilt_deg = 30;  // allowed angle between the normal and `up`, when up is given
   int min_inliers = 500;     // fewer: no table found (an error)
   // Step 5 (cover_resting): the table reaches at least cover_margin beyond every segment whose
-  // lowest point is within rest_height of the plane (an object standing on it). Off: the
+  // lowest point is within rest_height of the plane (an object standing on it). false: the
   // rectangle of the plane's inliers alone.
-  bool cover_objects = false;
+  bool cover_objects = true;
   double cover_margin = 0.01;  // metres (datagen keeps objects 1 cm from the edge)
   double rest_height = 0.02;   // metres above the plane
 

@@ -104,13 +104,13 @@ methods:
     policy: random
     collision: models/default/collision
     settings: {match_planner: true}
-  nerp_table_estimated:      # the table as a robot has it: perceived in the target view (issue 18)
-    label: NeRP (ours), table estimated from the target view
+  nerp_table_true:           # the simulator's true table instead of the one perceived in the target
+    label: NeRP (ours), the simulator's table   # view (the default since issue 18)
     policy: nerp
     paper: nerp
     model: models/default/core
     collision: models/default/collision
-    episode_overrides: [perception.table=estimated]
+    episode_overrides: [perception.table=true]
   nerp_depth_noise:          # an L515-like depth image: sigma = 1 mm + 2 mm/m^2, 0.25 mm steps (issue 18)
     label: NeRP (ours), depth noise 1 mm + 2 mm/m², 0.25 mm steps
     policy: nerp

@@ -74,13 +74,14 @@ episode:
       method: pcl            # pcl (RANSAC table, Euclidean + colour clusters) | oracle (ids)
       oracle_min_points: 1
     alignment: features      # features (descriptors + Hungarian) | oracle (instance ids)
-    # table: true            # true (the default): the simulator's table | estimated: perceived in the target view
-                             # (RANSAC plane, its rectangle; graph/table_estimate.h), the planner working in that frame,
-                             # as a robot must; frames (nerp plan --current, serve, Python) always estimate. Left as a
-                             # comment so that recorded evaluations keep their fingerprint; configs/eval/table1.yaml's
-                             # nerp_table_estimated row sets it. 600 validation episodes: 95.00% -> 93.83% at 5 mm
-                             # (README "Use it on your robot").
-    # table_estimate: {plane_distance: 0.006, plane_iterations: 500, max_tilt_deg: 30, min_inliers: 500}
+    table: estimated         # estimated: perceived in the target view (RANSAC plane, its rectangle grown under the
+                             # objects on it, x along the base's x; graph/table_estimate.h), the planner working in
+                             # that frame, as a robot must | true: the simulator's table (configs/eval/table1.yaml's
+                             # nerp_table_true row). Frames (nerp plan --current, serve, Python) always estimate.
+                             # 600 validation episodes (200 x 3 seeds): true 95.67%, estimated 95.00% at 5 mm
+                             # (93.83% with the inliers' rectangle alone, minAreaRect's axes; README "Use it on your robot").
+    # table_estimate: {plane_distance: 0.006, plane_iterations: 500, max_tilt_deg: 30, min_inliers: 500,
+    #                  cover_objects: true, cover_margin: 0.01, rest_height: 0.02}
     node_position: top       # NOT in the paper (centroid = its ComputeMean): node xy = mean of the points within
                              # top_band of the highest; the top is seen from every camera, so p_T - p_t does not carry
                              # the partial view's bias (30 eval problems: 5 mm success 70% -> 80%, steps 10.0 -> 7.9)

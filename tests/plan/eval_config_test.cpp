@@ -82,8 +82,11 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
 TEST(EvalConfig, InheritedConfigsResolveAsTheirCopiesDid) {
   for (const char* name : {"table1", "table2", "table3", "unseen"}) {
     const EvalConfig now = EvalConfig::load(config_file(name), {});
-    const EvalConfig before = EvalConfig::load(
-        std::string(NERP_TEST_DATA) + "/eval-configs-55ef537/" + name + ".yaml", {});
+    // The one deliberate change since: the table perceived, not given (issue 18,
+    // configs/plan/nerp.yaml).
+    const EvalConfig before =
+        EvalConfig::load(std::string(NERP_TEST_DATA) + "/eval-configs-55ef537/" + name + ".yaml",
+                         {"episode.perception.table=estimated"});
     EXPECT_TRUE(same_evaluation(before.fingerprint, now.fingerprint)) << name;
     EXPECT_TRUE(same_evaluation(now.fingerprint, before.fingerprint)) << name;
     // Not vacuous: a changed planner key is another evaluation.
@@ -118,11 +121,11 @@ TEST(EvalConfig, TableOneHasTheFourMethodsAndOverridesWork) {
   EXPECT_EQ(c.problem_sets[0].data, "/data/runs/eval/objects-5");
   const EvalConfig all = EvalConfig::load(config_file("table1"), {});
   // and NeRP in paper mode, NeRP with the Panda executor, the two matched baselines, NeRP on
-  // the table it estimated and NeRP with a noisy, quantised depth camera
+  // the simulator's table and NeRP with a noisy, quantised depth camera
   EXPECT_EQ(all.methods.size(), 10u);
-  EXPECT_EQ(all.methods[8].episode.perception.table, TableSource::kEstimated);
+  EXPECT_EQ(all.methods[8].episode.perception.table, TableSource::kTrue);
   EXPECT_DOUBLE_EQ(all.methods[9].episode.view.render.noise.quantisation, 0.00025);
-  EXPECT_EQ(all.methods[1].episode.perception.table, TableSource::kTrue);
+  EXPECT_EQ(all.methods[1].episode.perception.table, TableSource::kEstimated);  // the default
   // problems, seeds and only do not change what an episode means; a planner key does.
   EXPECT_EQ(c.fingerprint,
             EvalConfig::load(config_file("table1"), {"runs=/data/runs"}).fingerprint);

@@ -122,18 +122,18 @@ TEST(Perception, ConfigKeysAndErrors) {
     EXPECT_NE(std::string(e.what()).find("p.yaml: alignment"), std::string::npos) << e.what();
   }
   Config t = Config::parse(
-      "table: estimated\ntable_estimate: {cover_objects: true, cover_margin: 0.02, rest_height: "
+      "table: estimated\ntable_estimate: {cover_objects: false, cover_margin: 0.02, rest_height: "
       "0.03, plane_distance: 0.004}\n",
       "t.yaml");
   const PerceptionParams q = PerceptionParams::from_config(t);
   EXPECT_EQ(q.table, TableSource::kEstimated);
-  EXPECT_TRUE(q.table_estimate.cover_objects);
+  EXPECT_FALSE(q.table_estimate.cover_objects);
   EXPECT_DOUBLE_EQ(q.table_estimate.cover_margin, 0.02);
   EXPECT_DOUBLE_EQ(q.table_estimate.rest_height, 0.03);
   EXPECT_DOUBLE_EQ(q.table_estimate.plane_distance, 0.004);
   EXPECT_NO_THROW(t.check_unknown_keys());
-  EXPECT_FALSE(PerceptionParams::from_config(Config::parse("table: estimated\n", "t.yaml"))
-                   .table_estimate.cover_objects);
+  EXPECT_TRUE(PerceptionParams::from_config(Config::parse("table: estimated\n", "t.yaml"))
+                  .table_estimate.cover_objects);  // the default
   for (const char* bad :
        {"table_estimate: {cover_margin: -0.01}\n", "table_estimate: {rest_height: 2}\n",
         "table_estimate: {cover_objects: maybe}\n"}) {

@@ -94,8 +94,9 @@ TEST(TableFromFrame, ATableCutByTheImageGrowsUnderTheObjectsStandingAtTheCut) {
   EXPECT_LT(seen.spec.size_x, table.size_x - 0.1);      // the cut: over 10 cm of the table not seen
   EXPECT_GT(outside(seen, before), before.size() / 5);  // and a fifth of the box off the estimate
   PerceivedTable covered = seen;
-  EXPECT_FALSE(cover_resting_objects(covered, {before}, params));  // off by default
-  params.table_estimate.cover_objects = true;
+  params.table_estimate.cover_objects = false;  // step 5 off: the table as the inliers give it
+  EXPECT_FALSE(cover_resting_objects(covered, {before}, params));
+  params.table_estimate.cover_objects = true;  // the default
   ASSERT_TRUE(cover_resting_objects(covered, {before}, params));
   const graph::Segment after = box_segment(covered);
   EXPECT_EQ(outside(covered, after), 0);
