@@ -84,6 +84,9 @@ class EpisodeRun {
     for (int k = 0; k < K_; ++k) world_ids_.push_back(k + 1);
     table_.spec = scene.table;
     if (policy_.uses_perception()) perceive_target_view();
+    // The robot stands at the simulator's table; the planner judges its moves in its own frame.
+    if (MoveFeasibility* f = executor_.feasibility())
+      f->locate_robot(scene.table, table_from_world_);
   }
 
   EpisodeResult run(const StepObserver& observer) {

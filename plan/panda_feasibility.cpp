@@ -36,8 +36,17 @@ Eigen::Isometry3d top_down(const Eigen::Vector3d& at, double yaw) {
 PandaFeasibility::PandaFeasibility(const PandaExecutorParams& params, double finger_reach)
     : p_(params), finger_reach_(finger_reach) {}
 
+void PandaFeasibility::locate_robot(const sim::TableSpec& world_table,
+                                    const Eigen::Isometry3d& planner_from_world) {
+  sim::PandaConfig robot = p_.robot_for(world_table);  // as the executor places it (world)
+  robot.base = planner_from_world * robot.base;
+  located_ = robot;
+}
+
 void PandaFeasibility::prepare(const Perceived& per, const sim::TableSpec& table) {
-  const sim::PandaConfig robot = p_.robot_for(table);
+  // The estimated table's sides differ from the true ones (and robot_for puts the base beside
+  // the longer side), so the robot comes from locate_robot when the episode gave it.
+  const sim::PandaConfig robot = located_ ? *located_ : p_.robot_for(table);
   if (!kin_ || !robot.base.isApprox(base_)) {
     base_ = robot.base;
     kin_ = std::make_unique<sim::PandaKinematics>(robot);

@@ -26,6 +26,7 @@
 // earlier move put them, a grasp that an imagined earlier move blocked.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -43,6 +44,8 @@ class PandaFeasibility : public MoveFeasibility {
   // finger_reach: metres the fingers may go into an object (the executor's hand body).
   PandaFeasibility(const PandaExecutorParams& params, double finger_reach);
 
+  void locate_robot(const sim::TableSpec& world_table,
+                    const Eigen::Isometry3d& planner_from_world) override;
   void prepare(const Perceived& perceived, const sim::TableSpec& table) override;
   bool graspable(int node) const override;
   // requires: prepare()'s perceived view outlives the calls until the next prepare().
@@ -59,7 +62,8 @@ class PandaFeasibility : public MoveFeasibility {
 
   const PandaExecutorParams& p_;
   double finger_reach_;
-  Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity();  // the robot's, in the planner's frame
+  std::optional<sim::PandaConfig> located_;                 // locate_robot's robot, planner frame
   std::unique_ptr<sim::PandaKinematics> kin_;
   std::unique_ptr<sim::PandaIk> ik_, seed_only_;
   GraspParams grasp_params_;                             // the executor's, finger reach applied

@@ -70,7 +70,14 @@ inline void forget_failed_moves(std::vector<FailedMove>& failed, const Vec3& mov
 class MoveFeasibility {
  public:
   virtual ~MoveFeasibility() = default;
-  // Once per decision, before any other call: the view the moves are planned in and the table.
+  // Once per episode, before prepare(), when the planner's frame is not the world's (a table
+  // estimated from the view, docs/design.md §15): the robot is the one that stands at the
+  // simulator's table `world_table`, and planner_from_world maps the world's frame into the
+  // planner's. Without it the robot is placed at prepare()'s table, in its frame.
+  virtual void locate_robot(const sim::TableSpec& world_table,
+                            const Eigen::Isometry3d& planner_from_world) = 0;
+  // Once per decision, before any other call but locate_robot: the view the moves are planned
+  // in and the table.
   virtual void prepare(const Perceived& perceived, const sim::TableSpec& table) = 0;
   // Whether some grasp of node `node`'s observed cloud exists (the executor's own grasp search).
   virtual bool graspable(int node) const = 0;

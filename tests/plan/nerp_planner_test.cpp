@@ -607,6 +607,7 @@ TEST(NerpPlanner, DoesNotRepeatAMoveThatFailedInExecution) {
 // node 0 without asking about moves; with `off` the robot is not asked.
 class ScriptedRobot : public MoveFeasibility {
  public:
+  void locate_robot(const sim::TableSpec&, const Eigen::Isometry3d&) override {}
   void prepare(const Perceived& per, const sim::TableSpec&) override {
     observed = per.graph.nodes;
     ++prepared;

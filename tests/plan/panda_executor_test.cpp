@@ -12,6 +12,7 @@
 #include "core/runtime.h"
 #include "nn/collision_net.h"
 #include "plan/episode.h"
+#include "plan/frames.h"
 #include "plan_test_util.h"
 #include "sim/panda_body.h"
 
@@ -622,6 +623,52 @@ TEST(PandaFeasibility, AgreesWithTheExecutorOnGraspsAndReach) {
     EXPECT_FALSE(f->feasible(s.node, far, still));
     EXPECT_EQ(f->ik_solves(), solves);
   }
+}
+
+// With the table estimated from the view, the planner plans in another frame (here turned by pi
+// and moved: an estimate whose x came out the other way) on a table of other sides, whose longer
+// side is not the true one's. The robot still stands where the executor puts it for the
+// simulator's table: locate_robot gives the answers of the world's frame, and without it the
+// robot would be imagined beside the estimated table's long edge, in the planner's frame.
+TEST(PandaFeasibility, JudgesMovesWhereTheRobotStandsWhenThePlannerFrameIsNotTheWorlds) {
+  const sim::TableSpec table{3.0, 0.6, 0.04};  // the base at (0, -0.5), facing +y
+  Staged s(box_and_neighbour(table));
+  ASSERT_GE(s.node, 0);
+  const Mat still = Mat::Zero(s.per.num_nodes(), 3);
+  const Eigen::Isometry3d planner_from_world =
+      Eigen::Translation3d(0.04, -0.03, 0) *
+      Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ());
+  const Perceived seen = transformed(s.per, planner_from_world);
+  const sim::TableSpec estimated{0.62, 0.6, 0.04};
+  const auto turned = [&](const Vec3& v) {
+    return Vec3((planner_from_world.linear() * v.cast<double>()).cast<float>());
+  };
+  const Vec3 near = s.decision().delta;
+  std::vector<Vec3> moves = {near};
+  for (double x = -0.6; x <= 0.61; x += 0.3)
+    for (double y = -0.3; y <= 0.61; y += 0.3) moves.push_back(Vec3(float(x), float(y), 0));
+  PandaExecutor world_ex(PandaExecutorParams{}, nullptr),
+      located_ex(PandaExecutorParams{}, nullptr), unlocated_ex(PandaExecutorParams{}, nullptr);
+  MoveFeasibility* in_world = world_ex.feasibility();
+  in_world->prepare(s.per, table);
+  MoveFeasibility* located = located_ex.feasibility();
+  located->locate_robot(table, planner_from_world);
+  located->prepare(seen, estimated);
+  MoveFeasibility* unlocated = unlocated_ex.feasibility();
+  unlocated->prepare(seen, estimated);
+  EXPECT_TRUE(located->graspable(s.node));
+  // The IK cache's cells lie elsewhere in the other frame, so a pose at the edge of what the arm
+  // can do may fall either way: one of the 21 does (the box put down 0.29 m from the base).
+  std::size_t agree = 0, agree_unlocated = 0;
+  for (const Vec3& m : moves) {
+    const bool w = in_world->feasible(s.node, m, still);
+    agree += w == located->feasible(s.node, turned(m), still);
+    agree_unlocated += w == unlocated->feasible(s.node, turned(m), still);
+  }
+  EXPECT_TRUE(in_world->feasible(s.node, near, still));
+  EXPECT_TRUE(located->feasible(s.node, turned(near), still));
+  EXPECT_GE(agree, moves.size() - 1);
+  EXPECT_LE(agree_unlocated, moves.size() - 8);  // 10 of 21 agree
 }
 
 TEST(PandaExecutor, BaseStandsBesideTheLongEdge) {
