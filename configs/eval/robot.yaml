@@ -71,6 +71,11 @@ planner:
                              # failure budget ends the episode: workspace failed executions 103 -> 66
                              # (no grasp 44 -> 0), 45 -> 46 solved; teleport rows are unaffected
 episode:
+  perception:
+    table: true              # the simulator's table, not configs/plan/nerp.yaml's estimated one: with the
+                             # Panda the estimate solved 21 / 29 / 26 of the first 30 workspace / swap / sort
+                             # validation problems against 25 / 29 / 27 (same build, 628adc2), its losses policy
+                             # stops with an object over 5 mm off, not yet understood; teleport rows follow too
   failed_moves: keep_until_unblocked  # a success elsewhere leaves a blocked placement blocked:
                              # with guarded_place the same solved, failed executions 17 -> 14
                              # (workspace), 0 -> 0 (swap), 7 -> 6 (sort)
