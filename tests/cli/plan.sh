@@ -50,9 +50,11 @@ assert len(s["proposals"]) == 4 and len(s["rejected"]) == 4
 r = j["result"]
 assert r["horizon"] >= 2 and r["horizon"] % 2 == 0 and set(r["success"]) == {"0.005000", "0.010000", "0.020000"}, r
 assert len(j["scene"]["objects"]) == 3
-t = j["table"]  # the simulator's table unless perception.table is estimated
-assert t["source"] == "true" and "world_from_table" not in t, t
-assert t["size_m"] == [j["scene"]["table"]["size_x"], j["scene"]["table"]["size_y"]], (t, j["scene"]["table"])
+t = j["table"]  # configs/plan/nerp.yaml estimates the table from the target view
+assert t["source"] == "estimated" and t["inliers"] > 500, t
+m = t["world_from_table"]
+assert abs(m[2][2]) > 0.999 and abs(m[2][3]) < 0.005 and m[3] == [0, 0, 0, 1], m  # on the table, z up
+assert 0 <= t["extent_error_m"] < 0.02, t
 EOF
 # Same seed, same decisions (timings aside).
 run "$tmp/b" >"$tmp/b.txt" 2>&1 || fail "second plan failed"
@@ -70,19 +72,14 @@ EOF
 "$nerp" plan --model "$tmp/core" --scene "$tmp/scene.yaml" --out "$tmp/scene" --config "$cfg" \
   -q "${small[@]}" planner.collision=none >"$tmp/s.txt" 2>&1 || fail "scene plan: $(cat "$tmp/s.txt")"
 grep -q "2 objects" "$tmp/s.txt" || fail "scene file not used: $(cat "$tmp/s.txt")"
-# The table estimated from the target view: plan.json says which table, where, and how far off.
-"$nerp" plan --model "$tmp/core" --scene "$tmp/scene.yaml" --out "$tmp/scene-est" --config "$cfg" \
-  -q "${small[@]}" planner.collision=none episode.perception.table=estimated \
-  episode.perception.table_estimate.cover_objects=true >"$tmp/se.txt" 2>&1 ||
-  fail "scene plan, estimated table: $(cat "$tmp/se.txt")"
-python3 - "$tmp/scene-est/plan.json" <<'EOF' || fail "plan.json's estimated table is not as expected"
+# The simulator's table instead: plan.json says so, with its sides.
+"$nerp" plan --model "$tmp/core" --scene "$tmp/scene.yaml" --out "$tmp/scene-true" --config "$cfg" \
+  -q "${small[@]}" planner.collision=none episode.perception.table=true >"$tmp/st.txt" 2>&1 ||
+  fail "scene plan, the simulator's table: $(cat "$tmp/st.txt")"
+python3 - "$tmp/scene-true/plan.json" <<'EOF' || fail "plan.json's true table is not as expected"
 import json, sys
 t = json.load(open(sys.argv[1]))["table"]
-assert t["source"] == "estimated" and t["inliers"] > 500, t
-m = t["world_from_table"]
-assert abs(m[2][2]) > 0.999 and abs(m[2][3]) < 0.005 and m[3] == [0, 0, 0, 1], m  # on the table, z up
-assert 0 <= t["extent_error_m"] < 0.02, t
-assert abs(max(t["size_m"]) - 0.8) < 0.02 and abs(min(t["size_m"]) - 0.6) < 0.02, t
+assert t["source"] == "true" and "world_from_table" not in t and t["size_m"] == [0.8, 0.6], t
 EOF
 # A folder that holds a plan is not written into again without --force, which replaces it.
 msg=$(run "$tmp/a" 2>&1) && fail "a second plan into a plan's folder was accepted"
