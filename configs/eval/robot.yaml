@@ -75,7 +75,7 @@ episode:
     table: true              # the simulator's table, not configs/plan/nerp.yaml's estimated one: with the
                              # Panda the estimate solved 21 / 29 / 26 of the first 30 workspace / swap / sort
                              # validation problems against 25 / 29 / 27 (same build, 628adc2), its losses policy
-                             # stops with an object over 5 mm off, not yet understood; teleport rows follow too
+                             # stops with an object over 5 mm off (4 of 5 differing episodes: maybe chance, p 0.19)
   failed_moves: keep_until_unblocked  # a success elsewhere leaves a blocked placement blocked:
                              # with guarded_place the same solved, failed executions 17 -> 14
                              # (workspace), 0 -> 0 (swap), 7 -> 6 (sort)
