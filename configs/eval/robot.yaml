@@ -73,9 +73,10 @@ planner:
 episode:
   perception:
     table: true              # the simulator's table, not configs/plan/nerp.yaml's estimated one: with the
-                             # Panda the estimate solved 21 / 29 / 26 of the first 30 workspace / swap / sort
-                             # validation problems against 25 / 29 / 27 (same build, 628adc2), its losses policy
-                             # stops with an object over 5 mm off (4 of 5 differing episodes: maybe chance, p 0.19)
+                             # Panda the estimate solved 42 / 58 / 56 of the 60 workspace / swap / sort
+                             # validation problems against 48 / 59 / 56 (same build, 628adc2); of the 10
+                             # workspace episodes that differ it lost 8, most of them policy stops with an
+                             # object 5-10 mm off (p 0.055 for so lopsided a split by chance): not understood
   failed_moves: keep_until_unblocked  # a success elsewhere leaves a blocked placement blocked:
                              # with guarded_place the same solved, failed executions 17 -> 14
                              # (workspace), 0 -> 0 (swap), 7 -> 6 (sort)
