@@ -139,6 +139,16 @@ Perceived perceive(const graph::ObservedCloud& current, const PerceivedTarget& t
   return out;
 }
 
+namespace {
+// The planner's table from an estimate (thickness stays the simulator's).
+void set_estimate(PerceivedTable& t, const graph::TableEstimate& e) {
+  t.spec.size_x = e.size_x;
+  t.spec.size_y = e.size_y;
+  t.frame_from_table = e.frame_from_table;
+  t.inliers = e.inliers;
+}
+}  // namespace
+
 PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
                               const std::optional<Eigen::Matrix3d>& base_from_cloud,
                               const PerceptionParams& params, const std::string& what) {
@@ -155,10 +165,7 @@ PerceivedTable perceive_table(const graph::ObservedCloud& cloud,
     throw Error(what + ": " + err.what());
   }
   PerceivedTable t;
-  t.spec.size_x = e.size_x;
-  t.spec.size_y = e.size_y;
-  t.frame_from_table = e.frame_from_table;
-  t.inliers = e.inliers;
+  set_estimate(t, e);
   return t;
 }
 
@@ -168,12 +175,9 @@ bool cover_resting_objects(PerceivedTable& table, const std::vector<graph::Segme
   const graph::TableEstimate before{table.frame_from_table, table.spec.size_x, table.spec.size_y,
                                     table.inliers};
   const graph::TableEstimate after = graph::cover_resting(before, segments, params.table_estimate);
-  if (after.frame_from_table.matrix() == before.frame_from_table.matrix() &&
-      after.size_x == before.size_x && after.size_y == before.size_y)
-    return false;
-  table.spec.size_x = after.size_x;
-  table.spec.size_y = after.size_y;
-  table.frame_from_table = after.frame_from_table;
+  // cover_resting moves the frame only when a side grows.
+  if (after.size_x == before.size_x && after.size_y == before.size_y) return false;
+  set_estimate(table, after);
   return true;
 }
 
