@@ -279,6 +279,21 @@ double widest_section_z(const AxisView& view, const Mat& object, const std::vect
   return top;
 }
 
+// The highest z of the object's points (N, 3) under the palm's footprint centred at (a_c, b_c)
+// on the candidate's axes; -inf without a palm or without points under it.
+double highest_under_palm(const AxisView& view, double a_c, double b_c, const Mat& object,
+                          const GraspParams& params) {
+  double highest = -kInf;
+  if (params.palm_width <= 0 || params.palm_depth <= 0) return highest;
+  for (Index i = 0; i < object.rows(); ++i) {
+    const std::size_t s = static_cast<std::size_t>(i);
+    if (std::abs(view.a[s] - a_c) < params.palm_width / 2 &&
+        std::abs(view.b[s] - b_c) < params.palm_depth / 2)
+      highest = std::max(highest, static_cast<double>(object(i, 2)));
+  }
+  return highest;
+}
+
 // One candidate: the axis, shifted sideways by `shift` from the middle of the object's extent
 // across it. Returns "" and fills *out when feasible, else the reason it is not.
 std::string evaluate(const AxisView& view, double shift, const Mat& object,
@@ -311,7 +326,13 @@ std::string evaluate(const AxisView& view, double shift, const Mat& object,
   if (params.below_widest)
     depth = std::clamp(top - widest_section_z(view, object, band_points, top), depth,
                        params.finger_length);
-  const double tcp_z = std::max(top - depth, params.table_clearance);
+  // The palm sits finger_length above the fingertips and must clear every point of the object
+  // under it, not only the band's: a top that is level in the world is tilted by micrometres in
+  // an estimated table frame (or rough under depth noise), and with the fingers at full length a
+  // point a micrometre above the band's top would sit in the palm (docs/design.md §9).
+  const double palm_floor =
+      highest_under_palm(view, (a_lo + a_hi) / 2, b_c, object, params) - params.finger_length;
+  const double tcp_z = std::max({top - depth, palm_floor, params.table_clearance});
   const double grip = top - tcp_z;
   // The tolerance absorbs float32 cloud coordinates (0.015f is 0.01499999966).
   if (grip < params.min_grip_depth - 1e-6)

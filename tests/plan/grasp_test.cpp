@@ -232,6 +232,76 @@ TEST(Grasp, CylinderWidthIsItsDiameter) {
   EXPECT_NEAR(r.candidates[0].tcp.z(), 0.12 - GraspParams{}.finger_length, 0.002);
 }
 
+// The highest of the object's points under the palm's footprint (a box `palm_width` along the
+// closing axis, `palm_depth` across, about the TCP), or -inf.
+double highest_under_palm(const GraspCandidate& g, const GraspParams& p, const Mat& points) {
+  const Vec3d u = g.axis(), v(-u.y(), u.x(), 0);
+  double highest = -std::numeric_limits<double>::infinity();
+  for (Index i = 0; i < points.rows(); ++i) {
+    const Vec3d d = points.row(i).transpose().cast<double>() - g.tcp;
+    if (std::abs(d.dot(u)) < p.palm_width / 2 && std::abs(d.dot(v)) < p.palm_depth / 2)
+      highest = std::max(highest, static_cast<double>(points(i, 2)));
+  }
+  return highest;
+}
+
+// An object taller than twice the finger length takes the fingers at full length, the palm just
+// over its top. Its top is level only in the world: in an estimated table frame it is tilted by
+// the plane fit's error (1e-4 rad in the Panda's validation episodes), and under depth noise it is
+// rough. A point a micrometre above the band's top used to sit "in the palm" and every axis was
+// rejected (validation workspace problem 6: 0 grasps in the estimated frame, 5 in the true one).
+// The palm now clears the highest point under it, so the fingers go that much less deep.
+TEST(Grasp, ATallObjectWithATiltedOrRoughTopKeepsItsGrasps) {
+  Rng rng(41);
+  const BoxShape box{0.02, -0.03, deg(10), 0.05, 0.07, 0.12};
+  const Mat level = sample_box(box, 3000, rng);
+  const GraspParams params;
+  const GraspResult flat = plan_grasps(level, {}, kTable, params);
+  ASSERT_FALSE(flat.empty()) << flat.summary();
+  EXPECT_NEAR(flat.candidates[0].tcp.z(), box.sz - params.finger_length, 1e-6);
+
+  const Eigen::Matrix3f tilt =
+      Eigen::AngleAxisf(1e-4f, Eigen::Vector3f(0.6f, 0.8f, 0).normalized()).toRotationMatrix();
+  Mat tilted = (level * tilt.transpose()).eval();
+  Mat rough = level;
+  for (Index i = 0; i < rough.rows(); ++i)
+    rough(i, 2) += static_cast<float>(rng.uniform(-0.001, 0.001));
+  for (const Mat* cloud : {&tilted, &rough}) {
+    const GraspResult r = plan_grasps(*cloud, {}, kTable, params);
+    ASSERT_FALSE(r.empty()) << r.summary();
+    // As many axes as on the level top, the fingertips no deeper than the palm allows.
+    EXPECT_EQ(r.candidates.size(), flat.candidates.size());
+    for (const GraspCandidate& g : r.candidates)
+      EXPECT_GE(g.tcp.z() + params.finger_length, highest_under_palm(g, params, *cloud) - 1e-6);
+    EXPECT_NEAR(r.candidates[0].tcp.z(), box.sz - params.finger_length, 0.0015);
+  }
+}
+
+// A part of the object higher than the fingers' band but under the palm (a handle, a knob) lifts
+// the fingertips instead of ruling the grasp out, while enough of the object stays between them.
+TEST(Grasp, APartHigherThanTheBandUnderThePalmLiftsTheFingertips) {
+  Rng rng(42);
+  const BoxShape body{0, 0, 0, 0.05, 0.12, 0.10};
+  // A 2 x 1 cm knob 1.2 cm higher than the body, 2.1-3.1 cm along the body's long side from the
+  // centre: outside the short-axis grasp's finger band (2 cm with the margin), inside the 6.5 cm
+  // deep palm.
+  const BoxShape knob{0, 0.026, 0, 0.02, 0.01, 0.112};
+  Mat cloud(0, 3);
+  for (const Mat& part : {sample_box(body, 3000, rng), sample_box(knob, 300, rng)}) {
+    Mat grown(cloud.rows() + part.rows(), 3);
+    grown << cloud, part;
+    cloud = grown;
+  }
+  GraspParams params;
+  params.num_offsets = 0;  // centred grasps only: the knob sits off the band
+  const GraspResult r = plan_grasps(cloud, {}, kTable, params);
+  ASSERT_FALSE(r.empty()) << r.summary();
+  const GraspCandidate& g = r.candidates[0];
+  EXPECT_LT(axis_angle(g.yaw, body.yaw), deg(2)) << g.yaw;
+  EXPECT_NEAR(g.tcp.z(), knob.sz - params.finger_length, 0.002);
+  EXPECT_NEAR(g.grip_depth, body.sz - g.tcp.z(), 0.002);
+}
+
 TEST(Grasp, BoxWiderThanTheGripperHasNoGrasp) {
   Rng rng(3);
   const Mat cloud = sample_box({0, 0, deg(10), 0.09, 0.11, 0.05}, 3000, rng);
