@@ -71,12 +71,11 @@ planner:
                              # failure budget ends the episode: workspace failed executions 103 -> 66
                              # (no grasp 44 -> 0), 45 -> 46 solved; teleport rows are unaffected
 episode:
-  perception:
-    table: true              # the simulator's table, not configs/plan/nerp.yaml's estimated one: with the
-                             # Panda the estimate solved 42 / 58 / 56 of the 60 workspace / swap / sort
-                             # validation problems against 48 / 59 / 56 (same build, 628adc2); of the 10
-                             # workspace episodes that differ it lost 8, most of them policy stops with an
-                             # object 5-10 mm off (p 0.055 for so lopsided a split by chance): not understood
+  # perception.table: estimated, as configs/plan/nerp.yaml (a robot has no true table). Until 8d1470f
+  # this file kept the simulator's table: the estimate solved 83 of 120 workspace validation problems
+  # (seeds 1, 2) against 94, because a tall object's top, tilted by the estimated frame's 1e-4 rad, lost
+  # its grasps (the palm test); after that fix 92 against 96 (9 lost, 5 won of the 14 that differ),
+  # swap 58 against 59, sort 56 against 56 (60, seed 1)
   failed_moves: keep_until_unblocked  # a success elsewhere leaves a blocked placement blocked:
                              # with guarded_place the same solved, failed executions 17 -> 14
                              # (workspace), 0 -> 0 (swap), 7 -> 6 (sort)

@@ -52,7 +52,7 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
         << name;
     EXPECT_FALSE(m.panda.physical_grasp) << name;
     EXPECT_EQ(m.episode.failed_moves, FailedMoveForget::kWhenUnblocked) << name;
-    EXPECT_EQ(m.episode.perception.table, TableSource::kTrue) << name;  // not yet the estimate
+    EXPECT_EQ(m.episode.perception.table, TableSource::kEstimated) << name;  // as a robot has it
     if (panda) {
       EXPECT_EQ(m.panda.place_yaws.size(), 5u) << name;  // turns at the place
       EXPECT_TRUE(m.panda.guarded_place) << name;        // releases at the first contact
