@@ -4,6 +4,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "core/error.h"
@@ -205,6 +206,8 @@ struct PandaExecutor::Impl {
   Rng own_rng{0x9a9da};
   double finger_reach = 0;  // finger_reach(): how deep the fingers may go into an object
   std::unique_ptr<PandaFeasibility> feasibility;
+  // World id -> radians this executor has turned the object by its places (undo_turns).
+  std::unordered_map<int, double> turned;
 };
 
 PandaExecutor::PandaExecutor(const PandaExecutorParams& params, const PairCollisionModel* collision)
@@ -253,7 +256,9 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
 
   // A grasp and a placement, both reachable without contact.
   const panda::Placements places =
-      panda::placements(request, p.max_placements, p.place_yaws, grasps.footprint_centre);
+      panda::placements(request, p.max_placements,
+                        p.undo_turns ? panda::undo_first(p.place_yaws, m.turned[id]) : p.place_yaws,
+                        grasps.footprint_centre);
   panda::PlacementScreen screen(object_cloud, other_clouds, places, m.collision, p, points, net_rng,
                                 m.stats.net_pairs);
   const panda::MotionPlan plan = panda::plan_motion(motion, grasps, places, screen, p, id);
@@ -266,7 +271,9 @@ ExecutionResult PandaExecutor::execute(sim::World& world, const ExecutionRequest
                         motion.kinematics().tcp(plan.grasp->down.back()));
   if (std::optional<ExecutionResult> bad = run.carry(held, other_clouds)) return *bad;
   if (run.guarded()) ++m.stats.guarded_releases;
-  return run.release();
+  ExecutionResult done = run.release();
+  if (done.ok) m.turned[id] = sim::wrap_angle(m.turned[id] + plan.place.yaw);
+  return done;
 }
 
 MoveFeasibility* PandaExecutor::feasibility() {

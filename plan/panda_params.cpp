@@ -107,6 +107,7 @@ PandaExecutorParams PandaExecutorParams::from_config(const Config& s) {
   p.record_frames = s.get_bool("record_frames", p.record_frames);
   p.physical_grasp = s.get_bool("physical_grasp", p.physical_grasp);
   p.guarded_place = s.get_bool("guarded_place", p.guarded_place);
+  p.undo_turns = s.get_bool("undo_turns", p.undo_turns);
   p.grip = sim::GripParams::from_config(s.section("grip"), p.grip);
   return p;
 }

@@ -46,6 +46,12 @@ struct PandaExecutorParams {
   // each placement point (plan/panda_plans.h Placements); config key place_yaws_deg. {0}: the
   // object keeps the pick's yaw.
   std::vector<double> place_yaws{0.0};
+  // The executor remembers how far it has turned each object from where the episode found it and,
+  // at every place, tries first the yaws of place_yaws that bring that turn nearest to zero
+  // (stable in the listed order otherwise): the planner's view registration estimates a
+  // translation only, so an object left turned is misjudged by millimetres at its goal
+  // (docs/design.md §9). Config key undo_turns.
+  bool undo_turns = false;
   bool record_frames = false;  // keep the joint trajectory of every execute (pictures)
   // The grasp: rigid (false; the held object moves with the hand) or physical (sim::World::grip:
   // force-limited fingers, friction, the object dynamic; it can slip, "drop"). Config keys

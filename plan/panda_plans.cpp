@@ -1,6 +1,7 @@
 #include "plan/panda_plans.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <numeric>
 
@@ -117,6 +118,16 @@ Placements placements(const ExecutionRequest& request, int max_placements,
     shifts.push_back(s);
   }
   return places;
+}
+
+std::vector<double> undo_first(const std::vector<double>& yaws, double turned) {
+  std::vector<double> out = yaws;
+  // Whole micro-radians, so that yaws the config lists symmetrically (+-20 deg) tie exactly.
+  const auto left = [turned](double yaw) {
+    return std::llround(std::abs(sim::wrap_angle(turned + yaw)) * 1e6);
+  };
+  std::stable_sort(out.begin(), out.end(), [&](double a, double b) { return left(a) < left(b); });
+  return out;
 }
 
 PlacementScreen::PlacementScreen(const Mat& object_cloud, const std::vector<OtherCloud>& others,

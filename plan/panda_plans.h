@@ -68,6 +68,11 @@ struct Placements {
 Placements placements(const ExecutionRequest& request, int max_placements,
                       const std::vector<double>& yaws, const Eigen::Vector3d& pivot);
 
+// `yaws` (radians) reordered so that those bringing an object already turned by `turned` (radians,
+// from where the episode found it) nearest to its original yaw come first; ties keep their order.
+// turned = 0 keeps {0, 20, -20, ...} as listed.
+std::vector<double> undo_first(const std::vector<double>& yaws, double turned);
+
 // u_ξ on the object's cloud moved by each placement (shift and yaw) against the others' clouds:
 // the same for every grasp, so each placement is scored once, when first asked (one thinning of
 // the object's cloud and one batched query of rng per placement, in the order asked). Without a

@@ -80,6 +80,9 @@ episode:
                              # with guarded_place the same solved, failed executions 17 -> 14
                              # (workspace), 0 -> 0 (swap), 7 -> 6 (sort)
 panda:
+  undo_turns: true           # the next place of an object this executor turned tries first the yaw that turns
+                             # it back (the view registration estimates a translation only): workspace 92 -> 96
+                             # of 120 (seeds 1, 2; 4 won, none lost), swap 58 -> 58, sort 56 -> 56 (seed 1)
   guarded_place: true        # the place descent stops at the held object's first contact and
                              # releases it there: workspace solved 46 -> 48, failed executions
                              # 24 -> 17 (collision 16 -> 2); swap 59 -> 59, sort 56 -> 56 (11 -> 7)

@@ -56,6 +56,7 @@ TEST(EvalConfig, RobotTasksRunTeleportAndPandaAtBothBudgets) {
     if (panda) {
       EXPECT_EQ(m.panda.place_yaws.size(), 5u) << name;  // turns at the place
       EXPECT_TRUE(m.panda.guarded_place) << name;        // releases at the first contact
+      EXPECT_TRUE(m.panda.undo_turns) << name;           // turns back what it turned
     }
   }
   // The physical grasp's row: the Panda at 2|K| with panda_overrides of its own, which reach no

@@ -1,5 +1,6 @@
 #include "plan/panda_executor.h"
 #include "plan/panda_feasibility.h"
+#include "plan/panda_plans.h"
 
 #include <gtest/gtest.h>
 
@@ -25,6 +26,13 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
          (a.linear() - b.linear()).norm() < 1e-9;
 }
 
+PerceptionParams oracle_perception() {
+  PerceptionParams pp;
+  pp.segmentation.method = graph::SegmentationMethod::kOracle;
+  pp.alignment = AlignmentMethod::kOracle;
+  return pp;
+}
+
 // Objects on a table, seen by the test camera, segmented and aligned by the oracle: the
 // executor gets only what a robot would see (the observed clouds).
 struct Staged {
@@ -35,9 +43,7 @@ struct Staged {
 
   explicit Staged(sim::SceneSpec s)
       : scene(std::move(s)), world(sim::build_world(scene, scene.initial)) {
-    PerceptionParams pp;
-    pp.segmentation.method = graph::SegmentationMethod::kOracle;
-    pp.alignment = AlignmentMethod::kOracle;
+    const PerceptionParams pp = oracle_perception();
     const graph::ObservedCloud now =
         render_view(world, test::test_camera(), test::test_view(), nullptr);
     const graph::ObservedCloud target = render_view(
@@ -566,6 +572,50 @@ TEST(PandaExecutor, TurnsTheHeldObjectWhereItsFingersWouldLandOnANeighbour) {
   }
 }
 
+// undo_turns: the executor remembers the turn it gave an object at a place and, at that object's
+// next place, tries first the yaw that turns it back. A box is put down turned by +20 degrees
+// (the first of the listed yaws that tie at no turn so far), then moved on: without undo_turns
+// the listed order turns it by +20 again (+40 in all), with it the second place turns it back.
+TEST(PandaExecutor, UndoTurnsTurnsAnObjectBackAtItsNextPlace) {
+  const double deg20 = 20 * std::numbers::pi / 180;
+  // The arm's last waypoints reach the place pose to IK's tolerance (a few microradians here).
+  constexpr double kYawTolerance = 1e-4;
+  EXPECT_EQ(panda::undo_first({0.0, deg20, -deg20}, 0.0),
+            (std::vector<double>{0.0, deg20, -deg20}));
+  EXPECT_EQ(panda::undo_first({0.0, deg20, -deg20, 2 * deg20, -2 * deg20}, deg20),
+            (std::vector<double>{-deg20, 0.0, -2 * deg20, deg20, 2 * deg20}));
+  for (const bool undo : {false, true}) {
+    SCOPED_TRACE(undo ? "undo_turns" : "listed order");
+    Staged s(box_and_neighbour(sim::TableSpec{}, 0.15, 0.045));
+    ASSERT_GE(s.node, 0);
+    PandaExecutorParams p;
+    p.place_yaws = {deg20, -deg20};
+    p.undo_turns = undo;
+    test::GeometricCollision net(0.01f);
+    PandaExecutor ex(p, &net);
+    Rng rng(7);
+    const double yaw0 = sim::PlanarPose::from_isometry(s.world.pose(1)).yaw;
+    const Decision first = s.decision();
+    const ExecutionResult r1 = ex.execute(s.world, request_for(s, first, rng));
+    ASSERT_TRUE(r1.ok) << r1.mode << ": " << r1.failure;
+    EXPECT_NEAR(sim::wrap_angle(sim::PlanarPose::from_isometry(s.world.pose(1)).yaw - yaw0), deg20,
+                kYawTolerance);
+    Staged again(s.scene);  // the same scene, seen again where the first move left the box
+    again.world = std::move(s.world);
+    again.per = perceive(render_view(again.world, test::test_camera(), test::test_view(), nullptr),
+                         render_view(sim::build_world(again.scene, again.scene.target),
+                                     test::test_camera(), test::test_view(), nullptr),
+                         oracle_perception());
+    Decision second = again.decision();
+    second.delta = Vec3(0, -0.1f, 0);
+    const ExecutionResult r2 = ex.execute(again.world, request_for(again, second, rng));
+    ASSERT_TRUE(r2.ok) << r2.mode << ": " << r2.failure;
+    EXPECT_NEAR(sim::wrap_angle(sim::PlanarPose::from_isometry(again.world.pose(1)).yaw - yaw0),
+                undo ? 0.0 : 2 * deg20, kYawTolerance);
+    EXPECT_TRUE(again.world.colliding_with(1).empty());
+  }
+}
+
 // Robot-aware planning's view of the same cases (plan/panda_feasibility.h): it agrees with what
 // the executor then does. The box the executor grasps and places is graspable and its planned
 // move feasible (not with the neighbour imagined at the goal); the 12 cm box it cannot grasp is
@@ -743,7 +793,8 @@ TEST(PandaExecutor, RimGraspConfigKeys) {
 
 TEST(PandaExecutor, ConfigKeys) {
   const Config c = Config::parse(
-      "approach_height: 0.12\nguarded_place: true\ngrasp_contact_depth: 0.002\nmax_control_steps: "
+      "approach_height: 0.12\nguarded_place: true\nundo_turns: true\ngrasp_contact_depth: "
+      "0.002\nmax_control_steps: "
       "50\nrobot: {base_x: "
       "0.1, base_y: -0.5, "
       "base_yaw_deg: 90}\nik: {max_restarts: 5}\ngrasp: {margin: 0.008, min_margin: 0.003, "
@@ -755,6 +806,8 @@ TEST(PandaExecutor, ConfigKeys) {
   EXPECT_DOUBLE_EQ(p.approach_height, 0.12);
   EXPECT_TRUE(p.guarded_place);
   EXPECT_FALSE(PandaExecutorParams{}.guarded_place);
+  EXPECT_TRUE(p.undo_turns);
+  EXPECT_FALSE(PandaExecutorParams{}.undo_turns);
   EXPECT_DOUBLE_EQ(p.grasp_contact_depth, 0.002);
   EXPECT_EQ(p.max_control_steps, 50);
   EXPECT_FALSE(p.base_beside_table);
