@@ -71,7 +71,7 @@ planner:
                              # failure budget ends the episode: workspace failed executions 103 -> 66
                              # (no grasp 44 -> 0), 45 -> 46 solved; teleport rows are unaffected
 episode:
-  # perception.table: estimated, as configs/plan/nerp.yaml (a robot has no true table). Until 8d1470f
+  # perception.table: estimated, as configs/plan/nerp.yaml (a robot has no true table). Before 063ff49
   # this file kept the simulator's table: the estimate solved 83 of 120 workspace validation problems
   # (seeds 1, 2) against 94, because a tall object's top, tilted by the estimated frame's 1e-4 rad, lost
   # its grasps (the palm test); after that fix 92 against 96 (9 lost, 5 won of the 14 that differ),

@@ -248,9 +248,10 @@ double highest_under_palm(const GraspCandidate& g, const GraspParams& p, const M
 // An object taller than twice the finger length takes the fingers at full length, the palm just
 // over its top. Its top is level only in the world: in an estimated table frame it is tilted by
 // the plane fit's error (1e-4 rad in the Panda's validation episodes), and under depth noise it is
-// rough. A point a micrometre above the band's top used to sit "in the palm" and every axis was
-// rejected (validation workspace problem 6: 0 grasps in the estimated frame, 5 in the true one).
-// The palm now clears the highest point under it, so the fingers go that much less deep.
+// rough. A point a micrometre above the band's top used to sit "in the palm" and rule the axis
+// out: here 1 (tilted) and 3 (rough) of the level top's 5 grasps were left before the change
+// (validation workspace problem 6: 0 grasps in the estimated frame, 5 in the true one). The palm
+// now clears the highest point under it, so the fingers go that much less deep.
 TEST(Grasp, ATallObjectWithATiltedOrRoughTopKeepsItsGrasps) {
   Rng rng(41);
   const BoxShape box{0.02, -0.03, deg(10), 0.05, 0.07, 0.12};
